@@ -1,0 +1,119 @@
+# rollroller: build, run, test.  `make run` and `make test` are the two commands README gives.
+# Sources are found by wildcard: a new src/*.c, src/*.cc, ui/*.c or tests/test_*.c joins the build.
+
+BUILD    ?= build
+CC       ?= gcc
+CXX      ?= g++
+OPT      ?= -O2
+SAN      ?=
+WARN     := -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wshadow
+CFLAGS   += -std=c11 $(OPT) -g $(WARN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -MMD -MP $(SAN)
+CXXFLAGS += -std=c++17 $(OPT) -g -Wall -Wextra -Wpedantic -fno-exceptions -MMD -MP $(SAN) \
+            $(shell pkg-config --cflags box2d 2>/dev/null)
+CPPFLAGS += -Isrc
+LDLIBS_CORE := $(shell pkg-config --libs box2d 2>/dev/null || echo -lbox2d) -linih -lstdc++ -lm
+LDLIBS_UI   := $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw) -lreadline
+LDLIBS_TEST := -lcmocka
+
+SRC_C   := $(wildcard src/*.c)
+SRC_CC  := $(wildcard src/*.cc)
+UI_C    := $(wildcard ui/*.c)
+TEST_C  := $(wildcard tests/test_*.c)
+
+CORE_OBJ := $(SRC_C:%.c=$(BUILD)/obj/%.o) $(SRC_CC:%.cc=$(BUILD)/obj/%.o)
+UI_OBJ   := $(UI_C:%.c=$(BUILD)/obj/%.o)
+TESTS    := $(TEST_C:tests/%.c=$(BUILD)/tests/%)
+LIB      := $(BUILD)/librr.a
+BIN      := $(BUILD)/rollroller
+
+.PHONY: all deps run test check unit macros e2e sanitize fuzz fuzz-short bench figures clean format help
+.DEFAULT_GOAL := all
+
+all: $(BIN)
+
+help:
+	@echo "make            build $(BIN)"
+	@echo "make run        install missing packages, build, open the dashboard"
+	@echo "make test       install missing packages, build, run every test (unit, macros, terminal, short fuzz)"
+	@echo "make sanitize   the whole test suite under ASan + UBSan"
+	@echo "make bench      speed figures and ratios"
+	@echo "make figures    thesis figures as PNG into $(BUILD)/figures/"
+	@echo "make fuzz       fuzz the macro interpreter (FUZZ_SECONDS=$(FUZZ_SECONDS))"
+
+deps:
+	@scripts/deps.sh
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/%.o: %.cc
+	@mkdir -p $(@D)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+
+$(LIB): $(CORE_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+$(BIN): $(UI_OBJ) $(LIB)
+	$(CC) $(SAN) $(UI_OBJ) $(LIB) $(LDLIBS_UI) $(LDLIBS_CORE) -o $@
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(SAN) $< $(LIB) $(LDLIBS_TEST) $(LDLIBS_CORE) -o $@
+
+run: deps
+	@$(MAKE) --no-print-directory $(BIN)
+	$(BIN)
+
+# The whole suite, without installing anything: used by `test` and `sanitize`.
+check: $(BIN) $(TESTS)
+	@tests/run_unit.sh $(BUILD) $(TESTS)
+	@tests/run_macros.sh $(BIN)
+	@if [ -x tests/e2e.sh ]; then tests/e2e.sh $(BIN); fi
+
+test: deps
+	@$(MAKE) --no-print-directory check
+	@$(MAKE) --no-print-directory fuzz-short
+
+sanitize: deps
+	@$(MAKE) --no-print-directory BUILD=build/san OPT=-O1 \
+	   SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" check
+
+FUZZ_SECONDS ?= 120
+FUZZ_BIN := build/fuzz/fuzz_script
+$(FUZZ_BIN): tests/fuzz_script.c $(SRC_C) $(SRC_CC)
+	@mkdir -p $(@D)/obj
+	@for f in $(SRC_CC); do clang++ -std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined \
+	    $(CPPFLAGS) $$(pkg-config --cflags box2d) -c $$f -o $(@D)/obj/$$(basename $$f .cc).o || exit 1; done
+	clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
+	    $(CPPFLAGS) tests/fuzz_script.c $(SRC_C) $(wildcard $(@D)/obj/*.o) $(LDLIBS_CORE) -o $@
+
+fuzz: deps $(FUZZ_BIN)
+	@mkdir -p build/fuzz/corpus
+	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=2048 -timeout=10 \
+	    -dict=tests/fuzz/macro.dict build/fuzz/corpus tests/fuzz/seeds
+
+fuzz-short:
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+
+# Every bench/bench_*.c is one benchmark program; each is run with the program's path.
+BENCH_C   := $(wildcard bench/bench_*.c)
+BENCH_BIN := $(BENCH_C:bench/%.c=$(BUILD)/bench/%)
+$(BUILD)/bench/%: bench/%.c $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB) $(LDLIBS_CORE) -o $@
+
+bench: deps $(BIN) $(BENCH_BIN)
+	@for b in $(BENCH_BIN); do $$b $(BIN) || exit 1; done
+
+figures: deps $(BIN)
+	scripts/figures.sh $(BIN) $(BUILD)/figures
+
+format:
+	clang-format -i src/*.[ch] ui/*.[ch] tests/*.c bench/*.c
+
+clean:
+	rm -rf build
+
+-include $(CORE_OBJ:.o=.d) $(UI_OBJ:.o=.d) $(TEST_C:tests/%.c=$(BUILD)/obj/tests/%.d)

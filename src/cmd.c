@@ -1,0 +1,644 @@
+#include "cmd.h"
+
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "expr.h"
+#include "script.h"
+
+/* ---- helpers ---------------------------------------------------------------------------- */
+
+void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...)
+{
+    char buf[4096];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    if (ctx->print)
+        ctx->print(ctx->print_user, kind, buf);
+}
+
+CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ctx->err, sizeof ctx->err, fmt, ap);
+    va_end(ap);
+    return CMD_BAD_INPUT;
+}
+
+int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out)
+{
+    char *end;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v)) {
+        cmd_fail(ctx, "%s: '%s' is not a finite number", what, text);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cmd_edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return 99;
+    int row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= lb; j++) {
+            int up = row[j];
+            int best = diag + (a[i - 1] != b[j - 1]);
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+static void suggest_from(const char *name, const char *cand, int *best, const char **picks, int *npicks)
+{
+    int d = cmd_edit_distance(name, cand);
+    int limit = strlen(name) <= 3 ? 1 : 2;
+    if (strncmp(cand, name, strlen(name)) == 0)
+        d = 1;
+    if (d > limit)
+        return;
+    for (int i = 0; i < *npicks; i++)
+        if (strcmp(picks[i], cand) == 0)
+            return;
+    if (*npicks < 4) {
+        best[*npicks] = d;
+        picks[(*npicks)++] = cand;
+    }
+}
+
+void cmd_suggest(const char *name, const char *const *extra, char *buf, size_t bufsz)
+{
+    int best[4];
+    const char *picks[4];
+    int n = 0;
+    for (const Command *c = cmd_table; c->name; c++)
+        suggest_from(name, c->name, best, picks, &n);
+    for (int i = 0; extra && extra[i]; i++)
+        suggest_from(name, extra[i], best, picks, &n);
+    buf[0] = '\0';
+    /* closest first */
+    for (int d = 0; d <= 2; d++)
+        for (int i = 0; i < n; i++)
+            if (best[i] == d) {
+                size_t len = strlen(buf);
+                snprintf(buf + len, bufsz - len, "%s%s", len ? ", " : "", picks[i]);
+            }
+}
+
+const Command *cmd_find(const char *name, char *err, size_t errsz)
+{
+    const Command *hit = NULL;
+    int nhits = 0;
+    char list[256] = "";
+    for (const Command *c = cmd_table; c->name; c++) {
+        if (strcmp(c->name, name) == 0)
+            return c;
+        if (name[0] && strncmp(c->name, name, strlen(name)) == 0) {
+            hit = c;
+            nhits++;
+            size_t len = strlen(list);
+            snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "", c->name);
+        }
+    }
+    if (nhits == 1)
+        return hit;
+    if (errsz == 0)
+        return NULL;
+    if (nhits > 1) {
+        snprintf(err, errsz, "'%s' is ambiguous: %s", name, list);
+        return NULL;
+    }
+    char sugg[256];
+    cmd_suggest(name, NULL, sugg, sizeof sugg);
+    if (sugg[0])
+        snprintf(err, errsz, "unknown command '%s' (did you mean: %s?)", name, sugg);
+    else
+        snprintf(err, errsz, "unknown command '%s' (type 'help' for the list)", name);
+    return NULL;
+}
+
+int cmd_check_arity(const Command *c, int argc, char *err, size_t errsz)
+{
+    if (argc < c->min_args || (c->max_args >= 0 && argc > c->max_args)) {
+        snprintf(err, errsz, "usage: %s%s%s", c->name, c->args[0] ? " " : "", c->args);
+        return -1;
+    }
+    return 0;
+}
+
+CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
+{
+    ctx->err[0] = '\0';
+    if (argc < 1)
+        return CMD_OK;
+    const Command *c = cmd_find(argv[0], ctx->err, sizeof ctx->err);
+    if (!c) {
+        if (ctx->interp && interp_find_macro(ctx->interp, argv[0]))
+            return cmd_fail(ctx, "'%s' is a macro: it runs from a macro file or the command line", argv[0]);
+        return CMD_BAD_INPUT;
+    }
+    if (cmd_check_arity(c, argc - 1, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    if ((c->flags & CMD_F_FILES) && ctx->sandbox)
+        return cmd_fail(ctx, "%s: file access is disabled here", c->name);
+    if (c->flags & CMD_F_BLOCK)
+        return cmd_fail(ctx, "'%s' only works in a macro file, on its own line", c->name);
+    return c->fn(ctx, argc, argv);
+}
+
+/* ---- the commands ----------------------------------------------------------------------- */
+
+static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
+{
+    if (argc == 1) {
+        cmd_printf(ctx, OUT_INFO, "commands (help NAME for more):");
+        for (const Command *c = cmd_table; c->name; c++) {
+            char usage[96];
+            snprintf(usage, sizeof usage, "%s %s", c->name, c->args);
+            cmd_printf(ctx, OUT_INFO, "  %-34s %s", usage, c->help);
+        }
+        return CMD_OK;
+    }
+    char why[512];
+    const Command *c = cmd_find(argv[1], why, sizeof why);
+    if (!c) {
+        const Macro *m = ctx->interp ? interp_find_macro(ctx->interp, argv[1]) : NULL;
+        if (m) {
+            cmd_printf(ctx, OUT_INFO, "%s: a macro defined at %s:%d (%d commands)", m->name, m->file, m->line,
+                       m->body.n);
+            return CMD_OK;
+        }
+        return cmd_fail(ctx, "help: %s", why);
+    }
+    cmd_printf(ctx, OUT_INFO, "usage: %s %s", c->name, c->args);
+    cmd_printf(ctx, OUT_INFO, "  %s", c->help);
+    if (c->more)
+        cmd_printf(ctx, OUT_INFO, "%s", c->more);
+    return CMD_OK;
+}
+
+/* Replaces each {EXPR} in the words by its value. */
+static CmdStatus do_echo(CmdCtx *ctx, int argc, char **argv)
+{
+    char text[2048] = "", out[4096] = "";
+    for (int i = 1; i < argc; i++) {
+        strncat(text, argv[i], sizeof text - strlen(text) - 2);
+        if (i + 1 < argc)
+            strcat(text, " ");
+    }
+    size_t o = 0;
+    for (const char *p = text; *p && o + 1 < sizeof out;) {
+        if (*p == '{') {
+            const char *close = strchr(p, '}');
+            if (!close)
+                return cmd_fail(ctx, "echo: '{' without '}'");
+            char expr[1024];
+            size_t n = (size_t)(close - p - 1);
+            if (n >= sizeof expr)
+                return cmd_fail(ctx, "echo: expression too long");
+            memcpy(expr, p + 1, n);
+            expr[n] = '\0';
+            ExprResult r;
+            char why[512];
+            if (expr_eval(expr, ctx->sim, &r, why, sizeof why) != 0)
+                return cmd_fail(ctx, "echo: %s", why);
+            o += (size_t)snprintf(out + o, sizeof out - o, "%.6g", r.value);
+            if (o >= sizeof out)
+                o = sizeof out - 1;
+            p = close + 1;
+        } else {
+            out[o++] = *p++;
+        }
+    }
+    out[o] = '\0';
+    cmd_printf(ctx, OUT_INFO, "%s", out);
+    return CMD_OK;
+}
+
+static CmdStatus do_model(CmdCtx *ctx, int argc, char **argv)
+{
+    if (argc == 1) {
+        cmd_printf(ctx, OUT_INFO, "model %s", ctx->sim->model->name);
+        for (int i = 0; sim_models[i]; i++)
+            cmd_printf(ctx, OUT_INFO, "  %-9s %s", sim_models[i]->name, sim_models[i]->help);
+        return CMD_OK;
+    }
+    if (sim_set_model(ctx->sim, argv[1], ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    char buf[64];
+    if (argc == 1) {
+        cmd_printf(ctx, OUT_INFO, "robot parameters:");
+        for (const RobotParam *p = robot_params; p->name; p++)
+            cmd_printf(ctx, OUT_INFO, "  %-5s = %-10.6g %-10s [%g, %g]  %s", p->name, robot_get(&sim->robot, p),
+                       p->unit, p->min, p->max, p->help);
+        cmd_printf(ctx, OUT_INFO, "settings:");
+        for (int i = 0; sim_setting_names[i]; i++) {
+            sim_get(sim, sim_setting_names[i], buf, sizeof buf);
+            cmd_printf(ctx, OUT_INFO, "  %-10s = %s", sim_setting_names[i], buf);
+        }
+        return CMD_OK;
+    }
+    if (argc == 2) {
+        if (sim_get(sim, argv[1], buf, sizeof buf) != 0) {
+            char sugg[256];
+            const char *names[64];
+            int n = 0;
+            for (const RobotParam *p = robot_params; p->name && n < 40; p++)
+                names[n++] = p->name;
+            for (int i = 0; sim_setting_names[i] && n < 63; i++)
+                names[n++] = sim_setting_names[i];
+            names[n] = NULL;
+            cmd_suggest(argv[1], names, sugg, sizeof sugg);
+            return cmd_fail(ctx, "set: unknown parameter '%s'%s%s%s", argv[1], sugg[0] ? " (did you mean: " : "",
+                            sugg, sugg[0] ? "?)" : "");
+        }
+        cmd_printf(ctx, OUT_INFO, "%s = %s", argv[1], buf);
+        return CMD_OK;
+    }
+    if (sim_set(sim, argv[1], argv[2], ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+static CmdStatus do_get(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    char buf[64];
+    if (sim_get(ctx->sim, argv[1], buf, sizeof buf) == 0) {
+        cmd_printf(ctx, OUT_INFO, "%s = %s", argv[1], buf);
+        return CMD_OK;
+    }
+    int col = telemetry_find(argv[1]);
+    if (col < 0)
+        return cmd_fail(ctx, "get: '%s' is neither a parameter, a setting nor a telemetry column", argv[1]);
+    TmSample s;
+    sim_sample(ctx->sim, &s);
+    cmd_printf(ctx, OUT_INFO, "%s = %.10g %s", argv[1], s.v[col], telemetry_columns[col].unit);
+    return CMD_OK;
+}
+
+static CmdStatus do_preset(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    Robot robot;
+    if (robot_preset(argv[1], &robot, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    if (sim_set_robot(ctx->sim, &robot, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+/* INI config: [robot] holds parameters (and `preset = NAME`, applied where it stands), [sim]
+ * holds settings.  Parsed into copies; committed only if the whole file is good. */
+typedef struct ConfigLoad {
+    Robot robot;
+    SimConfig cfg;
+    char err[600];
+    int bad;
+} ConfigLoad;
+
+static int config_handler(void *user, const char *section, const char *name, const char *value)
+{
+    ConfigLoad *cl = user;
+    if (cl->bad)
+        return 1; /* report the first error only */
+    int rc = 0;
+    char *end;
+    if (strcmp(section, "robot") == 0) {
+        if (strcmp(name, "preset") == 0) {
+            rc = robot_preset(value, &cl->robot, cl->err, sizeof cl->err);
+        } else {
+            double v = strtod(value, &end);
+            if (end == value || *end) {
+                snprintf(cl->err, sizeof cl->err, "%s: '%s' is not a number", name, value);
+                rc = -1;
+            } else {
+                rc = robot_set(&cl->robot, name, v, cl->err, sizeof cl->err);
+            }
+        }
+    } else if (strcmp(section, "sim") == 0) {
+        rc = sim_config_set(&cl->cfg, name, value, cl->err, sizeof cl->err);
+    } else {
+        snprintf(cl->err, sizeof cl->err, "unknown section [%s] (sections: robot, sim)", section);
+        rc = -1;
+    }
+    if (rc != 0) {
+        cl->bad = 1;
+        return 0;
+    }
+    return 1;
+}
+
+int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz)
+{
+    ConfigLoad cl = {.robot = sim->robot, .cfg = sim->cfg};
+    int line = ini_parse(path, config_handler, &cl);
+    if (line < 0) {
+        snprintf(err, errsz, "%s: cannot open the config file", path);
+        return -1;
+    }
+    if (line > 0) {
+        snprintf(err, errsz, "%s:%d: %s", path, line, cl.bad ? cl.err : "not a valid INI line");
+        return -1;
+    }
+    if (robot_check(&cl.robot, cl.err, sizeof cl.err) != 0) {
+        snprintf(err, errsz, "%s: %s", path, cl.err);
+        return -1;
+    }
+    if (sim_set_robot(sim, &cl.robot, err, errsz) != 0)
+        return -1;
+    sim_apply_config(sim, &cl.cfg);
+    return 0;
+}
+
+static CmdStatus do_config(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    if (cmd_load_config(ctx->sim, argv[1], ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+static CmdStatus do_state(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    double v;
+    if (cmd_number(ctx, "state", argv[2], &v) != 0)
+        return CMD_BAD_INPUT;
+    if (sim_set_state(ctx->sim, argv[1], v, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+#define TORQUE_MAX 1e4 /* N m: far beyond any robot here, but keeps the numbers finite */
+
+static CmdStatus do_torque(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    if (strcmp(argv[1], "off") == 0) {
+        if (argc != 2)
+            return cmd_fail(ctx, "usage: torque off");
+        sim->drive = (Drive){.kind = DRIVE_CONST};
+        return CMD_OK;
+    }
+    if (strcmp(argv[1], "step") == 0) {
+        /* torque step T0 H0 T1 H1 [step T0 H0 T1 H1]...: times from now, s */
+        Drive d = {.kind = DRIVE_STEPS};
+        int i = 1;
+        while (i < argc) {
+            if (strcmp(argv[i], "step") != 0 || argc - i < 5)
+                return cmd_fail(ctx, "usage: torque step T0 H0 T1 H1 [step T0 H0 T1 H1]...");
+            if (d.nsteps == DRIVE_MAX_STEPS)
+                return cmd_fail(ctx, "torque: at most %d steps in a sum", DRIVE_MAX_STEPS);
+            double v[4];
+            static const char *const what[] = {"torque step T0", "torque step H0", "torque step T1",
+                                               "torque step H1"};
+            for (int k = 0; k < 4; k++)
+                if (cmd_number(ctx, what[k], argv[i + 1 + k], &v[k]) != 0)
+                    return CMD_BAD_INPUT;
+            if (!(v[2] > v[0]) || v[0] < 0.0)
+                return cmd_fail(ctx, "torque step: need 0 <= T0 < T1 (got T0 = %g, T1 = %g)", v[0], v[2]);
+            if (fabs(v[1]) > TORQUE_MAX || fabs(v[3]) > TORQUE_MAX || v[2] > 1e6)
+                return cmd_fail(ctx, "torque step: heights within +-%g N m, times below 1e6 s", TORQUE_MAX);
+            d.steps[d.nsteps++] = (DriveStep){sim->t + v[0], v[1], sim->t + v[2], v[3]};
+            i += 5;
+        }
+        sim->drive = d;
+        return CMD_OK;
+    }
+    double value, dur = 0.0;
+    if (cmd_number(ctx, "torque", argv[1], &value) != 0)
+        return CMD_BAD_INPUT;
+    if (fabs(value) > TORQUE_MAX)
+        return cmd_fail(ctx, "torque = %g is outside its range [-%g, %g] N m", value, TORQUE_MAX, TORQUE_MAX);
+    if (argc == 2) {
+        sim->drive = (Drive){.kind = DRIVE_CONST, .value = value};
+        return CMD_OK;
+    }
+    if (argc != 4 || strcmp(argv[2], "for") != 0)
+        return cmd_fail(ctx, "usage: torque VALUE [for SECONDS] | torque step T0 H0 T1 H1 ... | torque off");
+    if (cmd_number(ctx, "torque ... for", argv[3], &dur) != 0)
+        return CMD_BAD_INPUT;
+    if (dur <= 0.0 || dur > 1e6)
+        return cmd_fail(ctx, "torque ... for %g: the duration must be in (0, 1e6] s", dur);
+    sim->drive = (Drive){.kind = DRIVE_PULSE, .value = value, .t_on = sim->t, .t_off = sim->t + dur};
+    return CMD_OK;
+}
+
+static CmdStatus do_run(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    double s;
+    if (cmd_number(ctx, "run", argv[1], &s) != 0)
+        return CMD_BAD_INPUT;
+    if (s < 0.0 || s > ctx->max_run_s)
+        return cmd_fail(ctx, "run %g: seconds must be in [0, %g]", s, ctx->max_run_s);
+    ctx->advance = (CmdAdvance){.seconds = s};
+    return CMD_ADVANCE;
+}
+
+static CmdStatus do_wait(CmdCtx *ctx, int argc, char **argv)
+{
+    if (strcmp(argv[1], "until") != 0) {
+        if (argc != 2)
+            return cmd_fail(ctx, "usage: wait SECONDS | wait until EXPR [timeout SECONDS]");
+        return do_run(ctx, argc, argv);
+    }
+    CmdAdvance adv = {.seconds = 60.0, .until = true};
+    int last = argc;
+    if (argc >= 4 && strcmp(argv[argc - 2], "timeout") == 0) {
+        if (cmd_number(ctx, "wait ... timeout", argv[argc - 1], &adv.seconds) != 0)
+            return CMD_BAD_INPUT;
+        if (adv.seconds < 0.0 || adv.seconds > ctx->max_run_s)
+            return cmd_fail(ctx, "wait: timeout must be in [0, %g] s", ctx->max_run_s);
+        last = argc - 2;
+    }
+    for (int i = 2; i < last; i++) {
+        strncat(adv.cond, argv[i], sizeof adv.cond - strlen(adv.cond) - 2);
+        strcat(adv.cond, " ");
+    }
+    char why[512];
+    if (expr_check(adv.cond, why, sizeof why) != 0)
+        return cmd_fail(ctx, "wait until: %s", why);
+    ctx->advance = adv;
+    return CMD_ADVANCE;
+}
+
+static CmdStatus do_log(CmdCtx *ctx, int argc, char **argv)
+{
+    if (strcmp(argv[1], "off") == 0 && argc == 2) {
+        if (sim_log_stop(ctx->sim) != 0)
+            return cmd_fail(ctx, "log: a write to the log file failed (disk full?)");
+        return CMD_OK;
+    }
+    double every = 0.0;
+    if (argc == 4 && strcmp(argv[2], "every") == 0) {
+        if (cmd_number(ctx, "log ... every", argv[3], &every) != 0)
+            return CMD_BAD_INPUT;
+        if (every < 0.0 || every > 1e4)
+            return cmd_fail(ctx, "log ... every %g: seconds must be in [0, 1e4]", every);
+    } else if (argc != 2) {
+        return cmd_fail(ctx, "usage: log FILE [every SECONDS] | log off");
+    }
+    if (sim_log_start(ctx->sim, argv[1], every, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+static CmdStatus do_expect(CmdCtx *ctx, int argc, char **argv)
+{
+    char text[2048] = "";
+    for (int i = 1; i < argc; i++) {
+        strncat(text, argv[i], sizeof text - strlen(text) - 2);
+        strcat(text, " ");
+    }
+    ExprResult r;
+    char why[512];
+    if (expr_eval(text, ctx->sim, &r, why, sizeof why) != 0)
+        return cmd_fail(ctx, "expect: %s", why);
+    if (r.value != 0.0)
+        return CMD_OK;
+    text[strlen(text) - 1] = '\0';
+    snprintf(ctx->err, sizeof ctx->err, "expect failed: %.600s  [t = %.6g; %.300s]", text, ctx->sim->t, r.trace);
+    return CMD_EXPECT_FAILED;
+}
+
+static CmdStatus do_stats(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    if (argc == 2 && strcmp(argv[1], "start") == 0) {
+        tm_stats_reset(&sim->stats);
+        sim->stats_on = true;
+        return CMD_OK;
+    }
+    if (argc == 2 && strcmp(argv[1], "stop") == 0) {
+        sim->stats_on = false;
+        return CMD_OK;
+    }
+    static const char *const defaults[] = {"theta_dot", "gamma_dot", "v", "energy", NULL};
+    const char *const *names = argc > 1 ? (const char *const *)&argv[1] : defaults;
+    if (sim->stats.n == 0)
+        return cmd_fail(ctx, "stats: no window yet: 'stats start', then run");
+    cmd_printf(ctx, OUT_INFO, "window: %ld samples, %s", sim->stats.n, sim->stats_on ? "open" : "closed");
+    for (int i = 0; names[i]; i++) {
+        int c = telemetry_find(names[i]);
+        if (c < 0)
+            return cmd_fail(ctx, "stats: unknown telemetry column '%s'", names[i]);
+        cmd_printf(ctx, OUT_INFO, "  %-10s mean %-11.5g std %-11.5g min %-11.5g max %-11.5g", names[i],
+                   sim->stats.mean[c], tm_stats_std(&sim->stats, c), sim->stats.min[c], sim->stats.max[c]);
+    }
+    return CMD_OK;
+}
+
+static CmdStatus do_columns(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    for (int i = 0; i < TM_COUNT; i++)
+        cmd_printf(ctx, OUT_INFO, "  %-10s %-7s %s", telemetry_columns[i].name, telemetry_columns[i].unit,
+                   telemetry_columns[i].help);
+    return CMD_OK;
+}
+
+static CmdStatus do_reset(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    if (argc == 2) {
+        if (strcmp(argv[1], "all") != 0)
+            return cmd_fail(ctx, "usage: reset [all]");
+        Robot robot = robot_default();
+        if (sim_set_robot(sim, &robot, ctx->err, sizeof ctx->err) != 0)
+            return CMD_BAD_INPUT;
+        SimConfig cfg = sim_config_default();
+        sim_apply_config(sim, &cfg);
+        if (sim_set_model(sim, "analytic", ctx->err, sizeof ctx->err) != 0)
+            return CMD_BAD_INPUT;
+    }
+    if (sim_reset(sim, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
+static CmdStatus do_quit(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)ctx, (void)argc, (void)argv;
+    return CMD_QUIT;
+}
+
+static CmdStatus do_block(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    return cmd_fail(ctx, "'%s' only works in a macro file", argv[0]);
+}
+
+const Command cmd_table[] = {
+    {"help", "[COMMAND]", 0, 1, "list the commands, or explain one", NULL, do_help, 0},
+    {"echo", "[TEXT]...", 0, -1, "print text; {EXPR} is replaced by its value",
+     "  example: echo speed {theta_dot} rad/s, ripple {std(theta_dot)/abs(mean(theta_dot))}", do_echo, 0},
+    {"model", "[analytic|arm|tubes]", 0, 1, "show or switch the planar physics model", NULL, do_model, 0},
+    {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting",
+     "  robot: R Ms Is mc r rc Ic mt zeta g (SI units; Is, Ic, mt follow their inputs until set)\n"
+     "  settings: dt (s), variant consistent|thesis, integrator rk4|dopri5, rtol, atol,\n"
+     "            tol (default tolerance of ==), ring_dt (s between dashboard samples)",
+     do_set, 0},
+    {"get", "NAME", 1, 1, "print a parameter, setting or telemetry value", NULL, do_get, 0},
+    {"preset", "simulink|adams", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",
+     NULL, do_preset, 0},
+    {"config", "FILE", 1, 1, "load an INI file: [robot] parameters (and preset), [sim] settings",
+     "  all or nothing: a bad line is reported as FILE:LINE and nothing changes", do_config, CMD_F_FILES},
+    {"state", "NAME VALUE", 2, 2, "set theta, theta_dot, gamma, gamma_dot or phi now (rad, rad/s)", NULL,
+     do_state, 0},
+    {"torque", "VALUE [for S] | step T0 H0 T1 H1 ... | off", 1, -1, "drive torque on the core, N m",
+     "  torque 1            constant 1 N m\n"
+     "  torque 1 for 1      a 1 s pulse starting now\n"
+     "  torque step 0 0 0.5 2 step 1 0 1.5 -2\n"
+     "                      a sum of Adams STEP(t, T0, H0, T1, H1) cubics, times from now\n"
+     "  torque off          no drive",
+     do_torque, 0},
+    {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
+    {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
+     "  a wait that times out counts as a failed expect", do_wait, 0},
+    {"log", "FILE [every S] | off", 1, 3, "write telemetry as CSV (a header, then a row per sample)", NULL,
+     do_log, CMD_F_FILES},
+    {"expect", "EXPR", 1, -1, "check a condition; the run exits 1 at the end if one failed",
+     "  names: telemetry columns (see 'columns'), robot parameters, pi\n"
+     "  operators: + - * / < <= > >= == != (a == b within TOL), and or not, ( )\n"
+     "  functions: abs sqrt sin cos deg; over the stats window: mean std min max ptp rms\n"
+     "  example: expect theta_dot < 0 and abs(gamma) <= pi",
+     do_expect, 0},
+    {"stats", "[start|stop|COLUMN...]", 0, -1, "statistics window for mean()/std()...; print it", NULL,
+     do_stats, 0},
+    {"columns", "", 0, 0, "list the telemetry columns and their units", NULL, do_columns, 0},
+    {"reset", "[all]", 0, 1, "zero the state and time (all: also robot, settings, model)", NULL, do_reset, 0},
+    {"quit", "", 0, 0, "stop the macro (the dashboard: leave)", NULL, do_quit, 0},
+    {"repeat", "N ... end", 1, 1, "run the lines up to 'end' N times", NULL, do_block, CMD_F_BLOCK},
+    {"macro", "NAME ... end", 1, 1, "define NAME as the lines up to 'end'; call it by name", NULL, do_block,
+     CMD_F_BLOCK},
+    {"end", "", 0, 0, "close a repeat or macro block", NULL, do_block, CMD_F_BLOCK},
+    {NULL, NULL, 0, 0, NULL, NULL, NULL, 0},
+};

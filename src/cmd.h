@@ -1,0 +1,104 @@
+/* The command table: one row per command, serving keys, the command line and macro files alike.
+ * The dispatcher checks arity, resolves unambiguous prefixes, prints usage built from the table
+ * and suggests the closest names for an unknown command. */
+#ifndef RR_CMD_H
+#define RR_CMD_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "sim.h"
+
+typedef enum CmdStatus {
+    CMD_OK = 0,
+    CMD_EXPECT_FAILED = 1, ///< an `expect` did not hold (the macro goes on; exit status 1)
+    CMD_BAD_INPUT = 2,     ///< bad command or argument: nothing changed (exit status 2)
+    CMD_ADVANCE = 3,       ///< wants simulated time to pass: ctx->advance says how much
+    CMD_QUIT = 4,          ///< stop the macro / leave the program
+} CmdStatus;
+
+typedef enum OutKind { OUT_INFO, OUT_ERROR } OutKind;
+
+typedef struct Interp Interp;
+typedef struct CmdCtx CmdCtx;
+
+/// What the front end (headless runner or dashboard) does for commands that need it.  Any hook
+/// may be NULL: the command then says it needs the dashboard, or falls back as documented.
+typedef struct CmdUiHooks {
+    /// `play FILE`: start a macro file in real time.
+    CmdStatus (*play)(CmdCtx *ctx, const char *path);
+    /// Any dashboard-only command: speed, pause, step, bind, record, ... (argv[0] names it).
+    CmdStatus (*ui_command)(CmdCtx *ctx, int argc, char **argv);
+} CmdUiHooks;
+
+/// A request for simulated time to pass, filled by `run` and `wait`.
+typedef struct CmdAdvance {
+    double seconds;     ///< how long, s (with `until`: the timeout)
+    bool until;         ///< stop early when `cond` holds
+    char cond[512];     ///< the condition, an expression
+} CmdAdvance;
+
+struct CmdCtx {
+    Sim *sim;
+    Interp *interp;
+    /// Where output goes: stdout/stderr headless, the message area in the dashboard.
+    void (*print)(void *user, OutKind kind, const char *text);
+    void *print_user;
+    const CmdUiHooks *ui;
+    void *ui_user;
+    char err[1024];        ///< the message of the last CMD_BAD_INPUT / CMD_EXPECT_FAILED
+    CmdAdvance advance;    ///< filled when a command returns CMD_ADVANCE
+    bool sandbox;          ///< refuse commands that touch files (fuzzing)
+    double max_run_s;      ///< longest single `run`, s
+};
+
+typedef CmdStatus (*CmdFn)(CmdCtx *ctx, int argc, char **argv);
+
+enum {
+    CMD_F_BLOCK = 1, ///< repeat / macro / end: structure, handled by the macro parser
+    CMD_F_FILES = 2, ///< reads or writes files: refused in a sandbox
+    CMD_F_UI = 4,    ///< belongs to the dashboard; headless it is accepted and does nothing
+};
+
+typedef struct Command {
+    const char *name;
+    const char *args;  ///< usage, e.g. "NAME VALUE"
+    int min_args, max_args; ///< counts after the name; max -1: any
+    const char *help;  ///< one line
+    const char *more;  ///< longer help for `help NAME`, or NULL
+    CmdFn fn;
+    unsigned flags;
+} Command;
+
+/// The one table, ended by a row with name == NULL.
+extern const Command cmd_table[];
+
+/// Finds NAME exactly or as an unambiguous prefix.  NULL if none; then err says why, with the
+/// closest names.
+const Command *cmd_find(const char *name, char *err, size_t errsz);
+
+/// Checks arity; on error fills err with the usage line.  Returns 0 or -1.
+int cmd_check_arity(const Command *c, int argc, char *err, size_t errsz);
+
+/// Runs a command line already split into words (argv[0] is the name).
+CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv);
+
+/// Up to `max` closest names to NAME among commands (and extra names), by edit distance.
+void cmd_suggest(const char *name, const char *const *extra, char *buf, size_t bufsz);
+
+/// Prints through ctx->print (printf style).
+void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/// Sets ctx->err (printf style) and returns CMD_BAD_INPUT.
+CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/// Levenshtein distance, for suggestions.
+int cmd_edit_distance(const char *a, const char *b);
+
+/// Parses a finite number; on error fills ctx->err naming WHAT.  Returns 0 or -1.
+int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out);
+
+/// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
+int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,63 @@
+#include "planar.h"
+
+#include <math.h>
+#include <string.h>
+
+PlanarCoef planar_coef(const Robot *robot, PlanarVariant variant)
+{
+    double b = robot->mc * robot->R * robot->r;
+    return (PlanarCoef){
+        .b = variant == PLANAR_THESIS ? b : -b,
+        .h = robot->mc * robot->g * robot->r,
+        .D = robot->Ic + robot->mc * robot->r * robot->r,
+        .a = robot->Ms * robot->R * robot->R + robot->Is + robot->Ic + robot->mc * robot->R * robot->R +
+             robot->mc * robot->r * robot->r,
+        .zeta = robot->zeta,
+    };
+}
+
+void planar_accel(const PlanarCoef *c, const double *x, double tau, double *theta_dd, double *gamma_dd)
+{
+    double phi = x[PL_THETA] + x[PL_GAMMA];
+    double s = sin(phi), co = cos(phi);
+    double td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
+    double A = c->a + 2.0 * c->b * co;
+    double B = c->D + c->b * co;
+    double inv_E = 1.0 / (A * c->D - B * B);
+    double C = (td + gd) * (td + gd);
+    *theta_dd = (c->b * s * (C * c->D + c->h * co) - B * tau + c->zeta * (gd * B - td * c->D)) * inv_E;
+    *gamma_dd = (-s * (c->b * C * B + (c->a - c->D + c->b * co) * c->h) + A * tau +
+                 c->zeta * (td * B - gd * A)) * inv_E;
+}
+
+double planar_energy(const PlanarCoef *c, const double *x)
+{
+    double phi = x[PL_THETA] + x[PL_GAMMA];
+    double co = cos(phi);
+    double td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
+    double A = c->a + 2.0 * c->b * co;
+    double B = c->D + c->b * co;
+    return 0.5 * (A * td * td + 2.0 * B * td * gd + c->D * gd * gd) - c->h * co;
+}
+
+double planar_power(const PlanarCoef *c, const double *x, double tau)
+{
+    double td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
+    return tau * gd - c->zeta * (td * td + gd * gd);
+}
+
+const char *planar_variant_name(PlanarVariant v)
+{
+    return v == PLANAR_THESIS ? "thesis" : "consistent";
+}
+
+int planar_variant_parse(const char *name, PlanarVariant *out)
+{
+    if (strcmp(name, "consistent") == 0)
+        *out = PLANAR_CONSISTENT;
+    else if (strcmp(name, "thesis") == 0)
+        *out = PLANAR_THESIS;
+    else
+        return -1;
+    return 0;
+}

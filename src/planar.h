@@ -1,0 +1,36 @@
+/* Analytic planar model: the thesis's Simulink model (eqs 3.22-3.25, with friction 3.31-3.34),
+ * in the variant as published (`thesis`) and the kinematically consistent one (b -> -b).
+ * State x = [theta, theta_dot, gamma, gamma_dot]; phi = theta + gamma.  See docs/models.md. */
+#ifndef RR_PLANAR_H
+#define RR_PLANAR_H
+
+#include "robot.h"
+
+typedef enum { PLANAR_CONSISTENT = 0, PLANAR_THESIS = 1 } PlanarVariant;
+
+enum { PL_THETA, PL_THETA_DOT, PL_GAMMA, PL_GAMMA_DOT, PL_N };
+
+/// The constants of the equations, computed once from a Robot and a variant.
+typedef struct PlanarCoef {
+    double b;    ///< +-mc R r (sign by variant), kg m^2
+    double h;    ///< mc g r, N m
+    double D;    ///< Ic + mc r^2, kg m^2
+    double a;    ///< Ms R^2 + Is + Ic + mc R^2 + mc r^2, kg m^2
+    double zeta; ///< viscous friction, N m s/rad
+} PlanarCoef;
+
+PlanarCoef planar_coef(const Robot *robot, PlanarVariant variant);
+
+/// theta'' and gamma'' for state x and drive torque tau (N m).
+void planar_accel(const PlanarCoef *c, const double *x, double tau, double *theta_dd, double *gamma_dd);
+
+/// Energy H = T + V, J, with V = -mc g r cos(phi) (zero-friction, zero-drive invariant).
+double planar_energy(const PlanarCoef *c, const double *x);
+
+/// dH/dt the model must satisfy: tau gamma_dot - zeta (theta_dot^2 + gamma_dot^2), W.
+double planar_power(const PlanarCoef *c, const double *x, double tau);
+
+const char *planar_variant_name(PlanarVariant v);
+int planar_variant_parse(const char *name, PlanarVariant *out);
+
+#endif

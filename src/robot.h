@@ -1,0 +1,62 @@
+/* Robot description: the constant parameters of RollRoller (SPEC section 2), their units, physical
+ * ranges, presets and validation.  Like MuJoCo's mjModel: read by the simulation, written only by
+ * `set`, presets and config files.  No I/O here. */
+#ifndef RR_ROBOT_H
+#define RR_ROBOT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+typedef struct Robot {
+    double R;    ///< shell radius, m
+    double Ms;   ///< shell mass, kg
+    double Is;   ///< shell inertia about its centre, kg m^2 (derived: (2/3) Ms R^2 unless set)
+    double mc;   ///< forwarder (vertical) core mass, kg
+    double r;    ///< forwarder tube centre-line radius, m
+    double rc;   ///< core ball radius, m
+    double Ic;   ///< core inertia as the thesis uses it, kg m^2 (derived: (2/5) mc r^2 unless set)
+    double mt;   ///< turner (horizontal) core mass, kg (derived: 1.05 mc unless set)
+    double zeta; ///< viscous friction coefficient, N m s/rad
+    double g;    ///< gravity, m/s^2
+    bool Is_set; ///< Is was given explicitly, so it no longer follows Ms and R
+    bool Ic_set; ///< Ic was given explicitly, so it no longer follows mc and r
+    bool mt_set; ///< mt was given explicitly, so it no longer follows mc
+} Robot;
+
+/// One row of the parameter table: the single place a parameter's name, unit, range and help live.
+typedef struct RobotParam {
+    const char *name;
+    const char *unit;
+    double min, max; ///< physical range, inclusive
+    size_t offset;   ///< offset of the double in Robot
+    int set_flag;    ///< 0, or offset+1 of the bool that marks an explicitly set derived value
+    const char *help;
+} RobotParam;
+
+/// The parameter table, ended by a row with name == NULL.
+extern const RobotParam robot_params[];
+
+/// The default robot: preset `simulink` (Table 4.1 of the thesis).
+Robot robot_default(void);
+
+/// Preset names, ended by NULL: "simulink", "adams".
+extern const char *const robot_preset_names[];
+
+/// Loads preset NAME into *out.  Returns 0, or -1 with a message in err.
+int robot_preset(const char *name, Robot *out, char *err, size_t errsz);
+
+const RobotParam *robot_param_find(const char *name);
+double robot_get(const Robot *robot, const RobotParam *p);
+
+/// Sets NAME to VALUE if finite, in range and consistent with the rest of the robot (the tube
+/// fits inside the shell...).  On error returns -1, writes a message naming the parameter and its
+/// range, and leaves *robot unchanged.  Derived values (Is, Ic, mt) follow their inputs until set.
+int robot_set(Robot *robot, const char *name, double value, char *err, size_t errsz);
+
+/// Recomputes derived values that were not set explicitly.
+void robot_update_derived(Robot *robot);
+
+/// Checks cross-parameter consistency.  Returns 0 or -1 with a message.
+int robot_check(const Robot *robot, char *err, size_t errsz);
+
+#endif

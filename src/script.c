@@ -1,0 +1,578 @@
+#include "script.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "expr.h"
+
+/* ---- lexer ------------------------------------------------------------------------------ */
+
+int script_split(char *line, char **argv, int max, char *err, size_t errsz)
+{
+    int argc = 0;
+    char *p = line;
+    for (;;) {
+        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')
+            p++;
+        if (!*p || *p == '#')
+            return argc;
+        if (argc == max) {
+            snprintf(err, errsz, "too many words on one line (at most %d)", max);
+            return -1;
+        }
+        if (*p == '"') {
+            char *start = ++p, *w = p;
+            while (*p && *p != '"') {
+                if (*p == '\\' && (p[1] == '"' || p[1] == '\\'))
+                    p++;
+                *w++ = *p++;
+            }
+            if (*p != '"') {
+                snprintf(err, errsz, "unclosed quote");
+                return -1;
+            }
+            p++;
+            *w = '\0';
+            argv[argc++] = start;
+            if (*p && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n' && *p != '#') {
+                snprintf(err, errsz, "a quoted word must be followed by a blank");
+                return -1;
+            }
+            if (*p == '#')
+                return argc;
+            if (*p)
+                *p++ = '\0';
+        } else {
+            argv[argc++] = p;
+            while (*p && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n' && *p != '#')
+                p++;
+            if (*p == '#') {
+                *p = '\0';
+                return argc;
+            }
+            if (*p)
+                *p++ = '\0';
+        }
+    }
+}
+
+/* ---- programs: parsed files, owning their memory ---------------------------------------- */
+
+struct Program {
+    char *file;
+    char *text;       ///< the file's text, split in place; argv point into it
+    Block top;
+    Block **blocks;   ///< repeat bodies, owned
+    int nblocks, capblocks;
+    char ***argvs;    ///< argv arrays, owned
+    int nargvs, capargvs;
+    Macro **macros;   ///< macros this file defines, owned here, registered on success
+    int nmacros, capmacros;
+};
+
+static int grow(void **items, int *cap, int n, size_t size)
+{
+    if (n < *cap)
+        return 0;
+    int next = *cap ? *cap * 2 : 8;
+    void *p = realloc(*items, (size_t)next * size);
+    if (!p)
+        return -1;
+    *items = p;
+    *cap = next;
+    return 0;
+}
+
+#define PUSH(arr, n, cap, value)                                                                   \
+    (grow((void **)&(arr), &(cap), (n), sizeof *(arr)) == 0 ? ((arr)[(n)++] = (value), 0) : -1)
+
+static void block_free(Block *b)
+{
+    free(b->items);
+    b->items = NULL;
+    b->n = b->cap = 0;
+}
+
+static void program_free(Program *p)
+{
+    if (!p)
+        return;
+    block_free(&p->top);
+    for (int i = 0; i < p->nblocks; i++) {
+        block_free(p->blocks[i]);
+        free(p->blocks[i]);
+    }
+    for (int i = 0; i < p->nargvs; i++)
+        free(p->argvs[i]);
+    for (int i = 0; i < p->nmacros; i++) {
+        block_free(&p->macros[i]->body);
+        free(p->macros[i]->name);
+        free(p->macros[i]);
+    }
+    free(p->blocks);
+    free(p->argvs);
+    free(p->macros);
+    free(p->text);
+    free(p->file);
+    free(p);
+}
+
+/* ---- parser ----------------------------------------------------------------------------- */
+
+typedef struct Parser {
+    Interp *in;
+    Program *prog;
+    char *err;
+    size_t errsz;
+} Parser;
+
+static int perr(Parser *ps, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int perr(Parser *ps, int line, const char *fmt, ...)
+{
+    char msg[900];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    snprintf(ps->err, ps->errsz, "%s:%d: %s", ps->prog->file, line, msg);
+    return -1;
+}
+
+static Macro *find_macro_in(Macro **list, int n, const char *name)
+{
+    for (int i = 0; i < n; i++)
+        if (strcmp(list[i]->name, name) == 0)
+            return list[i];
+    return NULL;
+}
+
+const Macro *interp_find_macro(const Interp *in, const char *name)
+{
+    return find_macro_in(in->macros, in->nmacros, name);
+}
+
+/* A macro name this file defines wins over one defined before (redefinition). */
+static Macro *parser_find_macro(Parser *ps, const char *name)
+{
+    Macro *m = find_macro_in(ps->prog->macros, ps->prog->nmacros, name);
+    return m ? m : find_macro_in(ps->in->macros, ps->in->nmacros, name);
+}
+
+typedef struct Open {
+    Block *block;
+    const char *what; ///< "repeat" or "macro"
+    int line;
+} Open;
+
+/* Every command word seen on a line is checked here, so that a macro file with a typo or a
+ * wrong argument count is refused before any of it runs. */
+static int parse_command(Parser *ps, int line, int argc, char **argv, Block *into)
+{
+    Stmt st = {.file = ps->prog->file, .line = line, .argc = argc};
+    char **copy = malloc(sizeof(char *) * (size_t)(argc + 1));
+    if (!copy || PUSH(ps->prog->argvs, ps->prog->nargvs, ps->prog->capargvs, copy) != 0) {
+        free(copy);
+        return perr(ps, line, "out of memory");
+    }
+    memcpy(copy, argv, sizeof(char *) * (size_t)argc);
+    copy[argc] = NULL;
+    st.argv = copy;
+
+    Macro *m = parser_find_macro(ps, argv[0]);
+    if (m) { /* exact macro names win over command prefixes; full command names are refused */
+        if (argc != 1)
+            return perr(ps, line, "macro '%s' takes no arguments", argv[0]);
+        st.kind = ST_CALL;
+        st.macro = m;
+    } else {
+        char why[600];
+        const Command *c = cmd_find(argv[0], why, sizeof why);
+        if (!c)
+            return perr(ps, line, "%s", why);
+        if (c->flags & CMD_F_BLOCK)
+            return perr(ps, line, "'%s' must start its own line", c->name);
+        if (cmd_check_arity(c, argc - 1, why, sizeof why) != 0)
+            return perr(ps, line, "%s", why);
+        if (strcmp(c->name, "expect") == 0 ||
+            (strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0)) {
+            /* Rebuild the expression text to check its syntax now. */
+            char text[1024] = "";
+            for (int i = strcmp(c->name, "expect") == 0 ? 1 : 2; i < argc; i++) {
+                if (strcmp(argv[i], "timeout") == 0 && c->name[0] == 'w')
+                    break;
+                strncat(text, argv[i], sizeof text - strlen(text) - 2);
+                strcat(text, " ");
+            }
+            if (expr_check(text, why, sizeof why) != 0)
+                return perr(ps, line, "%s", why);
+        }
+        st.kind = ST_CMD;
+        st.cmd = c;
+    }
+    if (PUSH(into->items, into->n, into->cap, st) != 0)
+        return perr(ps, line, "out of memory");
+    return 0;
+}
+
+/* program -> line*
+ * line    -> REPEAT count | MACRO name | END | command word*
+ * A block opened by repeat or macro is closed by end; an unclosed one is reported at the line
+ * that opened it. */
+static int parse_program(Parser *ps)
+{
+    Open open[SCRIPT_MAX_DEPTH];
+    int nopen = 0;
+    Block *cur = &ps->prog->top;
+    char *text = ps->prog->text;
+    int line = 0;
+    for (char *p = text; p && *p;) {
+        char *nl = strchr(p, '\n');
+        if (nl)
+            *nl = '\0';
+        line++;
+        char *argv[SCRIPT_MAX_WORDS];
+        char why[300];
+        if (strlen(p) > 4000)
+            return perr(ps, line, "line too long (over 4000 characters)");
+        int argc = script_split(p, argv, SCRIPT_MAX_WORDS, why, sizeof why);
+        p = nl ? nl + 1 : NULL;
+        if (argc < 0)
+            return perr(ps, line, "%s", why);
+        if (argc == 0)
+            continue;
+        if (strcmp(argv[0], "repeat") == 0) {
+            if (argc != 2)
+                return perr(ps, line, "usage: repeat N ... end");
+            char *end;
+            errno = 0;
+            long n = strtol(argv[1], &end, 10);
+            if (*end || end == argv[1] || errno || n < 0 || n > SCRIPT_MAX_REPEAT)
+                return perr(ps, line, "repeat count '%s' must be a whole number from 0 to %d", argv[1],
+                            SCRIPT_MAX_REPEAT);
+            if (nopen == SCRIPT_MAX_DEPTH)
+                return perr(ps, line, "blocks nested deeper than %d", SCRIPT_MAX_DEPTH);
+            Block *body = calloc(1, sizeof *body);
+            if (!body || PUSH(ps->prog->blocks, ps->prog->nblocks, ps->prog->capblocks, body) != 0) {
+                free(body);
+                return perr(ps, line, "out of memory");
+            }
+            Stmt st = {.kind = ST_REPEAT, .file = ps->prog->file, .line = line, .count = n, .body = body};
+            if (PUSH(cur->items, cur->n, cur->cap, st) != 0)
+                return perr(ps, line, "out of memory");
+            open[nopen++] = (Open){.block = cur, .what = "repeat", .line = line};
+            cur = body;
+        } else if (strcmp(argv[0], "macro") == 0) {
+            if (argc != 2)
+                return perr(ps, line, "usage: macro NAME ... end");
+            if (nopen > 0)
+                return perr(ps, line, "a macro cannot be defined inside '%s' (opened at line %d)",
+                            open[0].what, open[0].line);
+            const char *name = argv[1];
+            if (!(name[0] == '_' || (name[0] >= 'a' && name[0] <= 'z') || (name[0] >= 'A' && name[0] <= 'Z')))
+                return perr(ps, line, "macro name '%s' must start with a letter", name);
+            for (const Command *c = cmd_table; c->name; c++)
+                if (strcmp(c->name, name) == 0)
+                    return perr(ps, line, "'%s' is a command; pick another macro name", name);
+            if (find_macro_in(ps->prog->macros, ps->prog->nmacros, name))
+                return perr(ps, line, "macro '%s' is defined twice in this file", name);
+            Macro *m = calloc(1, sizeof *m);
+            if (!m || !(m->name = strdup(name)) ||
+                PUSH(ps->prog->macros, ps->prog->nmacros, ps->prog->capmacros, m) != 0) {
+                if (m)
+                    free(m->name);
+                free(m);
+                return perr(ps, line, "out of memory");
+            }
+            m->file = ps->prog->file;
+            m->line = line;
+            open[nopen++] = (Open){.block = cur, .what = "macro", .line = line};
+            cur = &m->body;
+        } else if (strcmp(argv[0], "end") == 0) {
+            if (argc != 1)
+                return perr(ps, line, "'end' takes no arguments");
+            if (nopen == 0)
+                return perr(ps, line, "'end' without an open repeat or macro");
+            cur = open[--nopen].block;
+        } else if (parse_command(ps, line, argc, argv, cur) != 0) {
+            return -1;
+        }
+    }
+    if (nopen > 0)
+        return perr(ps, open[nopen - 1].line, "'%s' opened here is never closed (missing 'end')",
+                    open[nopen - 1].what);
+    return 0;
+}
+
+/* ---- interpreter ------------------------------------------------------------------------ */
+
+void interp_init(Interp *in, CmdCtx *ctx)
+{
+    memset(in, 0, sizeof *in);
+    in->ctx = ctx;
+    in->max_executed = 100000000L;
+    ctx->interp = in;
+}
+
+void interp_free(Interp *in)
+{
+    for (int i = 0; i < in->nprogs; i++)
+        program_free(in->progs[i]);
+    free(in->progs);
+    free(in->macros);
+    in->progs = NULL;
+    in->macros = NULL;
+    in->nprogs = in->nmacros = 0;
+}
+
+static int interp_define(Interp *in, Macro *m)
+{
+    for (int i = 0; i < in->nmacros; i++) {
+        if (strcmp(in->macros[i]->name, m->name) == 0) {
+            in->macros[i] = m; /* redefined: the new body wins */
+            return 0;
+        }
+    }
+    return PUSH(in->macros, in->nmacros, in->capmacros, m);
+}
+
+int interp_load(Interp *in, const char *file, const char *text)
+{
+    Program *prog = calloc(1, sizeof *prog);
+    if (!prog || !(prog->file = strdup(file)) || !(prog->text = strdup(text))) {
+        program_free(prog);
+        snprintf(in->err, sizeof in->err, "%s: out of memory", file);
+        return -1;
+    }
+    if (strlen(text) != strlen(prog->text)) {
+        program_free(prog);
+        snprintf(in->err, sizeof in->err, "%s:1: contains a NUL byte", file);
+        return -1;
+    }
+    Parser ps = {.in = in, .prog = prog, .err = in->err, .errsz = sizeof in->err};
+    if (parse_program(&ps) != 0 || PUSH(in->progs, in->nprogs, in->capprogs, prog) != 0) {
+        program_free(prog);
+        return -1;
+    }
+    /* Calls to macros this file redefines must bind to the new bodies: they already do, since
+     * the parser looked in this file first. */
+    for (int i = 0; i < prog->nmacros; i++)
+        if (interp_define(in, prog->macros[i]) != 0) {
+            snprintf(in->err, sizeof in->err, "%s: out of memory", file);
+            return -1;
+        }
+    if (in->depth == SCRIPT_MAX_DEPTH) {
+        snprintf(in->err, sizeof in->err, "%s: too many macro files playing at once", file);
+        return -1;
+    }
+    in->stack[in->depth++] = (Frame){.block = &prog->top, .pc = 0, .remaining = 1, .site = in->current};
+    return 0;
+}
+
+int interp_load_file(Interp *in, const char *path)
+{
+    FILE *fp = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+    if (!fp) {
+        snprintf(in->err, sizeof in->err, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap);
+    size_t got;
+    while (buf && (got = fread(buf + n, 1, cap - n - 1, fp)) > 0) {
+        n += got;
+        if (n + 1 == cap) {
+            if (cap >= (size_t)16 << 20) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            char *next = realloc(buf, cap * 2);
+            if (!next) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = next;
+            cap *= 2;
+        }
+    }
+    int bad = ferror(fp);
+    if (fp != stdin)
+        fclose(fp);
+    if (!buf || bad) {
+        free(buf);
+        snprintf(in->err, sizeof in->err, "%s: cannot read it (or it is over 16 MiB)", path);
+        return -1;
+    }
+    buf[n] = '\0';
+    int rc = interp_load(in, strcmp(path, "-") == 0 ? "<stdin>" : path, buf);
+    free(buf);
+    return rc;
+}
+
+bool interp_busy(const Interp *in)
+{
+    return in->depth > 0;
+}
+
+void interp_abort(Interp *in)
+{
+    in->adv_pending = false;
+    in->depth = 0;
+    in->current = NULL;
+}
+
+void interp_where(const Interp *in, char *buf, size_t bufsz)
+{
+    if (in->current)
+        snprintf(buf, bufsz, "%s:%d", in->current->file, in->current->line);
+    else
+        snprintf(buf, bufsz, "-");
+}
+
+static ScriptStatus interp_error(Interp *in, const char *msg)
+{
+    char where[600];
+    interp_where(in, where, sizeof where);
+    char chain[300] = "";
+    /* Name the innermost macro call site and how deep the calls go, so an error deep in a macro
+     * is findable without a wall of repeated frames. */
+    int calls = 0;
+    const Stmt *inner = NULL;
+    for (int i = in->depth - 1; i > 0; i--) {
+        const Stmt *s = in->stack[i].site;
+        if (s && s->kind == ST_CALL) {
+            if (!inner)
+                inner = s;
+            calls++;
+        }
+    }
+    if (inner)
+        snprintf(chain, sizeof chain, " (in macro '%s' called at %s:%d%s%d deep)", inner->argv[0], inner->file,
+                 inner->line, ", ", calls);
+    snprintf(in->err, sizeof in->err, "%s: %s%s", where, msg, chain);
+    interp_abort(in);
+    return SCRIPT_ERROR;
+}
+
+ScriptStatus interp_resume(Interp *in)
+{
+    CmdCtx *ctx = in->ctx;
+    while (in->depth > 0) {
+        Frame *f = &in->stack[in->depth - 1];
+        if (f->pc >= f->block->n) {
+            if (--f->remaining > 0) {
+                f->pc = 0;
+                continue;
+            }
+            in->depth--;
+            continue;
+        }
+        const Stmt *st = &f->block->items[f->pc++];
+        in->current = st;
+        if (++in->executed > in->max_executed) {
+            char msg[200];
+            snprintf(msg, sizeof msg, "runaway macro: more than %ld commands executed; stopped", in->max_executed);
+            return interp_error(in, msg);
+        }
+        switch (st->kind) {
+        case ST_REPEAT:
+            if (st->count == 0)
+                break;
+            if (in->depth == SCRIPT_MAX_DEPTH)
+                return interp_error(in, "repeat blocks and macro calls nested deeper than 64");
+            in->stack[in->depth++] = (Frame){.block = st->body, .remaining = st->count, .site = st};
+            break;
+        case ST_CALL:
+            if (in->depth == SCRIPT_MAX_DEPTH) {
+                char msg[200];
+                snprintf(msg, sizeof msg, "macro '%s' recursion deeper than %d calls; stopped", st->macro->name,
+                         SCRIPT_MAX_DEPTH);
+                return interp_error(in, msg);
+            }
+            in->stack[in->depth++] = (Frame){.block = &st->macro->body, .remaining = 1, .site = st};
+            break;
+        case ST_CMD: {
+            CmdStatus cs = cmd_dispatch(ctx, st->argc, st->argv);
+            switch (cs) {
+            case CMD_OK:
+                break;
+            case CMD_EXPECT_FAILED: {
+                char where[600];
+                interp_where(in, where, sizeof where);
+                in->expect_failures++;
+                cmd_printf(ctx, OUT_ERROR, "%s: %s", where, ctx->err);
+                break;
+            }
+            case CMD_BAD_INPUT:
+                return interp_error(in, ctx->err);
+            case CMD_ADVANCE:
+                in->adv_left = ctx->advance.seconds;
+                in->adv_pending = true;
+                return SCRIPT_ADVANCE;
+            case CMD_QUIT:
+                interp_abort(in);
+                return SCRIPT_QUIT;
+            }
+            break;
+        }
+        }
+    }
+    in->current = NULL;
+    return SCRIPT_DONE;
+}
+
+AdvanceStatus interp_advance(Interp *in, double budget_s)
+{
+    CmdCtx *ctx = in->ctx;
+    Sim *sim = ctx->sim;
+    if (!in->adv_pending)
+        return ADV_DONE;
+    double dt = sim->cfg.dt;
+    /* whole steps; a hair of slack so 0.3 / 1e-3 is 300 steps, not 299 */
+    long want = (long)floor(in->adv_left / dt + 1e-6);
+    long allow = budget_s >= in->adv_left ? want : (long)floor(budget_s / dt + 1e-6);
+    char why[900];
+    for (long i = 0; i < allow; i++) {
+        if (ctx->advance.until) {
+            ExprResult r;
+            if (expr_eval(ctx->advance.cond, sim, &r, why, sizeof why) != 0) {
+                interp_error(in, why);
+                return ADV_ERROR;
+            }
+            if (r.value != 0.0) {
+                in->adv_pending = false;
+                return ADV_DONE;
+            }
+        }
+        if (sim->interrupt && (i & 255) == 0 && *sim->interrupt)
+            return ADV_INTERRUPTED;
+        if (sim_step(sim, why, sizeof why) != SIM_OK) {
+            interp_error(in, why);
+            return ADV_ERROR;
+        }
+        in->adv_left -= dt;
+    }
+    if (allow < want)
+        return ADV_MORE;
+    in->adv_pending = false;
+    if (ctx->advance.until) {
+        ExprResult r;
+        if (expr_eval(ctx->advance.cond, sim, &r, why, sizeof why) != 0) {
+            interp_error(in, why);
+            return ADV_ERROR;
+        }
+        if (r.value == 0.0) {
+            char where[600];
+            interp_where(in, where, sizeof where);
+            in->expect_failures++;
+            cmd_printf(ctx, OUT_ERROR, "%s: wait until %s: timed out after %g s  [t = %.6g; %s]", where,
+                       ctx->advance.cond, ctx->advance.seconds, sim->t, r.trace);
+        }
+    }
+    return ADV_DONE;
+}

@@ -1,0 +1,117 @@
+/* The macro language: a line lexer, a parser that builds blocks (repeat, macro) and checks every
+ * command against the table before anything runs, and a resumable interpreter: it runs commands
+ * until one asks for simulated time to pass, so the same macro runs headless at full speed or in
+ * the dashboard in real time. */
+#ifndef RR_SCRIPT_H
+#define RR_SCRIPT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "cmd.h"
+
+#define SCRIPT_MAX_WORDS 64      ///< words on one line
+#define SCRIPT_MAX_DEPTH 64      ///< nested macro calls and repeats
+#define SCRIPT_MAX_REPEAT 1000000 ///< largest repeat count
+
+/// Splits LINE into words in place: blanks separate, "double quotes" group, # starts a comment.
+/// Returns the word count, or -1 with a message (unclosed quote, too many words).
+int script_split(char *line, char **argv, int max, char *err, size_t errsz);
+
+typedef enum { ST_CMD, ST_REPEAT, ST_CALL } StmtKind;
+
+typedef struct Block Block;
+typedef struct Macro Macro;
+
+typedef struct Stmt {
+    StmtKind kind;
+    const char *file; ///< for messages
+    int line;
+    int argc;
+    char **argv;         ///< ST_CMD, ST_CALL: the words
+    const Command *cmd;  ///< ST_CMD
+    long count;          ///< ST_REPEAT
+    Block *body;         ///< ST_REPEAT
+    Macro *macro;        ///< ST_CALL
+} Stmt;
+
+struct Block {
+    Stmt *items;
+    int n, cap;
+};
+
+struct Macro {
+    char *name;
+    const char *file;
+    int line;
+    Block body;
+};
+
+typedef enum ScriptStatus {
+    SCRIPT_DONE,    ///< ran to the end
+    SCRIPT_ADVANCE, ///< wants simulated time to pass: see ctx->advance; then resume
+    SCRIPT_ERROR,   ///< bad input: interp->err holds "FILE:LINE: message"
+    SCRIPT_QUIT,    ///< `quit`
+} ScriptStatus;
+
+typedef struct Frame {
+    const Block *block;
+    int pc;
+    long remaining;     ///< passes left through the block, including this one
+    const Stmt *site;   ///< the statement that opened this frame (NULL at top level)
+} Frame;
+
+typedef struct Program Program;
+
+struct Interp {
+    CmdCtx *ctx;
+    Macro **macros;     ///< defined so far, persistent across programs
+    int nmacros, capmacros;
+    Program **progs;    ///< every parsed program, freed with the interpreter
+    int nprogs, capprogs;
+    Frame stack[SCRIPT_MAX_DEPTH];
+    int depth;
+    const Stmt *current; ///< the statement running (for FILE:LINE of errors)
+    long executed;       ///< statements executed in this run
+    long max_executed;   ///< bound on runaway loops
+    int expect_failures;
+    double adv_left;     ///< seconds of the pending `run`/`wait` still to go
+    bool adv_pending;    ///< a `run`/`wait` is under way
+    char err[1200];
+};
+
+void interp_init(Interp *in, CmdCtx *ctx);
+void interp_free(Interp *in);
+
+/// Parses TEXT (named FILE in messages) and, when it is valid, defines its macros and starts it.
+/// Nothing runs and nothing is defined on error.  Returns 0 or -1 with interp->err set.
+int interp_load(Interp *in, const char *file, const char *text);
+/// Reads PATH and loads it as above.
+int interp_load_file(Interp *in, const char *path);
+
+/// Runs until the program ends or a command asks for time to pass.
+ScriptStatus interp_resume(Interp *in);
+
+typedef enum AdvanceStatus {
+    ADV_DONE = 0,        ///< the pending run/wait is over: call interp_resume
+    ADV_MORE = 1,        ///< budget used up, more to go
+    ADV_ERROR = -1,      ///< the model failed: interp->err holds "FILE:LINE: message"
+    ADV_INTERRUPTED = -2 ///< sim->interrupt was raised
+} AdvanceStatus;
+
+/// Carries out the pending run/wait for at most `budget_s` simulated seconds (headless: all of
+/// it; the dashboard: what real time allows).  A `wait until` that times out counts as a failed
+/// expect and is reported.
+AdvanceStatus interp_advance(Interp *in, double budget_s);
+
+/// True while a program is loaded and not finished.
+bool interp_busy(const Interp *in);
+/// Drops the running program (keeps defined macros).
+void interp_abort(Interp *in);
+
+/// "FILE:LINE" of the statement running, for messages of the front end.
+void interp_where(const Interp *in, char *buf, size_t bufsz);
+
+const Macro *interp_find_macro(const Interp *in, const char *name);
+
+#endif

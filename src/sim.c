@@ -1,0 +1,429 @@
+#include "sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define RING_CAPACITY 16384
+
+/* ---- the analytic planar model --------------------------------------------------------- */
+
+typedef struct AnalyticCtx {
+    const PlanarCoef *coef;
+    const Drive *drive; ///< evaluated at each stage when smooth (STEP sums)
+    double tau;         ///< held over the step otherwise
+} AnalyticCtx;
+
+static void analytic_deriv(double t, const double *x, double *dx, void *vctx)
+{
+    const AnalyticCtx *ctx = vctx;
+    double tau = ctx->drive ? drive_eval(ctx->drive, t) : ctx->tau;
+    dx[PL_THETA] = x[PL_THETA_DOT];
+    dx[PL_GAMMA] = x[PL_GAMMA_DOT];
+    planar_accel(ctx->coef, x, tau, &dx[PL_THETA_DOT], &dx[PL_GAMMA_DOT]);
+}
+
+static int analytic_init(Sim *sim, char *err, size_t errsz)
+{
+    (void)sim, (void)err, (void)errsz;
+    return 0;
+}
+
+static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
+{
+    AnalyticCtx ctx = {
+        .coef = &sim->coef, .drive = sim->drive.kind == DRIVE_STEPS ? &sim->drive : NULL, .tau = tau};
+    if (sim->cfg.integrator == SIM_RK4) {
+        ode_rk4_step(analytic_deriv, &ctx, PL_N, sim->t, sim->q, dt);
+    } else if (ode_dopri5(analytic_deriv, &ctx, PL_N, sim->t, sim->t + dt, sim->q, &sim->cfg.adaptive) != 0) {
+        snprintf(err, errsz, "adaptive integrator: step size fell below %g s at t = %g s",
+                 sim->cfg.adaptive.h_min, sim->t);
+        return -1;
+    }
+    for (int i = 0; i < PL_N; i++) {
+        if (!isfinite(sim->q[i])) {
+            snprintf(err, errsz, "the analytic model diverged at t = %g s (try a smaller dt)", sim->t);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const ModelOps model_analytic = {
+    .name = "analytic",
+    .help = "the thesis's Simulink model (eqs 3.22-3.34), variant consistent or thesis",
+    .init = analytic_init,
+    .step = analytic_step,
+};
+static const ModelOps model_arm = {
+    .name = "arm", .help = "Box2D arm rig (the thesis's Adams direct generic motion): not built yet"};
+static const ModelOps model_tubes = {
+    .name = "tubes", .help = "Box2D tube network with gates and ports: not built yet"};
+
+const ModelOps *const sim_models[] = {&model_analytic, &model_arm, &model_tubes, NULL};
+
+const ModelOps *sim_model_find(const char *name)
+{
+    for (int i = 0; sim_models[i]; i++)
+        if (strcmp(sim_models[i]->name, name) == 0)
+            return sim_models[i];
+    return NULL;
+}
+
+/* ---- settings -------------------------------------------------------------------------- */
+
+SimConfig sim_config_default(void)
+{
+    return (SimConfig){
+        .dt = 1e-3,
+        .integrator = SIM_RK4,
+        .adaptive = ode_adaptive_default(),
+        .variant = PLANAR_CONSISTENT,
+        .expect_tol = 1e-6,
+        .ring_dt = 0.01,
+    };
+}
+
+const char *const sim_setting_names[] = {"dt", "variant", "integrator", "rtol", "atol", "tol", "ring_dt", NULL};
+
+static void sim_refresh(Sim *sim)
+{
+    sim->coef = planar_coef(&sim->robot, sim->cfg.variant);
+    long every = lround(sim->cfg.ring_dt / sim->cfg.dt);
+    sim->ring_every = every < 1 ? 1 : every;
+}
+
+/* Keeps t exact across a change of dt: t = t_base + (steps - steps_base) dt. */
+static void sim_rebase_time(Sim *sim)
+{
+    sim->t_base = sim->t;
+    sim->steps_base = sim->steps;
+}
+
+static int parse_number(const char *s, double *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0')
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int set_range(const char *name, const char *text, double lo, double hi, const char *unit, double *out,
+                     char *err, size_t errsz)
+{
+    double v;
+    if (parse_number(text, &v) != 0) {
+        snprintf(err, errsz, "%s: '%s' is not a number", name, text);
+        return -1;
+    }
+    if (!isfinite(v) || v < lo || v > hi) {
+        snprintf(err, errsz, "%s = %s is outside its range [%g, %g] %s", name, text, lo, hi, unit);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *err, size_t errsz)
+{
+    SimConfig c = *cfg;
+    if (strcmp(name, "dt") == 0) {
+        if (set_range(name, value, 1e-6, 0.01, "s", &c.dt, err, errsz))
+            return -1;
+    } else if (strcmp(name, "variant") == 0) {
+        if (planar_variant_parse(value, &c.variant) != 0) {
+            snprintf(err, errsz, "variant: '%s' is not one of consistent, thesis", value);
+            return -1;
+        }
+    } else if (strcmp(name, "integrator") == 0) {
+        if (strcmp(value, "rk4") == 0)
+            c.integrator = SIM_RK4;
+        else if (strcmp(value, "dopri5") == 0)
+            c.integrator = SIM_DOPRI5;
+        else {
+            snprintf(err, errsz, "integrator: '%s' is not one of rk4, dopri5", value);
+            return -1;
+        }
+    } else if (strcmp(name, "rtol") == 0) {
+        if (set_range(name, value, 1e-14, 1e-2, "", &c.adaptive.rtol, err, errsz))
+            return -1;
+    } else if (strcmp(name, "atol") == 0) {
+        if (set_range(name, value, 1e-16, 1e-2, "", &c.adaptive.atol, err, errsz))
+            return -1;
+    } else if (strcmp(name, "tol") == 0) {
+        if (set_range(name, value, 0.0, 1e6, "", &c.expect_tol, err, errsz))
+            return -1;
+    } else if (strcmp(name, "ring_dt") == 0) {
+        if (set_range(name, value, 1e-6, 10.0, "s", &c.ring_dt, err, errsz))
+            return -1;
+    } else {
+        snprintf(err, errsz, "unknown parameter '%s'", name);
+        return -1;
+    }
+    *cfg = c;
+    return 0;
+}
+
+void sim_apply_config(Sim *sim, const SimConfig *cfg)
+{
+    if (cfg->dt != sim->cfg.dt)
+        sim_rebase_time(sim);
+    sim->cfg = *cfg;
+    sim_refresh(sim);
+}
+
+int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz)
+{
+    if (robot_param_find(name)) {
+        double v;
+        if (parse_number(value, &v) != 0) {
+            snprintf(err, errsz, "%s: '%s' is not a number", name, value);
+            return -1;
+        }
+        Robot next = sim->robot;
+        if (robot_set(&next, name, v, err, errsz) != 0)
+            return -1;
+        return sim_set_robot(sim, &next, err, errsz);
+    }
+    SimConfig cfg = sim->cfg;
+    if (sim_config_set(&cfg, name, value, err, errsz) != 0)
+        return -1;
+    sim_apply_config(sim, &cfg);
+    return 0;
+}
+
+int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz)
+{
+    const RobotParam *p = robot_param_find(name);
+    if (p)
+        snprintf(buf, bufsz, "%.10g", robot_get(&sim->robot, p));
+    else if (strcmp(name, "dt") == 0)
+        snprintf(buf, bufsz, "%.10g", sim->cfg.dt);
+    else if (strcmp(name, "variant") == 0)
+        snprintf(buf, bufsz, "%s", planar_variant_name(sim->cfg.variant));
+    else if (strcmp(name, "integrator") == 0)
+        snprintf(buf, bufsz, "%s", sim->cfg.integrator == SIM_RK4 ? "rk4" : "dopri5");
+    else if (strcmp(name, "rtol") == 0)
+        snprintf(buf, bufsz, "%.10g", sim->cfg.adaptive.rtol);
+    else if (strcmp(name, "atol") == 0)
+        snprintf(buf, bufsz, "%.10g", sim->cfg.adaptive.atol);
+    else if (strcmp(name, "tol") == 0)
+        snprintf(buf, bufsz, "%.10g", sim->cfg.expect_tol);
+    else if (strcmp(name, "ring_dt") == 0)
+        snprintf(buf, bufsz, "%.10g", sim->cfg.ring_dt);
+    else
+        return -1;
+    return 0;
+}
+
+int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
+{
+    if (robot_check(robot, err, errsz) != 0)
+        return -1;
+    Robot old = sim->robot;
+    sim->robot = *robot;
+    /* A Box2D model rebuilds its scene from the robot; the analytic one just re-reads it. */
+    if (sim->model->destroy) {
+        sim->model->destroy(sim);
+        if (sim->model->init(sim, err, errsz) != 0) {
+            sim->robot = old;
+            char ignore[64];
+            sim->model->init(sim, ignore, sizeof ignore);
+            return -1;
+        }
+    }
+    sim_refresh(sim);
+    return 0;
+}
+
+/* ---- lifecycle ------------------------------------------------------------------------- */
+
+int sim_init(Sim *sim, char *err, size_t errsz)
+{
+    memset(sim, 0, sizeof *sim);
+    sim->robot = robot_default();
+    sim->cfg = sim_config_default();
+    sim->model = &model_analytic;
+    if (tm_ring_init(&sim->ring, RING_CAPACITY) != 0) {
+        snprintf(err, errsz, "out of memory for the telemetry ring");
+        return -1;
+    }
+    sim_refresh(sim);
+    return sim->model->init(sim, err, errsz);
+}
+
+void sim_free(Sim *sim)
+{
+    sim_log_stop(sim);
+    if (sim->model && sim->model->destroy)
+        sim->model->destroy(sim);
+    tm_ring_free(&sim->ring);
+}
+
+int sim_reset(Sim *sim, char *err, size_t errsz)
+{
+    memset(sim->q, 0, sizeof sim->q);
+    sim->t = sim->t_base = 0.0;
+    sim->steps = sim->steps_base = 0;
+    sim->drive = (Drive){.kind = DRIVE_CONST, .value = 0.0};
+    sim->tau = 0.0;
+    sim->cfg.adaptive.h = 0.0;
+    tm_ring_clear(&sim->ring);
+    tm_stats_reset(&sim->stats);
+    sim->stats_on = false;
+    if (sim->model->destroy) {
+        sim->model->destroy(sim);
+        return sim->model->init(sim, err, errsz);
+    }
+    return 0;
+}
+
+int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
+{
+    const ModelOps *m = sim_model_find(name);
+    if (!m) {
+        snprintf(err, errsz, "unknown model '%s' (models: analytic, arm, tubes)", name);
+        return -1;
+    }
+    if (!m->init) {
+        snprintf(err, errsz, "model '%s' is not available in this build yet", name);
+        return -1;
+    }
+    if (m == sim->model)
+        return 0;
+    const ModelOps *old = sim->model;
+    void *old_data = sim->model_data;
+    sim->model = m;
+    sim->model_data = NULL;
+    if (m->init(sim, err, errsz) != 0) {
+        sim->model = old;
+        sim->model_data = old_data;
+        return -1;
+    }
+    /* Tear down the old model only after the new one stands. */
+    void *new_data = sim->model_data;
+    sim->model_data = old_data;
+    if (old->destroy)
+        old->destroy(sim);
+    sim->model_data = new_data;
+    return 0;
+}
+
+int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
+{
+    if (!isfinite(value) || fabs(value) > 1e6) {
+        snprintf(err, errsz, "state %s: %g is not a finite value within +-1e6", name, value);
+        return -1;
+    }
+    double q[PL_N];
+    memcpy(q, sim->q, sizeof q);
+    if (strcmp(name, "theta") == 0)
+        q[PL_THETA] = value;
+    else if (strcmp(name, "theta_dot") == 0)
+        q[PL_THETA_DOT] = value;
+    else if (strcmp(name, "gamma") == 0)
+        q[PL_GAMMA] = value;
+    else if (strcmp(name, "gamma_dot") == 0)
+        q[PL_GAMMA_DOT] = value;
+    else if (strcmp(name, "phi") == 0)
+        q[PL_GAMMA] = value - q[PL_THETA];
+    else {
+        snprintf(err, errsz, "unknown state variable '%s' (theta, theta_dot, gamma, gamma_dot, phi)", name);
+        return -1;
+    }
+    double old[PL_N];
+    memcpy(old, sim->q, sizeof old);
+    memcpy(sim->q, q, sizeof q);
+    if (sim->model->sync_state && sim->model->sync_state(sim, err, errsz) != 0) {
+        memcpy(sim->q, old, sizeof old);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- stepping and telemetry ------------------------------------------------------------ */
+
+void sim_sample(const Sim *sim, TmSample *s)
+{
+    const Robot *rb = &sim->robot;
+    const double *q = sim->q;
+    double phi = q[PL_THETA] + q[PL_GAMMA];
+    double side = sim->coef.b < 0.0 ? -1.0 : 1.0; /* the thesis variant puts the core ahead */
+    s->v[TM_T] = sim->t;
+    s->v[TM_THETA] = q[PL_THETA];
+    s->v[TM_THETA_DOT] = q[PL_THETA_DOT];
+    s->v[TM_GAMMA] = q[PL_GAMMA];
+    s->v[TM_GAMMA_DOT] = q[PL_GAMMA_DOT];
+    s->v[TM_PHI] = phi;
+    s->v[TM_PHI_DOT] = q[PL_THETA_DOT] + q[PL_GAMMA_DOT];
+    s->v[TM_TAU] = sim->tau;
+    s->v[TM_X] = rb->R * q[PL_THETA];
+    s->v[TM_Y] = rb->R;
+    s->v[TM_V] = rb->R * q[PL_THETA_DOT];
+    s->v[TM_XC] = rb->R * q[PL_THETA] + side * rb->r * sin(phi);
+    s->v[TM_YC] = rb->R - rb->r * cos(phi);
+    s->v[TM_ENERGY] = planar_energy(&sim->coef, q);
+    s->v[TM_POWER] = planar_power(&sim->coef, q, sim->tau);
+    if (sim->model->fill)
+        sim->model->fill(sim, s);
+}
+
+SimStatus sim_step(Sim *sim, char *err, size_t errsz)
+{
+    double dt = sim->cfg.dt;
+    /* Held over the step, evaluated at its midpoint: a pulse whose ends fall on step boundaries
+     * is met exactly, whatever rounding t carries. */
+    sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);
+    if (sim->model->step(sim, dt, sim->tau, err, errsz) != 0)
+        return SIM_ERROR;
+    sim->steps++;
+    sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;
+    bool want_ring = sim->steps % sim->ring_every == 0;
+    bool want_log = sim->log.fp && sim->steps % sim->log.every_steps == 0;
+    if (want_ring || want_log || sim->stats_on) {
+        TmSample s;
+        sim_sample(sim, &s);
+        if (want_ring)
+            tm_ring_push(&sim->ring, &s);
+        if (want_log)
+            tm_log_row(&sim->log, &s);
+        if (sim->stats_on)
+            tm_stats_add(&sim->stats, &s);
+    }
+    return SIM_OK;
+}
+
+SimStatus sim_run(Sim *sim, double seconds, char *err, size_t errsz)
+{
+    long n = lround(seconds / sim->cfg.dt);
+    for (long i = 0; i < n; i++) {
+        if (sim->interrupt && (i & 255) == 0 && *sim->interrupt)
+            return SIM_INTERRUPTED;
+        SimStatus st = sim_step(sim, err, errsz);
+        if (st != SIM_OK)
+            return st;
+    }
+    return SIM_OK;
+}
+
+int sim_log_start(Sim *sim, const char *path, double every_s, char *err, size_t errsz)
+{
+    long every = every_s > 0.0 ? lround(every_s / sim->cfg.dt) : 1;
+    TmLog log = {0};
+    if (tm_log_open(&log, path, every, err, errsz) != 0)
+        return -1;
+    sim_log_stop(sim);
+    sim->log = log;
+    TmSample s;
+    sim_sample(sim, &s);
+    tm_log_row(&sim->log, &s);
+    return 0;
+}
+
+int sim_log_stop(Sim *sim)
+{
+    return tm_log_close(&sim->log);
+}

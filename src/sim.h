@@ -1,0 +1,114 @@
+/* Simulation state and fixed-step stepping (like MuJoCo's mjData), the model interface the
+ * analytic and Box2D models plug into, settings, and the telemetry snapshot the dashboard reads. */
+#ifndef RR_SIM_H
+#define RR_SIM_H
+
+#include <signal.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "drive.h"
+#include "ode.h"
+#include "planar.h"
+#include "robot.h"
+#include "telemetry.h"
+
+typedef struct Sim Sim;
+
+typedef enum { SIM_RK4 = 0, SIM_DOPRI5 = 1 } SimIntegrator;
+
+/// A physics model: the analytic planar model, and later the Box2D rigs.  Every model keeps the
+/// planar state sim->q = [theta, theta_dot, gamma, gamma_dot] current after each step.
+typedef struct ModelOps {
+    const char *name;
+    const char *help;
+    /// Builds the model from sim->robot and sim->q.  Returns 0 or -1 with a message.
+    int (*init)(Sim *sim, char *err, size_t errsz);
+    void (*destroy)(Sim *sim);
+    /// Advances by dt seconds with drive torque tau (held over the step).  Returns 0 or -1.
+    int (*step)(Sim *sim, double dt, double tau, char *err, size_t errsz);
+    /// Called after sim->q was written by `state` or `reset`; the model moves its bodies to match.
+    int (*sync_state)(Sim *sim, char *err, size_t errsz);
+    /// Fills the model's telemetry columns (the planar ones are filled by sim itself).
+    void (*fill)(const Sim *sim, TmSample *s);
+} ModelOps;
+
+/// The models, ended by a row with name == NULL.  A model whose init is NULL is not built yet.
+extern const ModelOps *const sim_models[];
+const ModelOps *sim_model_find(const char *name);
+
+typedef struct SimConfig {
+    double dt;                ///< physics step, s
+    SimIntegrator integrator; ///< for the analytic model
+    OdeAdaptive adaptive;     ///< tolerances for SIM_DOPRI5
+    PlanarVariant variant;    ///< analytic model variant
+    double expect_tol;        ///< default absolute tolerance of `expect a == b`
+    double ring_dt;           ///< seconds between ring-buffer samples
+} SimConfig;
+
+SimConfig sim_config_default(void);
+
+struct Sim {
+    Robot robot;
+    SimConfig cfg;
+    const ModelOps *model;
+    void *model_data;   ///< the model's own state, owned by the model
+    double q[PL_N];     ///< theta, theta_dot, gamma, gamma_dot
+    double t;           ///< simulated time, s
+    long steps;         ///< physics steps taken since reset
+    double t_base;      ///< t = t_base + (steps - steps_base) dt: no drift from summing dt
+    long steps_base;
+    Drive drive;
+    double tau;         ///< torque applied in the last step, N m
+    PlanarCoef coef;    ///< cached from robot and variant
+    TmRing ring;
+    long ring_every;    ///< steps between ring samples
+    TmLog log;
+    TmStats stats;      ///< statistics window for mean()/std()/... in expressions
+    bool stats_on;
+    /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
+    volatile sig_atomic_t *interrupt;
+};
+
+typedef enum { SIM_OK = 0, SIM_ERROR = -1, SIM_INTERRUPTED = -2 } SimStatus;
+
+/// Initializes with the default robot and the analytic model.  Returns 0 or -1.
+int sim_init(Sim *sim, char *err, size_t errsz);
+void sim_free(Sim *sim);
+
+/// Zero state, t = 0, no drive; keeps robot, settings and model.  Closes nothing.
+int sim_reset(Sim *sim, char *err, size_t errsz);
+
+/// Switches model, carrying the planar state over.  On error nothing changes.
+int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz);
+
+/// `set NAME VALUE`: a robot parameter or a setting (dt, variant, integrator, rtol, atol, tol).
+/// On error returns -1 with a message naming the parameter and its range; nothing changes.
+int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz);
+/// A setting into *cfg alone (for config files applied all at once).  Nothing changes on error.
+int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *err, size_t errsz);
+void sim_apply_config(Sim *sim, const SimConfig *cfg);
+/// Current value of a robot parameter or setting as text.  Returns 0 or -1.
+int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz);
+/// Replaces the whole robot (preset, config file) after checking it.  Nothing changes on error.
+int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz);
+
+/// Names `set` takes besides robot parameters, ended by NULL.
+extern const char *const sim_setting_names[];
+
+/// `state NAME VALUE`: theta, theta_dot, gamma, gamma_dot or phi, now.
+int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz);
+
+/// One physics step.
+SimStatus sim_step(Sim *sim, char *err, size_t errsz);
+/// Steps for `seconds` (rounded to whole steps).  Polls sim->interrupt.
+SimStatus sim_run(Sim *sim, double seconds, char *err, size_t errsz);
+
+/// The current telemetry sample.
+void sim_sample(const Sim *sim, TmSample *s);
+
+/// Starts logging to PATH every `every_s` seconds (0: every step), writing the current sample.
+int sim_log_start(Sim *sim, const char *path, double every_s, char *err, size_t errsz);
+int sim_log_stop(Sim *sim);
+
+#endif

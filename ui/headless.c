@@ -1,0 +1,89 @@
+#include "headless.h"
+
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "script.h"
+#include "sim.h"
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+static void print_line(void *user, OutKind kind, const char *text)
+{
+    (void)user;
+    FILE *fp = kind == OUT_ERROR ? stderr : stdout;
+    fputs(text, fp);
+    fputc('\n', fp);
+    if (kind == OUT_ERROR)
+        fflush(stdout);
+}
+
+int headless_run(const char *path, const char *config)
+{
+    Sim sim;
+    char err[1024];
+    if (sim_init(&sim, err, sizeof err) != 0) {
+        fprintf(stderr, "rollroller: %s\n", err);
+        return 2;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sim.interrupt = &stop_signal;
+
+    CmdCtx ctx = {.sim = &sim, .print = print_line, .max_run_s = 1e5};
+    Interp in;
+    interp_init(&in, &ctx);
+    int status = 0;
+    if (config && cmd_load_config(&sim, config, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        status = 2;
+    } else if (interp_load_file(&in, path) != 0) {
+        fprintf(stderr, "%s\n", in.err);
+        status = 2;
+    }
+    while (status == 0) {
+        ScriptStatus st = interp_resume(&in);
+        if (st == SCRIPT_ADVANCE) {
+            AdvanceStatus a = interp_advance(&in, 1e300);
+            if (a == ADV_ERROR) {
+                fprintf(stderr, "%s\n", in.err);
+                status = 2;
+            } else if (a == ADV_INTERRUPTED) {
+                char where[600];
+                interp_where(&in, where, sizeof where);
+                fprintf(stderr, "%s: interrupted by signal %d at t = %.6g s; the log is complete up to there\n",
+                        where, (int)stop_signal, sim.t);
+                status = 128 + (int)stop_signal;
+            }
+            continue;
+        }
+        if (st == SCRIPT_ERROR) {
+            fprintf(stderr, "%s\n", in.err);
+            status = 2;
+        }
+        break;
+    }
+    fflush(stdout);
+    /* Every sample recorded reaches the disk, whatever ended the run. */
+    if (sim_log_stop(&sim) != 0) {
+        fprintf(stderr, "%s: writing the log failed (disk full?)\n", path);
+        if (status == 0)
+            status = 2;
+    }
+    if (status == 0 && in.expect_failures > 0)
+        status = 1;
+    interp_free(&in);
+    sim_free(&sim);
+    return status;
+}

@@ -1,0 +1,49 @@
+/* rollroller: terminal simulator and teleoperation console for the RollRoller spherical robot.
+ * With no arguments it opens the dashboard; --headless FILE runs a macro file without one. */
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "headless.h"
+
+static void usage(FILE *fp)
+{
+    fputs("usage: rollroller [--config FILE]                 open the dashboard\n"
+          "       rollroller [--config FILE] --headless FILE  run a macro file (- for stdin)\n"
+          "       rollroller --help | --version\n"
+          "exit status: 0 ok, 1 an expect failed, 2 bad input\n",
+          fp);
+}
+
+int main(int argc, char **argv)
+{
+    const char *config = NULL, *macro = NULL;
+    int headless = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--version") == 0) {
+            puts("rollroller 0.1");
+            return 0;
+        } else if (strcmp(argv[i], "--headless") == 0 && i + 1 < argc) {
+            headless = 1;
+            macro = argv[++i];
+        } else if (strcmp(argv[i], "--config") == 0 && i + 1 < argc) {
+            config = argv[++i];
+        } else {
+            fprintf(stderr, "rollroller: unknown or incomplete option '%s'\n", argv[i]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (headless)
+        return headless_run(macro, config);
+    if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+        fputs("rollroller: the dashboard needs a terminal; use --headless FILE to run a macro without one\n",
+              stderr);
+        return 2;
+    }
+    fputs("rollroller: the dashboard is not built yet; use --headless FILE\n", stderr);
+    return 2;
+}
