@@ -86,8 +86,8 @@ int ode_dopri5(OdeDeriv f, void *ctx, int n, double t0, double t1, double *x, Od
             memcpy(x, xn, sizeof(double) * (size_t)n);
             memcpy(k1, k7, sizeof(double) * (size_t)n); /* first same as last */
             opt->steps++;
-            /* PI controller (Hairer, Norsett & Wanner II.4): beta = 0.04 */
-            double fac = 0.9 * pow(err < 1e-10 ? 1e-10 : err, -0.7 / 5 + 0.04 * 0.75) * pow(err_prev, 0.04);
+            /* PI controller (Hairer, Norsett & Wanner II.4): beta = 0.04, alpha = 1/5 - 0.75 beta */
+            double fac = 0.9 * pow(err < 1e-10 ? 1e-10 : err, -(0.2 - 0.75 * 0.04)) * pow(err_prev, 0.04);
             fac = fmin(5.0, fmax(0.2, fac));
             err_prev = fmax(err, 1e-4);
             h = (last ? fmax(h_try, h) : h) * fac;

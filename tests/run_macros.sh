@@ -1,0 +1,63 @@
+#!/bin/sh
+# Macro tests, run headless:
+#  - every scripts/*.rr (the thesis scenarios and demos) must exit 0: their `expect` lines hold;
+#  - every tests/macros/*.rr states what must happen in its header:
+#        # exit: N              the exit status
+#        # stderr: TEXT         a line of stderr must contain TEXT (may repeat)
+#        # stdout: TEXT         a line of stdout must contain TEXT (may repeat)
+#        # creates: PATH        a file the run must leave behind (relative to a scratch dir)
+#    and runs with a scratch directory as its working directory.
+bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+top=$(pwd)
+fail=0; n=0
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+for f in scripts/*.rr; do
+    [ -e "$f" ] || continue
+    n=$((n + 1))
+    if out=$("$bin" --headless "$f" 2>&1); then :; else
+        printf '%s\n' "$out"; echo "macro FAIL  $f (exit $?)"; fail=1; continue
+    fi
+done
+
+for f in tests/macros/*.rr; do
+    [ -e "$f" ] || continue
+    n=$((n + 1))
+    want=$(sed -n 's/^# exit: *//p' "$f" | head -1)
+    [ -n "$want" ] || want=0
+    dir="$scratch/$(basename "$f" .rr)"; mkdir -p "$dir"
+    (cd "$dir" && "$bin" --headless "$top/$f" >stdout 2>stderr); got=$?
+    bad=""
+    [ "$got" = "$want" ] || bad="exit $got, wanted $want"
+    while IFS= read -r pat; do
+        grep -qF -- "$pat" "$dir/stderr" || bad="$bad; stderr lacks '$pat'"
+    done <<EOT
+$(sed -n 's/^# stderr: //p' "$f")
+EOT
+    while IFS= read -r pat; do
+        grep -qF -- "$pat" "$dir/stdout" || bad="$bad; stdout lacks '$pat'"
+    done <<EOT
+$(sed -n 's/^# stdout: //p' "$f")
+EOT
+    for p in $(sed -n 's/^# creates: //p' "$f"); do
+        [ -s "$dir/$p" ] || bad="$bad; did not create $p"
+    done
+    for p in $(sed -n 's/^# no-file: //p' "$f"); do
+        [ ! -e "$dir/$p" ] || bad="$bad; created $p"
+    done
+    if [ -n "$bad" ]; then
+        echo "--- stdout"; cat "$dir/stdout"; echo "--- stderr"; cat "$dir/stderr"
+        echo "macro FAIL  $f: ${bad#; }"; fail=1
+    fi
+done
+
+# Determinism: the same macro gives the same CSV, byte for byte.
+det="$scratch/det"; mkdir -p "$det"
+printf 'set zeta 0.3\ntorque step 0 0 0.5 3 step 1 0 1.5 -3\nlog a.csv every 0.002\nrun 4\n' > "$det/m.rr"
+(cd "$det" && "$bin" --headless m.rr && mv a.csv b.csv && "$bin" --headless m.rr)
+n=$((n + 1))
+if ! cmp -s "$det/a.csv" "$det/b.csv"; then echo "macro FAIL  determinism: two runs differ"; fail=1; fi
+
+[ $fail = 0 ] && echo "macro ok    $n macro files and checks"
+exit $fail

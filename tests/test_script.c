@@ -1,0 +1,329 @@
+/* The command table and the macro language: every command's errors, the parser's checks before
+ * anything runs, blocks, macros, recursion and runaway bounds, expressions, wait/expect. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cmd.h"
+#include "expr.h"
+#include "script.h"
+#include "sim.h"
+
+typedef struct Harness {
+    Sim sim;
+    CmdCtx ctx;
+    Interp in;
+    char out[16384];
+    char errout[16384];
+} Harness;
+
+static void capture(void *user, OutKind kind, const char *text)
+{
+    Harness *h = user;
+    char *buf = kind == OUT_ERROR ? h->errout : h->out;
+    size_t len = strlen(buf);
+    snprintf(buf + len, sizeof h->out - len, "%s\n", text);
+}
+
+static Harness *harness_new(void)
+{
+    Harness *h = calloc(1, sizeof *h);
+    char err[256];
+    assert_int_equal(sim_init(&h->sim, err, sizeof err), 0);
+    h->ctx = (CmdCtx){.sim = &h->sim, .print = capture, .print_user = h, .max_run_s = 1e5};
+    interp_init(&h->in, &h->ctx);
+    return h;
+}
+
+static void harness_free(Harness *h)
+{
+    interp_free(&h->in);
+    sim_free(&h->sim);
+    free(h);
+}
+
+/* Runs TEXT like the headless runner: 0 ok, 1 an expect failed, 2 bad input. */
+static int run(Harness *h, const char *text)
+{
+    h->out[0] = h->errout[0] = h->in.err[0] = '\0';
+    h->in.expect_failures = 0;
+    if (interp_load(&h->in, "m.rr", text) != 0)
+        return 2;
+    for (;;) {
+        ScriptStatus st = interp_resume(&h->in);
+        if (st == SCRIPT_ADVANCE) {
+            if (interp_advance(&h->in, 1e300) == ADV_ERROR)
+                return 2;
+            continue;
+        }
+        if (st == SCRIPT_ERROR)
+            return 2;
+        return h->in.expect_failures ? 1 : 0;
+    }
+}
+
+#define ASSERT_ERR(h, text, code, msg)                                                             \
+    do {                                                                                           \
+        int rc_ = run((h), (text));                                                                \
+        if (rc_ != (code) || !strstr((h)->in.err[0] ? (h)->in.err : (h)->errout, (msg)))           \
+            fail_msg("'%s': exit %d (wanted %d), message '%s%s' lacks '%s'", (text), rc_, (code),  \
+                     (h)->in.err, (h)->errout, (msg));                                             \
+    } while (0)
+
+static void test_split(void **state)
+{
+    (void)state;
+    char line[] = "  echo \"two words\" three # a comment";
+    char *argv[8], err[100];
+    assert_int_equal(script_split(line, argv, 8, err, sizeof err), 3);
+    assert_string_equal(argv[1], "two words");
+    assert_string_equal(argv[2], "three");
+    char l2[] = "echo \"open";
+    assert_int_equal(script_split(l2, argv, 8, err, sizeof err), -1);
+    assert_non_null(strstr(err, "unclosed quote"));
+    char l3[] = "a b c d e";
+    assert_int_equal(script_split(l3, argv, 3, err, sizeof err), -1);
+    char l4[] = "run 1#comment";
+    assert_int_equal(script_split(l4, argv, 8, err, sizeof err), 2);
+    assert_string_equal(argv[1], "1");
+}
+
+/* Every row of the table: too few or too many words give the usage built from the row. */
+static void test_every_command_arity(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    for (const Command *c = cmd_table; c->name; c++) {
+        if (c->flags & CMD_F_BLOCK)
+            continue;
+        char usage[200], text[300];
+        snprintf(usage, sizeof usage, "usage: %s", c->name);
+        if (c->min_args > 0) {
+            snprintf(text, sizeof text, "%s\n", c->name);
+            ASSERT_ERR(h, text, 2, usage);
+            assert_non_null(strstr(h->in.err, "m.rr:1: "));
+        }
+        if (c->max_args >= 0) {
+            char *p = text + snprintf(text, sizeof text, "%s", c->name);
+            for (int i = 0; i <= c->max_args; i++)
+                p += snprintf(p, 8, " x");
+            strcat(text, "\n");
+            ASSERT_ERR(h, text, 2, usage);
+        }
+        /* help for each command comes from its row */
+        snprintf(text, sizeof text, "help %s\n", c->name);
+        assert_int_equal(run(h, text), 0);
+        assert_non_null(strstr(h->out, c->help));
+    }
+    harness_free(h);
+}
+
+static void test_command_errors(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    ASSERT_ERR(h, "tourqe 1\n", 2, "m.rr:1: unknown command 'tourqe' (did you mean: torque?)");
+    ASSERT_ERR(h, "xyzzy\n", 2, "unknown command 'xyzzy'");
+    ASSERT_ERR(h, "re\n", 2, "'re' is ambiguous: ");
+    ASSERT_ERR(h, "model wheels\n", 2, "unknown model 'wheels'");
+    ASSERT_ERR(h, "set zeta -1\n", 2, "zeta = -1 is outside its range [0, 100] N m s/rad");
+    ASSERT_ERR(h, "set zeta abc\n", 2, "zeta: 'abc' is not a number");
+    ASSERT_ERR(h, "set zetta\n", 2, "unknown parameter 'zetta' (did you mean: zeta?)");
+    ASSERT_ERR(h, "set dt 1\n", 2, "dt = 1 is outside its range");
+    ASSERT_ERR(h, "set r 0.35\n", 2, "the tube does not fit in the shell");
+    ASSERT_ERR(h, "preset lego\n", 2, "unknown preset 'lego'");
+    ASSERT_ERR(h, "state omega 1\n", 2, "unknown state variable 'omega'");
+    ASSERT_ERR(h, "state gamma nan\n", 2, "state: 'nan' is not a finite number");
+    ASSERT_ERR(h, "torque lots\n", 2, "torque: 'lots' is not a finite number");
+    ASSERT_ERR(h, "torque 1e9\n", 2, "torque = 1e+09 is outside its range");
+    ASSERT_ERR(h, "torque 1 during 2\n", 2, "usage: torque VALUE [for SECONDS]");
+    ASSERT_ERR(h, "torque 1 for -2\n", 2, "the duration must be in (0, 1e6] s");
+    ASSERT_ERR(h, "torque step 1 0 0.5 1\n", 2, "need 0 <= T0 < T1");
+    ASSERT_ERR(h, "torque step 0 0 1\n", 2, "usage: torque step T0 H0 T1 H1");
+    ASSERT_ERR(h, "torque off now\n", 2, "usage: torque off");
+    ASSERT_ERR(h, "run -1\n", 2, "run -1: seconds must be in [0, 100000]");
+    ASSERT_ERR(h, "run forever\n", 2, "run: 'forever' is not a finite number");
+    ASSERT_ERR(h, "wait 1 2\n", 2, "usage: wait SECONDS");
+    ASSERT_ERR(h, "wait until theta_dot <\n", 2, "expression ends too early");
+    ASSERT_ERR(h, "log /nonexistent/dir/x.csv\n", 2, "cannot write '/nonexistent/dir/x.csv'");
+    ASSERT_ERR(h, "log x.csv each 2\n", 2, "usage: log FILE [every SECONDS]");
+    ASSERT_ERR(h, "expect speed > 1\n", 2, "unknown name 'speed'");
+    ASSERT_ERR(h, "expect theta >> 1\n", 2, "m.rr:1: unexpected");
+    ASSERT_ERR(h, "expect mean(theta_dot) > 0\n", 2, "no statistics window");
+    ASSERT_ERR(h, "stats velocity\n", 2, "no window yet");
+    ASSERT_ERR(h, "reset everything\n", 2, "usage: reset [all]");
+    ASSERT_ERR(h, "echo {theta\n", 2, "'{' without '}'");
+    ASSERT_ERR(h, "echo {speed}\n", 2, "unknown name 'speed'");
+    ASSERT_ERR(h, "config /nonexistent.ini\n", 2, "/nonexistent.ini: cannot open");
+    ASSERT_ERR(h, "help frobnicate\n", 2, "unknown command 'frobnicate'");
+    harness_free(h);
+}
+
+/* Syntax errors anywhere in a file are found before its first line runs. */
+static void test_parse_before_run(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    ASSERT_ERR(h, "set zeta 0.1\nrun 1\nexpect theta <\n", 2, "m.rr:3:");
+    assert_true(h->sim.t == 0.0 && h->sim.robot.zeta == 0.8);
+    ASSERT_ERR(h, "run 1\nrepeat 2\nrun 1\n", 2, "m.rr:2: 'repeat' opened here is never closed");
+    ASSERT_ERR(h, "macro a\nrun 1\n", 2, "m.rr:1: 'macro' opened here is never closed");
+    ASSERT_ERR(h, "run 1\nend\n", 2, "m.rr:2: 'end' without an open repeat or macro");
+    ASSERT_ERR(h, "repeat 2\nmacro a\nend\nend\n", 2, "m.rr:2: a macro cannot be defined inside 'repeat' (opened at line 1)");
+    ASSERT_ERR(h, "repeat lots\nend\n", 2, "repeat count 'lots' must be a whole number");
+    ASSERT_ERR(h, "repeat 2000000\nend\n", 2, "from 0 to 1000000");
+    ASSERT_ERR(h, "macro run\nend\n", 2, "'run' is a command; pick another macro name");
+    ASSERT_ERR(h, "macro 9x\nend\n", 2, "must start with a letter");
+    ASSERT_ERR(h, "macro a\nend\nmacro a\nend\n", 2, "m.rr:3: macro 'a' is defined twice");
+    ASSERT_ERR(h, "echo \"a\n", 2, "m.rr:1: unclosed quote");
+    assert_true(h->sim.t == 0.0);
+    /* nothing was defined by the failed files */
+    assert_null(interp_find_macro(&h->in, "a"));
+    harness_free(h);
+}
+
+static void test_blocks_and_macros(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    assert_int_equal(run(h, "repeat 3\n  repeat 4\n    run 0.01\n  end\nend\nexpect t == 0.12 within 1e-12\n"), 0);
+    assert_int_equal(run(h, "reset\nmacro kick\n  torque 1 for 0.1\n  run 0.5\nend\nkick\nkick\nexpect t == 1 within 1e-12\n"), 0);
+    /* macros persist across files, like a session's definitions */
+    assert_int_equal(run(h, "reset\nkick\nexpect t == 0.5 within 1e-12\n"), 0);
+    assert_int_equal(run(h, "repeat 0\nrun 1\nend\necho zero\n"), 0);
+    assert_non_null(strstr(h->out, "zero"));
+    /* recursion is bounded with a clear error */
+    ASSERT_ERR(h, "macro forever\nforever\nend\nforever\n", 2, "recursion deeper than 64 calls");
+    assert_non_null(strstr(h->in.err, "m.rr:2:"));
+    /* runaway loops are bounded */
+    h->in.max_executed = 1000;
+    h->in.executed = 0;
+    ASSERT_ERR(h, "repeat 1000000\necho x\nend\n", 2, "runaway macro: more than 1000 commands");
+    h->in.max_executed = 100000000L;
+    /* an error inside a macro names the line and the call site */
+    h->in.executed = 0;
+    ASSERT_ERR(h, "macro bad\nset zeta -5\nend\nrun 0.1\nbad\n", 2, "m.rr:2: zeta = -5");
+    assert_non_null(strstr(h->in.err, "in macro 'bad' called at m.rr:5"));
+    harness_free(h);
+}
+
+static void test_expect_and_wait(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    /* a failed expect names the line and the values, and the macro goes on */
+    assert_int_equal(run(h, "expect theta > 1\necho after\nexpect t == 0\n"), 1);
+    assert_non_null(strstr(h->errout, "m.rr:1: expect failed: theta > 1  [t = 0; theta = 0]"));
+    assert_non_null(strstr(h->out, "after"));
+    assert_int_equal(h->in.expect_failures, 1);
+    /* and/or/not, arithmetic, within */
+    assert_int_equal(run(h, "expect 1 < 2 and not 2 < 1 or 0\nexpect 2 * 3 - 1 == 5\nexpect 1 == 1.05 within 0.1\n"
+                            "expect abs(-2) == 2 and sqrt(4) == 2 and deg(pi) == 180 within 1e-9\n"), 0);
+    assert_int_equal(run(h, "expect 1 == 1.05\n"), 1);
+    /* wait until stops on the condition, to the step */
+    assert_int_equal(run(h, "reset\nset zeta 0\ntorque 1\nwait until gamma > 0.5 timeout 10\n"
+                            "expect gamma > 0.5 and gamma < 0.51\nexpect t < 2\n"), 0);
+    double t_hit = h->sim.t;
+    assert_true(t_hit > 0.1);
+    /* a timeout counts as a failed expectation */
+    assert_int_equal(run(h, "reset\nwait until theta > 100 timeout 0.5\n"), 1);
+    assert_non_null(strstr(h->errout, "m.rr:2: wait until theta > 100 : timed out after 0.5 s"));
+    assert_true(fabs(h->sim.t - 0.5) < 1e-12);
+    /* stats window */
+    assert_int_equal(run(h, "reset\nset zeta 0\ntorque 1 for 1\nrun 2\nstats start\nrun 3\n"
+                            "expect mean(theta_dot) < -1 and std(theta_dot) > 0.05 and ptp(energy) < 1e-9\n"
+                            "expect min(t) > 2 and max(t) == 5 within 1e-9\nstats\n"),
+                     0);
+    assert_non_null(strstr(h->out, "window: 3000 samples"));
+    harness_free(h);
+}
+
+static void test_echo_get_set_help(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    assert_int_equal(run(h, "set zeta 0.25\necho zeta is {zeta} and twice {2*zeta}\nget zeta\nget theta\nset zeta\n"), 0);
+    assert_non_null(strstr(h->out, "zeta is 0.25 and twice 0.5"));
+    assert_non_null(strstr(h->out, "zeta = 0.25\n"));
+    assert_non_null(strstr(h->out, "theta = 0 rad"));
+    assert_int_equal(run(h, "help\n"), 0);
+    for (const Command *c = cmd_table; c->name; c++)
+        assert_non_null(strstr(h->out, c->name));
+    assert_int_equal(run(h, "set\n"), 0);
+    assert_non_null(strstr(h->out, "zeta  = 0.25"));
+    assert_non_null(strstr(h->out, "[0, 100]"));
+    /* prefixes resolve when unambiguous */
+    assert_int_equal(run(h, "ech ok\n"), 0);
+    assert_non_null(strstr(h->out, "ok"));
+    harness_free(h);
+}
+
+static void test_log_csv(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char path[128];
+    snprintf(path, sizeof path, "/tmp/rr_log_%d.csv", (int)getpid());
+    char text[400];
+    snprintf(text, sizeof text, "torque 1 for 1\nlog %s every 0.1\nrun 1\nlog off\nrun 1\n", path);
+    assert_int_equal(run(h, text), 0);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    char line[1024];
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_true(strncmp(line, "t,theta,theta_dot,gamma,gamma_dot,", 34) == 0);
+    assert_non_null(strstr(line, ",tau,x,y,"));
+    int rows = 0;
+    double t = -1, last_t = -1;
+    while (fgets(line, sizeof line, fp)) {
+        assert_int_equal(sscanf(line, "%lf", &t), 1);
+        if (rows > 0)
+            assert_true(fabs(t - last_t - 0.1) < 1e-9);
+        last_t = t;
+        rows++;
+    }
+    fclose(fp);
+    unlink(path);
+    assert_int_equal(rows, 11); /* t = 0, 0.1, ... 1.0 */
+    assert_true(fabs(last_t - 1.0) < 1e-9);
+    harness_free(h);
+}
+
+static void test_model_switch_refused(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    /* a model that is not built (or fails to build) leaves the running one in place */
+    const ModelOps *before = h->sim.model;
+    int rc = run(h, "model analytic\nstate gamma 0.5\nmodel nosuch\n");
+    assert_int_equal(rc, 2);
+    assert_ptr_equal(h->sim.model, before);
+    assert_true(h->sim.q[PL_GAMMA] == 0.5);
+    assert_int_equal(run(h, "state phi 1\nexpect gamma == 1 - theta within 1e-12\n"), 0);
+    harness_free(h);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_split),
+        cmocka_unit_test(test_every_command_arity),
+        cmocka_unit_test(test_command_errors),
+        cmocka_unit_test(test_parse_before_run),
+        cmocka_unit_test(test_blocks_and_macros),
+        cmocka_unit_test(test_expect_and_wait),
+        cmocka_unit_test(test_echo_get_set_help),
+        cmocka_unit_test(test_log_csv),
+        cmocka_unit_test(test_model_switch_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
