@@ -111,14 +111,101 @@ int tm_log_open(TmLog *log, const char *path, long every_steps, char *err, size_
     return 0;
 }
 
+static const double pow10_table[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10,
+                                     1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+static double pow10i(int e)
+{
+    if (e >= 0 && e <= 22)
+        return pow10_table[e];
+    if (e < 0 && e >= -22)
+        return 1.0 / pow10_table[-e];
+    return pow(10.0, e);
+}
+
+/* Writes v with 10 significant digits in the shape of printf's %.10g (fixed for exponents -4..9,
+ * scientific otherwise, trailing zeros dropped), about ten times faster than printf: a 2000 s
+ * run logged every 10 ms writes three million numbers.  The last digit can differ from printf's
+ * correctly rounded one (the value is within 1e-10 relative), and is the same on every run. */
+int tm_format_double(char *buf, double v)
+{
+    char *p = buf;
+    if (v != v)
+        return sprintf(buf, "nan");
+    if (v < 0) {
+        *p++ = '-';
+        v = -v;
+    }
+    if (v == 0.0) {
+        *p++ = '0';
+        *p = '\0';
+        return (int)(p - buf);
+    }
+    if (v > 1.7e308)
+        return (int)(p - buf) + sprintf(p, "inf");
+    int e = (int)floor(log10(v));
+    if (e < -280 || e > 280) /* the scaling below would overflow: rare, let printf do it */
+        return (int)(p - buf) + sprintf(p, "%.10g", v);
+    double scaled = e - 9 >= 0 ? v / pow10i(e - 9) : v * pow10i(9 - e);
+    unsigned long long m = (unsigned long long)llround(scaled);
+    if (m >= 10000000000ULL) { /* rounding carried into an 11th digit */
+        m = (m + 5) / 10;
+        e++;
+    } else if (m < 1000000000ULL) { /* log10 rounded up */
+        m = (unsigned long long)llround(v * pow10i(10 - e));
+        e--;
+    }
+    char digits[11];
+    for (int i = 9; i >= 0; i--) {
+        digits[i] = (char)('0' + m % 10);
+        m /= 10;
+    }
+    int nd = 10;
+    while (nd > 1 && digits[nd - 1] == '0')
+        nd--;
+    if (e >= -4 && e < 10) {
+        if (e < 0) {
+            *p++ = '0';
+            *p++ = '.';
+            for (int i = -1; i > e; i--)
+                *p++ = '0';
+            memcpy(p, digits, (size_t)nd);
+            p += nd;
+        } else {
+            for (int i = 0; i <= e; i++)
+                *p++ = i < nd ? digits[i] : '0';
+            if (nd > e + 1) {
+                *p++ = '.';
+                memcpy(p, digits + e + 1, (size_t)(nd - e - 1));
+                p += nd - e - 1;
+            }
+        }
+    } else {
+        *p++ = digits[0];
+        if (nd > 1) {
+            *p++ = '.';
+            memcpy(p, digits + 1, (size_t)(nd - 1));
+            p += nd - 1;
+        }
+        p += sprintf(p, "e%c%02d", e < 0 ? '-' : '+', e < 0 ? -e : e);
+    }
+    *p = '\0';
+    return (int)(p - buf);
+}
+
 void tm_log_row(TmLog *log, const TmSample *s)
 {
     if (!log->fp)
         return;
-    /* %.10g keeps CSV compact and byte-for-byte repeatable for the same run. */
-    for (int i = 0; i < TM_COUNT; i++)
-        fprintf(log->fp, i ? ",%.10g" : "%.10g", s->v[i]);
-    fputc('\n', log->fp);
+    char line[TM_COUNT * 24 + 2];
+    size_t n = 0;
+    for (int i = 0; i < TM_COUNT; i++) {
+        if (i)
+            line[n++] = ',';
+        n += (size_t)tm_format_double(line + n, s->v[i]);
+    }
+    line[n++] = '\n';
+    fwrite(line, 1, n, log->fp);
     log->rows++;
 }
 

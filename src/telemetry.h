@@ -79,6 +79,8 @@ typedef struct TmLog {
 /// Opens PATH for writing (truncates) and writes the header.  Returns 0 or -1 with a message.
 int tm_log_open(TmLog *log, const char *path, long every_steps, char *err, size_t errsz);
 void tm_log_row(TmLog *log, const TmSample *s);
+/// Formats v like %.10g into buf (at least 24 bytes); returns the length.
+int tm_format_double(char *buf, double v);
 /// Flushes and closes; safe to call when not open.  Returns -1 if a write failed.
 int tm_log_close(TmLog *log);
 int tm_log_flush(TmLog *log);

@@ -31,12 +31,12 @@ for f in tests/macros/*.rr; do
     bad=""
     [ "$got" = "$want" ] || bad="exit $got, wanted $want"
     while IFS= read -r pat; do
-        grep -qF -- "$pat" "$dir/stderr" || bad="$bad; stderr lacks '$pat'"
+        [ -z "$pat" ] || grep -qF -- "$pat" "$dir/stderr" || bad="$bad; stderr lacks '$pat'"
     done <<EOT
 $(sed -n 's/^# stderr: //p' "$f")
 EOT
     while IFS= read -r pat; do
-        grep -qF -- "$pat" "$dir/stdout" || bad="$bad; stdout lacks '$pat'"
+        [ -z "$pat" ] || grep -qF -- "$pat" "$dir/stdout" || bad="$bad; stdout lacks '$pat'"
     done <<EOT
 $(sed -n 's/^# stdout: //p' "$f")
 EOT
@@ -58,6 +58,23 @@ printf 'set zeta 0.3\ntorque step 0 0 0.5 3 step 1 0 1.5 -3\nlog a.csv every 0.0
 (cd "$det" && "$bin" --headless m.rr && mv a.csv b.csv && "$bin" --headless m.rr)
 n=$((n + 1))
 if ! cmp -s "$det/a.csv" "$det/b.csv"; then echo "macro FAIL  determinism: two runs differ"; fail=1; fi
+
+# SIGINT mid-run: exit 130, and every recorded row is on disk and whole.
+sig="$scratch/sig"; mkdir -p "$sig"
+printf 'set zeta 0\ntorque 1 for 1\nlog s.csv\nrun 100000\n' > "$sig/m.rr"
+(cd "$sig" && exec "$bin" --headless m.rr 2>err) & pid=$!
+i=0; while [ ! -s "$sig/s.csv" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+sleep 0.3; kill -INT $pid; wait $pid; got=$?
+n=$((n + 1))
+rows=$(($(wc -l < "$sig/s.csv") - 1))
+last_t=$(tail -1 "$sig/s.csv" | cut -d, -f1)
+# a row per step from t = 0: row count and the last time agree, and the file ends in a newline
+want_t=$(awk -v r="$rows" 'BEGIN { printf "%.10g", (r - 1) * 0.001 }')
+if [ "$got" != 130 ] || [ "$rows" -lt 100 ] || [ -n "$(tail -c1 "$sig/s.csv")" ] || \
+   ! awk -v a="$last_t" -v b="$want_t" 'BEGIN { exit !(a - b < 1e-6 && b - a < 1e-6) }' || \
+   ! grep -q "interrupted by signal 2" "$sig/err"; then
+    echo "macro FAIL  SIGINT: exit $got, $rows rows, last t $last_t (wanted $want_t)"; cat "$sig/err"; fail=1
+fi
 
 [ $fail = 0 ] && echo "macro ok    $n macro files and checks"
 exit $fail

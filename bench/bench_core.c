@@ -1,0 +1,117 @@
+/* Benchmark of the analytic planar model: a bare C loop of the equations as the yardstick, the
+ * simulation's own RK4 step, the adaptive pair, and a 2000 s headless run as a whole process. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "sim.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The yardstick: the equations and RK4 written out in one function, no indirection. */
+static void bare_f(const double *x, double tau, const PlanarCoef *c, double *dx)
+{
+    double phi = x[0] + x[2], s = sin(phi), co = cos(phi);
+    double td = x[1], gd = x[3];
+    double A = c->a + 2 * c->b * co, B = c->D + c->b * co, E = A * c->D - B * B, C = (td + gd) * (td + gd);
+    dx[0] = td;
+    dx[2] = gd;
+    dx[1] = (c->b * s * (C * c->D + c->h * co) - B * tau + c->zeta * (gd * B - td * c->D)) / E;
+    dx[3] = (-s * (c->b * C * B + (c->a - c->D + c->b * co) * c->h) + A * tau + c->zeta * (td * B - gd * A)) / E;
+}
+
+static double bare_loop(long n, double h, double *sink)
+{
+    Robot r = robot_default();
+    PlanarCoef c = planar_coef(&r, PLANAR_CONSISTENT);
+    double x[4] = {0, 0, 0, 0}, k1[4], k2[4], k3[4], k4[4], y[4];
+    double t0 = now_s();
+    for (long i = 0; i < n; i++) {
+        double tau = i < 1000 ? 1.0 : 0.0;
+        bare_f(x, tau, &c, k1);
+        for (int j = 0; j < 4; j++) y[j] = x[j] + 0.5 * h * k1[j];
+        bare_f(y, tau, &c, k2);
+        for (int j = 0; j < 4; j++) y[j] = x[j] + 0.5 * h * k2[j];
+        bare_f(y, tau, &c, k3);
+        for (int j = 0; j < 4; j++) y[j] = x[j] + h * k3[j];
+        bare_f(y, tau, &c, k4);
+        for (int j = 0; j < 4; j++) x[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    }
+    *sink += x[0];
+    return (double)n / (now_s() - t0);
+}
+
+static double sim_loop(long n, SimIntegrator integ, double *sink)
+{
+    Sim sim;
+    char err[256];
+    if (sim_init(&sim, err, sizeof err) != 0)
+        exit(1);
+    sim.cfg.integrator = integ;
+    sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0, .t_off = 1};
+    double t0 = now_s();
+    for (long i = 0; i < n; i++)
+        sim_step(&sim, err, sizeof err);
+    double rate = (double)n / (now_s() - t0);
+    *sink += sim.q[0];
+    sim_free(&sim);
+    return rate;
+}
+
+int main(int argc, char **argv)
+{
+    const char *bin = argc > 1 ? argv[1] : "build/rollroller";
+    double sink = 0;
+    const long n = 4000000;
+    double bare = 0, ours = 0;
+    for (int rep = 0; rep < 3; rep++) { /* best of three: the machine is shared */
+        bare = fmax(bare, bare_loop(n, 1e-3, &sink));
+        ours = fmax(ours, sim_loop(n, SIM_RK4, &sink));
+    }
+    double dp = sim_loop(200000, SIM_DOPRI5, &sink);
+    printf("analytic model, bare C loop of the equations: %.3g RK4 steps/s (real-time factor %.0f at dt 1e-3)\n",
+           bare, bare * 1e-3);
+    printf("analytic model, sim_step (RK4, telemetry ring on): %.3g steps/s, real-time factor %.0f at dt 1e-3,"
+           " time per step %.2fx the bare loop's\n",
+           ours, ours * 1e-3, bare / ours);
+    printf("analytic model, sim_step (dopri5 rtol 1e-10): %.3g steps/s, real-time factor %.0f\n", dp, dp * 1e-3);
+
+    /* the whole program: 2000 s headless, telemetry ring on, a CSV every 10 ms, a stats window */
+    char macro[] = "/tmp/rr_bench_XXXXXX";
+    int fd = mkstemp(macro);
+    if (fd < 0)
+        return 1;
+    char csv[64];
+    snprintf(csv, sizeof csv, "%s.csv", macro);
+    dprintf(fd, "set zeta 0\ntorque 1 for 1\nlog %s every 0.01\nstats start\nrun 2000\nexpect abs(mean(theta_dot)) > 0.5\n", csv);
+    close(fd);
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "%s --headless %s", bin, macro);
+    double best = 1e9;
+    for (int rep = 0; rep < 3; rep++) {
+        double t0 = now_s();
+        int rc = system(cmd);
+        double el = now_s() - t0;
+        if (rc != 0) {
+            fprintf(stderr, "bench: '%s' failed (%d)\n", cmd, rc);
+            return 1;
+        }
+        best = fmin(best, el);
+    }
+    unlink(macro);
+    unlink(csv);
+    double steps = 2000.0 / 1e-3;
+    printf("headless 2000 s scenario (whole process, log every 10 ms + stats window): %.3f s, %.3g steps/s, "
+           "real-time factor %.0f, %.2fx the bare loop's time\n",
+           best, steps / best, 2000.0 / best, bare / (steps / best));
+    printf("(sink %g)\n", sink);
+    return 0;
+}

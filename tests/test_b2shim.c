@@ -1,0 +1,1107 @@
+/* The Box2D shim: SI units at any length scale, chain winding, handles, input checks, mass data,
+ * revolute joints, filters (gates), contact impulses. Everything goes through b2shim.h only. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "b2shim.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static const double G = 9.8;
+
+#define ASSERT_NEAR(a, b, tol) assert_near((a), (b), (tol), #a, #b, __FILE__, __LINE__)
+
+static void assert_near(double a, double b, double tol, const char *sa, const char *sb,
+                        const char *file, int line)
+{
+    if (!(fabs(a - b) <= tol)) {
+        print_error("%s:%d: %s = %.9g, %s = %.9g, |diff| = %.3g > %.3g\n", file, line, sa, a, sb,
+                    b, fabs(a - b), tol);
+        fail();
+    }
+}
+
+static b2sVec2 v2(double x, double y)
+{
+    b2sVec2 v = {x, y};
+    return v;
+}
+
+static b2sWorld make_world(double scale, double gy, bool allow_sleep)
+{
+    b2sWorldDef wd = b2s_world_default_def();
+    wd.length_scale = scale;
+    wd.gravity = v2(0.0, gy);
+    wd.allow_sleep = allow_sleep;
+    char err[160] = "";
+    b2sWorld w = b2s_world_create(&wd, err, sizeof err);
+    if (w.id == 0)
+        print_error("world: %s\n", err);
+    assert_true(w.id != 0);
+    return w;
+}
+
+static b2sBody make_body(b2sWorld w, b2sBodyType type, double x, double y)
+{
+    b2sBodyDef bd = b2s_body_default_def();
+    bd.type = type;
+    bd.position = v2(x, y);
+    char err[160] = "";
+    b2sBody b = b2s_body_create(w, &bd, err, sizeof err);
+    if (b.id == 0)
+        print_error("body: %s\n", err);
+    assert_true(b.id != 0);
+    return b;
+}
+
+/* A dynamic ball of the given mass (kg) and radius (m) at (x, y). */
+static b2sBody make_ball(b2sWorld w, double x, double y, double radius, double mass,
+                         double friction, double restitution, b2sFixture *fixture)
+{
+    b2sBody b = make_body(w, B2S_BODY_DYNAMIC, x, y);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    fd.density = mass / (M_PI * radius * radius);
+    fd.friction = friction;
+    fd.restitution = restitution;
+    char err[160] = "";
+    b2sFixture f = b2s_fixture_create_circle(b, &fd, v2(0, 0), radius, err, sizeof err);
+    if (f.id == 0)
+        print_error("ball: %s\n", err);
+    assert_true(f.id != 0);
+    if (fixture)
+        *fixture = f;
+    return b;
+}
+
+/* A static box whose top face is at y = top, centred on x = 0. */
+static b2sBody make_ground(b2sWorld w, double top, double friction, b2sFixture *fixture)
+{
+    b2sBody g = make_body(w, B2S_BODY_STATIC, 0.0, top - 0.5);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    fd.friction = friction;
+    char err[160] = "";
+    b2sFixture f = b2s_fixture_create_box(g, &fd, 20.0, 0.5, v2(0, 0), 0.0, err, sizeof err);
+    assert_true(f.id != 0);
+    if (fixture)
+        *fixture = f;
+    return g;
+}
+
+static void step_n(b2sWorld w, double dt, int n)
+{
+    for (int i = 0; i < n; ++i)
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
+}
+
+static b2sVec2 pos_of(b2sBody b)
+{
+    b2sVec2 p;
+    assert_int_equal(b2s_body_get_transform(b, &p, NULL), B2S_OK);
+    return p;
+}
+
+static b2sVec2 vel_of(b2sBody b, double *omega)
+{
+    b2sVec2 v;
+    assert_int_equal(b2s_body_get_velocity(b, &v, omega), B2S_OK);
+    return v;
+}
+
+/* ------------------------------------------------------------------------------------------ */
+
+static void test_version(void **state)
+{
+    (void)state;
+    const char *v = b2s_version();
+    assert_non_null(v);
+    assert_non_null(strstr(v, "2.4"));
+    assert_string_equal(b2s_strerror(B2S_OK), "ok");
+    assert_true(strcmp(b2s_strerror(B2S_ERR_HANDLE), b2s_strerror(B2S_ERR_ARG)) != 0);
+    assert_non_null(b2s_strerror(12345));
+}
+
+/* Box2D integrates semi-implicit (symplectic) Euler: v_n = -g h n, y_n = y0 - g h^2 n (n+1) / 2.
+ * Against the exact y0 - g t^2 / 2 the error is exactly g h t / 2 (4.9 mm at t = 1 s, h = 1 ms),
+ * up to float rounding, which is what the test states and checks. */
+static void test_free_fall(void **state)
+{
+    (void)state;
+    const double h = 1e-3, y0 = 10.0;
+    const int n = 1000;
+    b2sWorld w = make_world(1.0, -G, false);
+    b2sBody ball = make_ball(w, 0.0, y0, 0.1, 1.0, 0.2, 0.0, NULL);
+    step_n(w, h, n);
+    const double t = n * h;
+    double omega;
+    const b2sVec2 p = pos_of(ball), v = vel_of(ball, &omega);
+    const double euler = y0 - G * h * h * n * (n + 1) / 2.0;
+    const double exact = y0 - 0.5 * G * t * t;
+    const double bound = 0.5 * G * h * t;
+    ASSERT_NEAR(p.y, euler, 2e-4);
+    ASSERT_NEAR(exact - p.y, bound, 2e-4); /* semi-implicit Euler lags by g h t / 2 below */
+    assert_true(fabs(p.y - exact) <= bound + 2e-4);
+    ASSERT_NEAR(v.y, -G * t, 1e-4);
+    ASSERT_NEAR(p.x, 0.0, 1e-9);
+    ASSERT_NEAR(omega, 0.0, 1e-9);
+
+    /* gravity off: the ball coasts at constant velocity */
+    assert_int_equal(b2s_world_set_gravity(w, v2(0, 0)), B2S_OK);
+    b2sVec2 g;
+    assert_int_equal(b2s_world_get_gravity(w, &g), B2S_OK);
+    ASSERT_NEAR(g.y, 0.0, 0.0);
+    step_n(w, h, 100);
+    ASSERT_NEAR(vel_of(ball, NULL).y, -G * t, 1e-4);
+    ASSERT_NEAR(pos_of(ball).y, p.y - G * t * 0.1, 1e-3);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+/* A disc launched sliding (v0, omega = 0) on a rough floor ends rolling: v = -omega r and, for a
+ * uniform disc (I = m r^2 / 2), v = 2/3 v0. */
+static void test_rolling_no_slip(void **state)
+{
+    (void)state;
+    const double r = 0.1, v0 = 2.0;
+    b2sWorld w = make_world(1.0, -G, false);
+    make_ground(w, 0.0, 0.6, NULL);
+    b2sBody ball = make_ball(w, -3.0, r + 0.005, r, 1.0, 0.6, 0.0, NULL);
+    assert_int_equal(b2s_body_set_velocity(ball, v2(v0, 0), 0.0), B2S_OK);
+    step_n(w, 1e-3, 20);
+    double omega;
+    b2sVec2 v = vel_of(ball, &omega);
+    assert_true(fabs(v.x + omega * r) > 0.5); /* still slipping early on */
+    step_n(w, 1e-3, 980);
+    v = vel_of(ball, &omega);
+    ASSERT_NEAR(v.x, -omega * r, 0.01 * v.x);
+    ASSERT_NEAR(v.x, 2.0 / 3.0 * v0, 0.02 * v0);
+    /* the contact point itself does not slide */
+    b2sVec2 c = pos_of(ball), vp;
+    assert_int_equal(b2s_body_get_point_velocity(ball, v2(c.x, c.y - r), &vp), B2S_OK);
+    ASSERT_NEAR(vp.x, 0.0, 0.02);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+/* The same SI scene at length_scale 1 and 10: a falling ball and a pendulum on a revolute joint
+ * must give the same SI trajectories, joint angles and reaction forces. */
+typedef struct {
+    b2sVec2 fall[4], bob[4];
+    double angle[4], speed[4];
+    b2sVec2 reaction[4];
+} Trace;
+
+static void run_scale_scene(double scale, Trace *tr)
+{
+    b2sWorld w = make_world(scale, -G, false);
+    b2sBody ball = make_ball(w, -2.0, 5.0, 0.05, 0.5, 0.2, 0.0, NULL);
+    assert_int_equal(b2s_body_set_velocity(ball, v2(1.5, 2.0), -3.0), B2S_OK);
+    b2sBody pivot = make_body(w, B2S_BODY_STATIC, 1.0, 2.0);
+    b2sBody bob = make_ball(w, 1.8, 2.0, 0.05, 2.0, 0.2, 0.0, NULL);
+    b2sRevoluteDef rd = b2s_revolute_default_def();
+    rd.body_a = pivot;
+    rd.body_b = bob;
+    rd.anchor = v2(1.0, 2.0);
+    char err[160] = "";
+    b2sJoint j = b2s_revolute_create(&rd, err, sizeof err);
+    assert_true(j.id != 0);
+    for (int k = 0; k < 4; ++k) {
+        step_n(w, 1e-3, 400);
+        tr->fall[k] = pos_of(ball);
+        tr->bob[k] = pos_of(bob);
+        assert_int_equal(b2s_revolute_get_angle(j, &tr->angle[k]), B2S_OK);
+        assert_int_equal(b2s_revolute_get_speed(j, &tr->speed[k]), B2S_OK);
+        assert_int_equal(b2s_joint_get_reaction(j, &tr->reaction[k], NULL), B2S_OK);
+    }
+    double s;
+    assert_int_equal(b2s_world_get_length_scale(w, &s), B2S_OK);
+    ASSERT_NEAR(s, scale, 0.0);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+static void test_scale_invariance(void **state)
+{
+    (void)state;
+    Trace a, b;
+    run_scale_scene(1.0, &a);
+    run_scale_scene(10.0, &b);
+    for (int k = 0; k < 4; ++k) {
+        ASSERT_NEAR(a.fall[k].x, b.fall[k].x, 1e-4);
+        ASSERT_NEAR(a.fall[k].y, b.fall[k].y, 1e-4);
+        ASSERT_NEAR(a.bob[k].x, b.bob[k].x, 1e-3);
+        ASSERT_NEAR(a.bob[k].y, b.bob[k].y, 1e-3);
+        ASSERT_NEAR(a.angle[k], b.angle[k], 1e-3);
+        ASSERT_NEAR(a.speed[k], b.speed[k], 1e-2);
+        ASSERT_NEAR(a.reaction[k].x, b.reaction[k].x, 0.01 * 2.0 * G);
+        ASSERT_NEAR(a.reaction[k].y, b.reaction[k].y, 0.01 * 2.0 * G);
+    }
+    /* and the pendulum really swung: from horizontal (angle 0) down past -1 rad */
+    assert_true(a.angle[1] < -1.0 || a.angle[2] < -1.0 || a.angle[3] < -1.0);
+    /* free flight, exact up to Euler's g h t / 2: x = x0 + vx t, 1.6 s */
+    ASSERT_NEAR(a.fall[3].x, -2.0 + 1.5 * 1.6, 1e-4);
+    ASSERT_NEAR(a.fall[3].y, 5.0 + 2.0 * 1.6 - 0.5 * G * 1.6 * 1.6, 0.5 * G * 1e-3 * 1.6 + 1e-3);
+}
+
+/* One closed loop of radius 0.5 m (64 vertices) on a static body, given counter-clockwise or
+ * clockwise, and a bouncing ball started inside it (or outside, above it). Returns the largest
+ * distance of the ball from the loop centre seen over 3 s; *final the distance at the end. */
+static double run_loop(bool ccw, b2sChainSide side, bool start_inside, double *final)
+{
+    b2sWorld w = make_world(1.0, -G, false);
+    b2sBody wall = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
+    b2sVec2 v[64];
+    for (int i = 0; i < 64; ++i) {
+        double a = 2.0 * M_PI * i / 64.0 * (ccw ? 1.0 : -1.0);
+        v[i] = v2(0.5 * cos(a), 0.5 * sin(a));
+    }
+    b2sChainDef cd = b2s_chain_default_def();
+    cd.vertices = v;
+    cd.count = 64;
+    cd.loop = true;
+    cd.solid_side = side;
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    char err[160] = "";
+    b2sFixture f = b2s_fixture_create_chain(wall, &fd, &cd, err, sizeof err);
+    if (f.id == 0)
+        print_error("chain: %s\n", err);
+    assert_true(f.id != 0);
+    b2sBody ball = start_inside ? make_ball(w, 0.1, 0.0, 0.05, 1.0, 0.2, 0.6, NULL)
+                                : make_ball(w, 0.05, 0.8, 0.05, 1.0, 0.2, 0.0, NULL);
+    if (start_inside)
+        assert_int_equal(b2s_body_set_velocity(ball, v2(4.0, -3.0), 0.0), B2S_OK);
+    double dmax = 0.0, d = 0.0;
+    for (int i = 0; i < 3000; ++i) {
+        assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_OK);
+        b2sVec2 p = pos_of(ball);
+        d = hypot(p.x, p.y);
+        if (d > dmax)
+            dmax = d;
+    }
+    *final = d;
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    return dmax;
+}
+
+static void test_chain_winding(void **state)
+{
+    (void)state;
+    double fin;
+    /* documented: INSIDE keeps the ball in whatever the winding */
+    assert_true(run_loop(true, B2S_CHAIN_INSIDE, true, &fin) < 0.5);
+    assert_true(run_loop(false, B2S_CHAIN_INSIDE, true, &fin) < 0.5);
+    /* native rule: solid on the right of the walking direction; clockwise = solid inside */
+    assert_true(run_loop(false, B2S_CHAIN_RIGHT, true, &fin) < 0.5);
+    assert_true(run_loop(true, B2S_CHAIN_LEFT, true, &fin) < 0.5);
+    /* the other side is open: the ball falls out */
+    run_loop(true, B2S_CHAIN_RIGHT, true, &fin);
+    assert_true(fin > 1.0);
+    run_loop(false, B2S_CHAIN_OUTSIDE, true, &fin);
+    assert_true(fin > 1.0);
+    /* OUTSIDE: a ball dropped on top of the loop rests on it, for both windings */
+    for (int ccw = 0; ccw < 2; ++ccw) {
+        run_loop(ccw != 0, B2S_CHAIN_OUTSIDE, false, &fin);
+        ASSERT_NEAR(fin, 0.55, 0.02);
+    }
+    /* ...and falls through a loop that is solid inside only */
+    run_loop(true, B2S_CHAIN_INSIDE, false, &fin);
+    assert_true(fin > 1.0 || fin < 0.45);
+}
+
+static void test_open_chain_side(void **state)
+{
+    (void)state;
+    /* A floor polyline walked left to right is solid below it (right side = -y) under RIGHT, so a
+     * ball from above falls through; LEFT makes it solid above. */
+    for (int left = 0; left < 2; ++left) {
+        b2sWorld w = make_world(1.0, -G, false);
+        b2sBody g = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
+        b2sVec2 v[3] = {{-2.0, 0.0}, {0.0, 0.0}, {2.0, 0.0}};
+        b2sChainDef cd = b2s_chain_default_def();
+        cd.vertices = v;
+        cd.count = 3;
+        cd.solid_side = left ? B2S_CHAIN_LEFT : B2S_CHAIN_RIGHT;
+        b2sFixtureDef fd = b2s_fixture_default_def();
+        assert_true(b2s_fixture_create_chain(g, &fd, &cd, NULL, 0).id != 0);
+        b2sBody ball = make_ball(w, 0.3, 0.5, 0.05, 1.0, 0.2, 0.0, NULL);
+        step_n(w, 1e-3, 1500);
+        if (left)
+            ASSERT_NEAR(pos_of(ball).y, 0.05, 0.02);
+        else
+            assert_true(pos_of(ball).y < -1.0);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+static void test_stale_handles(void **state)
+{
+    (void)state;
+    b2sWorld w = make_world(1.0, -G, true);
+    b2sBody base = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
+    b2sFixture bf;
+    b2sBody ball = make_ball(w, 1.0, 0.0, 0.1, 1.0, 0.2, 0.0, &bf);
+    b2sRevoluteDef rd = b2s_revolute_default_def();
+    rd.body_a = base;
+    rd.body_b = ball;
+    b2sJoint j = b2s_revolute_create(&rd, NULL, 0);
+    assert_true(j.id != 0);
+    assert_int_equal(b2s_world_body_count(w), 2);
+    assert_int_equal(b2s_world_joint_count(w), 1);
+    b2sBody owner;
+    assert_int_equal(b2s_fixture_get_body(bf, &owner), B2S_OK);
+    assert_int_equal(owner.id, ball.id);
+
+    /* destroying the body kills its fixture and joint handles too */
+    assert_int_equal(b2s_body_destroy(ball), B2S_OK);
+    b2sVec2 p;
+    double a;
+    assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_destroy(ball), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_apply_force_to_center(ball, v2(1, 0), true), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_fixture_set_collision_enabled(bf, false), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_fixture_destroy(bf), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_revolute_get_angle(j, &a), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_joint_destroy(j), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_body_count(w), 1);
+    assert_int_equal(b2s_world_joint_count(w), 0);
+
+    /* null and forged handles */
+    b2sBody nb = {0};
+    b2sWorld nw = {0};
+    b2sFixture nf = {0};
+    b2sJoint nj = {0};
+    b2sBody forged = {0xFFFFFFFFu};
+    assert_int_equal(b2s_body_get_transform(nb, &p, &a), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_get_transform(forged, &p, &a), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_step(nw, 1e-3, 8, 3), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_body_count(nw), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_fixture_destroy(nf), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_joint_destroy(nj), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_get_contacts(nb, NULL, 0), B2S_ERR_HANDLE);
+    assert_true(b2s_body_create(nw, NULL, NULL, 0).id == 0);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    assert_true(b2s_fixture_create_circle(nb, &fd, v2(0, 0), 0.1, NULL, 0).id == 0);
+
+    /* churn the slots so they get reused: the old handles stay dead, new ones differ */
+    b2sBody first = make_body(w, B2S_BODY_DYNAMIC, 0, 0);
+    b2sBody prev = first;
+    assert_int_equal(b2s_body_destroy(first), B2S_OK);
+    for (int i = 0; i < 500; ++i) {
+        b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 0, i * 0.01);
+        assert_true(b.id != prev.id && b.id != first.id && b.id != ball.id);
+        assert_int_equal(b2s_body_get_transform(prev, &p, NULL), B2S_ERR_HANDLE);
+        assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_ERR_HANDLE);
+        assert_int_equal(b2s_body_get_transform(b, &p, NULL), B2S_OK);
+        ASSERT_NEAR(p.y, i * 0.01, 1e-6);
+        assert_int_equal(b2s_body_destroy(b), B2S_OK);
+        prev = b;
+    }
+
+    /* destroying the world kills everything in it */
+    b2sBody late = make_body(w, B2S_BODY_DYNAMIC, 0, 0);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    assert_int_equal(b2s_world_destroy(w), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_get_transform(late, &p, NULL), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_get_transform(base, &p, NULL), B2S_ERR_HANDLE);
+    /* a new world does not revive them */
+    b2sWorld w2 = make_world(1.0, -G, true);
+    assert_true(w2.id != w.id);
+    make_body(w2, B2S_BODY_STATIC, 0, 0);
+    assert_int_equal(b2s_body_get_transform(late, &p, NULL), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_body_count(w), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_body_count(w2), 1);
+    assert_int_equal(b2s_world_destroy(w2), B2S_OK);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    char err[200];
+    b2sWorldDef wd = b2s_world_default_def();
+    assert_true(b2s_world_create(NULL, err, sizeof err).id == 0);
+    const double bad_scales[] = {0.0, -1.0, NAN, INFINITY, 1e9};
+    for (size_t i = 0; i < sizeof bad_scales / sizeof bad_scales[0]; ++i) {
+        wd.length_scale = bad_scales[i];
+        err[0] = 0;
+        assert_true(b2s_world_create(&wd, err, sizeof err).id == 0);
+        assert_true(strlen(err) > 0);
+    }
+    wd = b2s_world_default_def();
+    wd.gravity.y = NAN;
+    assert_true(b2s_world_create(&wd, NULL, 0).id == 0);
+    wd.gravity.y = -G;
+    b2sWorld tmp = b2s_world_create(&wd, err, 1); /* a one-byte err buffer is fine */
+    assert_true(tmp.id != 0);
+    assert_int_equal(b2s_world_destroy(tmp), B2S_OK);
+
+    b2sWorld w = make_world(1.0, -G, true);
+    assert_int_equal(b2s_world_step(w, NAN, 8, 3), B2S_ERR_ARG);
+    assert_int_equal(b2s_world_step(w, -1e-3, 8, 3), B2S_ERR_ARG);
+    assert_int_equal(b2s_world_step(w, 1e-3, 0, 3), B2S_ERR_ARG);
+    assert_int_equal(b2s_world_step(w, 1e-3, 8, -1), B2S_ERR_ARG);
+    assert_int_equal(b2s_world_set_gravity(w, v2(INFINITY, 0)), B2S_ERR_ARG);
+    assert_int_equal(b2s_world_get_gravity(w, NULL), B2S_ERR_ARG);
+
+    b2sBodyDef bd = b2s_body_default_def();
+    bd.position.x = NAN;
+    assert_true(b2s_body_create(w, &bd, err, sizeof err).id == 0);
+    bd = b2s_body_default_def();
+    bd.linear_damping = -1.0;
+    assert_true(b2s_body_create(w, &bd, err, sizeof err).id == 0);
+    bd = b2s_body_default_def();
+    bd.type = (b2sBodyType)7;
+    assert_true(b2s_body_create(w, &bd, err, sizeof err).id == 0);
+    bd = b2s_body_default_def();
+    bd.angular_velocity = INFINITY;
+    assert_true(b2s_body_create(w, &bd, err, sizeof err).id == 0);
+    bd.angular_velocity = 0.0;
+    bd.position.y = 1e300;
+    assert_true(b2s_body_create(w, &bd, err, sizeof err).id == 0);
+    assert_int_equal(b2s_world_body_count(w), 0);
+
+    b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 0, 0);
+    b2sBody st = make_body(w, B2S_BODY_STATIC, 5, 0);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    fd.density = 1.0;
+    const double bad_radii[] = {0.0, -0.1, NAN, INFINITY, 1e-300};
+    for (size_t i = 0; i < sizeof bad_radii / sizeof bad_radii[0]; ++i) {
+        err[0] = 0;
+        assert_true(b2s_fixture_create_circle(b, &fd, v2(0, 0), bad_radii[i], err, sizeof err).id ==
+                    0);
+        assert_true(strlen(err) > 0);
+    }
+    assert_true(b2s_fixture_create_circle(b, NULL, v2(0, 0), 0.1, err, sizeof err).id == 0);
+    fd.friction = -1.0;
+    assert_true(b2s_fixture_create_circle(b, &fd, v2(0, 0), 0.1, err, sizeof err).id == 0);
+    fd.friction = 0.2;
+    fd.density = NAN;
+    assert_true(b2s_fixture_create_circle(b, &fd, v2(0, 0), 0.1, err, sizeof err).id == 0);
+    fd.density = 1.0;
+    /* a tiny circle far from the body origin would make Box2D's inertia about the centre <= 0 */
+    assert_true(b2s_fixture_create_circle(b, &fd, v2(50.0, 0), 1e-3, err, sizeof err).id == 0);
+
+    /* boxes and polygons */
+    assert_true(b2s_fixture_create_box(b, &fd, 0.0, 1.0, v2(0, 0), 0, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_box(b, &fd, 1e-3, 1.0, v2(0, 0), 0, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_box(b, &fd, 1.0, 1.0, v2(0, 0), NAN, err, sizeof err).id == 0);
+    b2sVec2 line[3] = {{0, 0}, {1, 0}, {2, 0}};
+    b2sVec2 concave[4] = {{0, 0}, {2, 0}, {1, 0.3}, {1, 2}}; /* (1, 0.3) is inside the triangle */
+    b2sVec2 close[4] = {{0, 0}, {1, 0}, {1, 1}, {1.001, 1.001}};
+    b2sVec2 nine[9];
+    for (int i = 0; i < 9; ++i)
+        nine[i] = v2(cos(2 * M_PI * i / 9), sin(2 * M_PI * i / 9));
+    assert_true(b2s_fixture_create_polygon(b, &fd, line, 3, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_polygon(b, &fd, concave, 4, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_polygon(b, &fd, close, 4, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_polygon(b, &fd, nine, 9, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_polygon(b, &fd, line, 2, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_polygon(b, &fd, NULL, 3, err, sizeof err).id == 0);
+    /* a good polygon, clockwise, is accepted */
+    b2sVec2 tri_cw[3] = {{0, 0}, {0, 1}, {1, 0}};
+    assert_true(b2s_fixture_create_polygon(b, &fd, tri_cw, 3, err, sizeof err).id != 0);
+
+    /* edges and chains */
+    assert_true(b2s_fixture_create_edge(st, &fd, v2(0, 0), v2(0.001, 0), err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_edge(st, &fd, v2(0, 0), v2(NAN, 0), err, sizeof err).id == 0);
+    b2sVec2 pts[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    b2sChainDef cd = b2s_chain_default_def();
+    cd.vertices = pts;
+    cd.count = 1;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    cd.count = 2;
+    cd.loop = true;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    cd.count = 4;
+    cd.solid_side = (b2sChainSide)9;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    cd.solid_side = B2S_CHAIN_INSIDE;
+    cd.loop = false;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    cd.loop = true;
+    cd.vertices = NULL;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    assert_true(b2s_fixture_create_chain(st, &fd, NULL, err, sizeof err).id == 0);
+    b2sVec2 tight[4] = {{0, 0}, {1, 0}, {1.004, 0}, {0, 1}};
+    cd.vertices = tight;
+    err[0] = 0;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    assert_non_null(strstr(err, "closer"));
+    b2sVec2 repeated[5] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}};
+    cd.vertices = repeated;
+    cd.count = 5;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    b2sVec2 flat[3] = {{0, 0}, {1, 0}, {2, 0}}; /* a "loop" with no area has no inside */
+    cd.vertices = flat;
+    cd.count = 3;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id == 0);
+    cd.vertices = pts;
+    cd.count = 4;
+    assert_true(b2s_fixture_create_chain(st, &fd, &cd, err, sizeof err).id != 0); /* now fine */
+    b2sChainDef open = b2s_chain_default_def();
+    open.vertices = pts;
+    open.count = 2;
+    open.has_ghosts = true;
+    open.prev_vertex = v2(0.001, 0); /* ghost on top of the first vertex */
+    open.next_vertex = v2(2, 0);
+    assert_true(b2s_fixture_create_chain(st, &fd, &open, err, sizeof err).id == 0);
+    open.prev_vertex = v2(-1, 0);
+    assert_true(b2s_fixture_create_chain(st, &fd, &open, err, sizeof err).id != 0);
+
+    /* mass data */
+    b2sMassData md = {1.0, {0.5, 0.0}, 0.2}; /* 0.2 < m |c|^2 = 0.25: inertia about centre < 0 */
+    assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_ERR_ARG);
+    md.inertia = 0.25; /* exactly zero about the centre */
+    assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_ERR_ARG);
+    md.mass = 0.0;
+    md.inertia = 1.0;
+    assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_ERR_ARG);
+    md.mass = NAN;
+    assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_ERR_ARG);
+    md.mass = 1.0;
+    md.inertia = -1.0;
+    assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_set_mass_data(b, NULL), B2S_ERR_ARG);
+    md.inertia = 1.0;
+    assert_int_equal(b2s_body_set_mass_data(st, &md), B2S_ERR_STATE);
+
+    /* forces, velocities, transforms */
+    assert_int_equal(b2s_body_apply_force_to_center(b, v2(NAN, 0), true), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_apply_force(b, v2(1, 0), v2(0, INFINITY), true), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_apply_torque(b, NAN, true), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_apply_torque(st, 1.0, true), B2S_ERR_STATE);
+    assert_int_equal(b2s_body_apply_linear_impulse_to_center(st, v2(1, 0), true), B2S_ERR_STATE);
+    assert_int_equal(b2s_body_set_velocity(st, v2(1, 0), 0.0), B2S_ERR_STATE);
+    assert_int_equal(b2s_body_set_velocity(b, v2(1, 0), NAN), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_set_transform(b, v2(0, NAN), 0.0), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_get_world_point(b, v2(0, 0), NULL), B2S_ERR_ARG);
+
+    /* joints */
+    b2sRevoluteDef rd = b2s_revolute_default_def();
+    rd.body_a = b;
+    rd.body_b = b;
+    assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
+    rd.body_b = st;
+    rd.enable_limit = true;
+    rd.lower_angle = 1.0;
+    rd.upper_angle = -1.0;
+    assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
+    rd.lower_angle = -1.0;
+    rd.upper_angle = 1.0;
+    rd.max_motor_torque = -1.0;
+    assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
+    rd.max_motor_torque = 1.0;
+    rd.anchor.x = NAN;
+    assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
+    assert_true(b2s_revolute_create(NULL, err, sizeof err).id == 0);
+    b2sWorld other = make_world(1.0, -G, true);
+    rd.anchor.x = 0.0;
+    rd.body_b = make_body(other, B2S_BODY_DYNAMIC, 0, 0);
+    err[0] = 0;
+    assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
+    assert_non_null(strstr(err, "different worlds"));
+    rd.body_b = st;
+    b2sJoint j = b2s_revolute_create(&rd, err, sizeof err);
+    assert_true(j.id != 0);
+    assert_int_equal(b2s_revolute_set_limits(j, true, 1.0, 0.0), B2S_ERR_ARG);
+    assert_int_equal(b2s_revolute_set_motor(j, true, NAN, 1.0), B2S_ERR_ARG);
+    assert_int_equal(b2s_revolute_set_motor(j, true, 1.0, -1.0), B2S_ERR_ARG);
+    assert_int_equal(b2s_revolute_get_angle(j, NULL), B2S_ERR_ARG);
+
+    /* contacts */
+    b2sContactInfo ci[2];
+    assert_int_equal(b2s_body_get_contacts(b, NULL, 2), B2S_ERR_ARG);
+    assert_int_equal(b2s_body_get_contacts(b, ci, -1), B2S_ERR_ARG);
+
+    /* after all that refusing, the world still steps */
+    step_n(w, 1e-3, 10);
+    assert_int_equal(b2s_world_destroy(other), B2S_OK);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+/* Mass data round trip, and its meaning: the inertia is about the body origin. */
+static void test_mass_data(void **state)
+{
+    (void)state;
+    const double scales[] = {1.0, 10.0, 0.25};
+    for (int k = 0; k < 3; ++k) {
+        b2sWorld w = make_world(scales[k], 0.0, false);
+        b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 1.0, 2.0);
+        /* from a circle fixture: m = rho pi r^2, I(origin) = m (r^2 / 2 + |c|^2) */
+        b2sFixtureDef fd = b2s_fixture_default_def();
+        fd.density = 10.0;
+        assert_true(b2s_fixture_create_circle(b, &fd, v2(0.2, 0.0), 0.1, NULL, 0).id != 0);
+        b2sMassData got;
+        assert_int_equal(b2s_body_get_mass_data(b, &got), B2S_OK);
+        const double m = 10.0 * M_PI * 0.01;
+        ASSERT_NEAR(got.mass, m, 1e-5 * m);
+        ASSERT_NEAR(got.center.x, 0.2, 1e-6);
+        ASSERT_NEAR(got.center.y, 0.0, 1e-6);
+        ASSERT_NEAR(got.inertia, m * (0.005 + 0.04), 1e-5 * m * 0.045);
+
+        /* set and get back */
+        b2sMassData md = {2.0, {0.1, 0.05}, 0.3};
+        assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_OK);
+        assert_int_equal(b2s_body_get_mass_data(b, &got), B2S_OK);
+        ASSERT_NEAR(got.mass, 2.0, 1e-6);
+        ASSERT_NEAR(got.center.x, 0.1, 1e-6);
+        ASSERT_NEAR(got.center.y, 0.05, 1e-6);
+        ASSERT_NEAR(got.inertia, 0.3, 1e-6);
+        b2sVec2 wc;
+        assert_int_equal(b2s_body_get_world_center(b, &wc), B2S_OK);
+        ASSERT_NEAR(wc.x, 1.1, 1e-6);
+        ASSERT_NEAR(wc.y, 2.05, 1e-6);
+
+        /* a torque T for one step dt changes omega by T dt / I_centre, I_centre = I - m |c|^2 */
+        const double ic = 0.3 - 2.0 * (0.01 + 0.0025), dt = 0.01, torque = 0.5;
+        assert_int_equal(b2s_body_apply_torque(b, torque, true), B2S_OK);
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
+        double omega;
+        b2sVec2 v = vel_of(b, &omega);
+        ASSERT_NEAR(omega, torque * dt / ic, 1e-5);
+        ASSERT_NEAR(v.x, 0.0, 1e-7);
+        /* the forces are cleared after the step */
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
+        vel_of(b, &omega);
+        ASSERT_NEAR(omega, torque * dt / ic, 1e-5);
+
+        /* reset goes back to the fixture's mass */
+        assert_int_equal(b2s_body_reset_mass_data(b), B2S_OK);
+        assert_int_equal(b2s_body_get_mass_data(b, &got), B2S_OK);
+        ASSERT_NEAR(got.mass, m, 1e-5 * m);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+/* Forces, impulses and their points of application, at two scales (checks the F*s, T*s^2,
+ * J*s, H*s^2 rules). */
+static void test_forces_and_impulses(void **state)
+{
+    (void)state;
+    const double scales[] = {1.0, 10.0};
+    for (int k = 0; k < 2; ++k) {
+        b2sWorld w = make_world(scales[k], 0.0, false);
+        b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 0.0, 0.0);
+        b2sMassData md = {2.0, {0.0, 0.0}, 0.5};
+        assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_OK);
+        const double dt = 0.01;
+        /* force (0, 4) N at (1, 0) m: dv = F dt / m, domega = (r x F) dt / I */
+        assert_int_equal(b2s_body_apply_force(b, v2(0, 4), v2(1, 0), true), B2S_OK);
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
+        double om;
+        b2sVec2 v = vel_of(b, &om);
+        ASSERT_NEAR(v.y, 4.0 * dt / 2.0, 1e-6);
+        ASSERT_NEAR(om, 4.0 * dt / 0.5, 1e-5);
+        /* linear impulse (3, 0) N s at the centre, angular impulse -0.2 N m s */
+        assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
+        assert_int_equal(b2s_body_apply_linear_impulse_to_center(b, v2(3, 0), true), B2S_OK);
+        assert_int_equal(b2s_body_apply_angular_impulse(b, -0.2, true), B2S_OK);
+        v = vel_of(b, &om);
+        ASSERT_NEAR(v.x, 1.5, 1e-6);
+        ASSERT_NEAR(om, -0.4, 1e-6);
+        /* impulse (1, 0) N s applied 0.5 m above the centre: dv = J / m and
+         * domega = (r x J) / I = (0 * 0 - 0.5 * 1) / 0.5 */
+        b2sVec2 c;
+        assert_int_equal(b2s_body_get_world_center(b, &c), B2S_OK);
+        assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
+        assert_int_equal(b2s_body_apply_linear_impulse(b, v2(1, 0), v2(c.x, c.y + 0.5), true),
+                         B2S_OK);
+        v = vel_of(b, &om);
+        ASSERT_NEAR(v.x, 0.5, 1e-6);
+        ASSERT_NEAR(om, -0.5 * 1.0 / 0.5, 1e-6);
+        /* force to the centre: no rotation */
+        assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
+        assert_int_equal(b2s_body_apply_force_to_center(b, v2(-10, 0), true), B2S_OK);
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
+        v = vel_of(b, &om);
+        ASSERT_NEAR(v.x, -10.0 * dt / 2.0, 1e-6);
+        ASSERT_NEAR(om, 0.0, 1e-9);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+static void test_frames_and_body_types(void **state)
+{
+    (void)state;
+    const double scales[] = {1.0, 10.0};
+    for (int k = 0; k < 2; ++k) {
+        b2sWorld w = make_world(scales[k], -G, false);
+        b2sBody b = make_body(w, B2S_BODY_STATIC, 1.0, 2.0);
+        assert_int_equal(b2s_body_set_transform(b, v2(1.0, 2.0), M_PI / 2), B2S_OK);
+        b2sVec2 p, q;
+        assert_int_equal(b2s_body_get_world_point(b, v2(1.0, 0.0), &p), B2S_OK);
+        ASSERT_NEAR(p.x, 1.0, 1e-6);
+        ASSERT_NEAR(p.y, 3.0, 1e-6);
+        assert_int_equal(b2s_body_get_local_point(b, p, &q), B2S_OK);
+        ASSERT_NEAR(q.x, 1.0, 1e-6);
+        ASSERT_NEAR(q.y, 0.0, 1e-6);
+        assert_int_equal(b2s_body_get_world_vector(b, v2(0.0, 2.0), &p), B2S_OK);
+        ASSERT_NEAR(p.x, -2.0, 1e-6);
+        ASSERT_NEAR(p.y, 0.0, 1e-6);
+        assert_int_equal(b2s_body_get_local_vector(b, p, &q), B2S_OK);
+        ASSERT_NEAR(q.x, 0.0, 1e-6);
+        ASSERT_NEAR(q.y, 2.0, 1e-6);
+        double a;
+        assert_int_equal(b2s_body_get_transform(b, &p, &a), B2S_OK);
+        ASSERT_NEAR(a, M_PI / 2, 1e-6);
+        b2sBodyType t;
+        assert_int_equal(b2s_body_get_type(b, &t), B2S_OK);
+        assert_int_equal(t, B2S_BODY_STATIC);
+        b2sWorld bw;
+        assert_int_equal(b2s_body_get_world(b, &bw), B2S_OK);
+        assert_int_equal(bw.id, w.id);
+
+        /* kinematic: moves at the set velocity, ignores gravity, has no mass */
+        b2sBodyDef bd = b2s_body_default_def();
+        bd.type = B2S_BODY_KINEMATIC;
+        bd.linear_velocity = v2(0.5, 0.0);
+        bd.angular_velocity = 1.0;
+        b2sBody kin = b2s_body_create(w, &bd, NULL, 0);
+        assert_true(kin.id != 0);
+        step_n(w, 1e-3, 1000);
+        assert_int_equal(b2s_body_get_transform(kin, &p, &a), B2S_OK);
+        ASSERT_NEAR(p.x, 0.5, 1e-4);
+        ASSERT_NEAR(p.y, 0.0, 1e-9);
+        ASSERT_NEAR(a, 1.0, 1e-4);
+        b2sMassData md;
+        assert_int_equal(b2s_body_get_mass_data(kin, &md), B2S_OK);
+        ASSERT_NEAR(md.mass, 0.0, 0.0);
+
+        /* fixed rotation and damping from the definition */
+        bd = b2s_body_default_def();
+        bd.type = B2S_BODY_DYNAMIC;
+        bd.fixed_rotation = true;
+        bd.linear_damping = 1.0;
+        bd.gravity_scale = 0.0;
+        bd.linear_velocity = v2(1.0, 0.0);
+        b2sBody d = b2s_body_create(w, &bd, NULL, 0);
+        b2sFixtureDef fd = b2s_fixture_default_def();
+        fd.density = 1.0;
+        assert_true(b2s_fixture_create_box(d, &fd, 0.1, 0.1, v2(0, 0), 0, NULL, 0).id != 0);
+        assert_int_equal(b2s_body_apply_torque(d, 5.0, true), B2S_OK);
+        step_n(w, 1e-3, 1000);
+        double om;
+        b2sVec2 v = vel_of(d, &om);
+        ASSERT_NEAR(om, 0.0, 0.0);
+        /* v /= (1 + h c) each step: (1 + 1e-3)^-1000 = 0.3681 */
+        ASSERT_NEAR(v.x, pow(1.0 + 1e-3, -1000.0), 1e-4);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+/* Revolute joint: angle = angle_b - angle_a - reference, speed = omega_b - omega_a; a motor
+ * reaches its speed; a motor holding a horizontal arm delivers m g L; the pin carries m g. */
+static void test_revolute_joint(void **state)
+{
+    (void)state;
+    const double scales[] = {1.0, 10.0};
+    for (int k = 0; k < 2; ++k) {
+        /* two free bodies in zero gravity, a motor between them */
+        b2sWorld w = make_world(scales[k], 0.0, false);
+        b2sBodyDef bd = b2s_body_default_def();
+        bd.type = B2S_BODY_DYNAMIC;
+        bd.angle = 0.3;
+        b2sBody a = b2s_body_create(w, &bd, NULL, 0);
+        bd.angle = -0.2;
+        bd.position = v2(0.5, 0.0);
+        b2sBody b = b2s_body_create(w, &bd, NULL, 0);
+        b2sFixtureDef fd = b2s_fixture_default_def();
+        fd.density = 5.0;
+        assert_true(b2s_fixture_create_box(a, &fd, 0.3, 0.1, v2(0, 0), 0, NULL, 0).id != 0);
+        assert_true(b2s_fixture_create_circle(b, &fd, v2(0, 0), 0.1, NULL, 0).id != 0);
+        b2sRevoluteDef rd = b2s_revolute_default_def();
+        rd.body_a = a;
+        rd.body_b = b;
+        rd.anchor = v2(0.25, 0.0);
+        rd.enable_motor = true;
+        rd.motor_speed = 3.0;
+        rd.max_motor_torque = 100.0;
+        b2sJoint j = b2s_revolute_create(&rd, NULL, 0);
+        assert_true(j.id != 0);
+        double ang;
+        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
+        ASSERT_NEAR(ang, 0.0, 1e-6);
+        for (int i = 0; i < 500; ++i) {
+            assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_OK);
+            double aa, ab, wa, wb, sp;
+            assert_int_equal(b2s_body_get_transform(a, NULL, &aa), B2S_OK);
+            assert_int_equal(b2s_body_get_transform(b, NULL, &ab), B2S_OK);
+            vel_of(a, &wa);
+            vel_of(b, &wb);
+            assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
+            assert_int_equal(b2s_revolute_get_speed(j, &sp), B2S_OK);
+            ASSERT_NEAR(ang, (ab - aa) - (-0.5), 1e-5);
+            ASSERT_NEAR(sp, wb - wa, 1e-5);
+            if (i > 50)
+                ASSERT_NEAR(sp, 3.0, 1e-3);
+        }
+        b2sVec2 pa, pb;
+        assert_int_equal(b2s_joint_get_anchors(j, &pa, &pb), B2S_OK);
+        ASSERT_NEAR(pa.x, pb.x, 1e-3);
+        ASSERT_NEAR(pa.y, pb.y, 1e-3);
+        b2sBody ja, jb;
+        assert_int_equal(b2s_joint_get_bodies(j, &ja, &jb), B2S_OK);
+        assert_true(ja.id == a.id && jb.id == b.id);
+        /* limits: a joint limited to [-0.1, 0.1] with the motor pushing stops at 0.1 */
+        assert_int_equal(b2s_revolute_set_limits(j, true, -0.1, 0.1), B2S_OK);
+        assert_int_equal(b2s_revolute_set_motor(j, true, 1.0, 5.0), B2S_OK);
+        assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
+        assert_int_equal(b2s_body_set_velocity(a, v2(0, 0), 0.0), B2S_OK);
+        step_n(w, 1e-3, 2000);
+        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
+        /* the motor had turned it to about 1.4 rad: the limit brings it back to 0.1 and holds */
+        ASSERT_NEAR(ang, 0.1, 0.02);
+        double sp;
+        assert_int_equal(b2s_revolute_get_speed(j, &sp), B2S_OK);
+        ASSERT_NEAR(sp, 0.0, 0.05);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+
+        /* a 2 kg bob on a 0.8 m arm held horizontal by a locked motor (speed 0) */
+        w = make_world(scales[k], -G, false);
+        b2sBody pivot = make_body(w, B2S_BODY_STATIC, 0.0, 1.0);
+        b2sBody bob = make_ball(w, 0.8, 1.0, 0.05, 2.0, 0.2, 0.0, NULL);
+        rd = b2s_revolute_default_def();
+        rd.body_a = pivot;
+        rd.body_b = bob;
+        rd.anchor = v2(0.0, 1.0);
+        rd.enable_motor = true;
+        rd.motor_speed = 0.0;
+        rd.max_motor_torque = 1000.0;
+        j = b2s_revolute_create(&rd, NULL, 0);
+        assert_true(j.id != 0);
+        step_n(w, 1e-3, 500);
+        double torque, rt;
+        b2sVec2 f;
+        assert_int_equal(b2s_revolute_get_motor_torque(j, &torque), B2S_OK);
+        assert_int_equal(b2s_joint_get_reaction(j, &f, &rt), B2S_OK);
+        ASSERT_NEAR(torque, 2.0 * G * 0.8, 0.01 * 2.0 * G * 0.8);
+        ASSERT_NEAR(rt, torque, 1e-3 * torque);
+        ASSERT_NEAR(f.x, 0.0, 0.01 * 2.0 * G);
+        ASSERT_NEAR(f.y, 2.0 * G, 0.01 * 2.0 * G);
+        /* motor off: it falls and swings */
+        assert_int_equal(b2s_revolute_set_motor(j, false, 0.0, 0.0), B2S_OK);
+        step_n(w, 1e-3, 300);
+        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
+        assert_true(ang < -0.5);
+        assert_int_equal(b2s_joint_destroy(j), B2S_OK);
+        assert_int_equal(b2s_world_joint_count(w), 0);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+/* A gate: a ball rests (and falls asleep) on a thin static gate above the floor; disabling the
+ * gate's collision drops it to the floor; enabling it again catches the ball again. Also plain
+ * category/mask filtering. */
+static void test_filter_gate(void **state)
+{
+    (void)state;
+    b2sWorld w = make_world(1.0, -G, true);
+    b2sFixture floor_f, gate_f, ball_f;
+    b2sBody floor_b = make_ground(w, 0.0, 0.5, &floor_f);
+    b2sBody gate = make_body(w, B2S_BODY_STATIC, 0.0, 1.0);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    gate_f = b2s_fixture_create_box(gate, &fd, 0.5, 0.02, v2(0, 0), 0, NULL, 0);
+    assert_true(gate_f.id != 0);
+    b2sBody ball = make_ball(w, 0.0, 1.3, 0.05, 0.2, 0.5, 0.0, &ball_f);
+    step_n(w, 1e-3, 2500);
+    assert_true(pos_of(ball).y > 1.0);
+    assert_true(b2s_body_count_contacts_with(ball, gate) >= 1);
+    assert_int_equal(b2s_body_count_contacts_with(ball, floor_b), 0);
+    assert_int_equal(b2s_body_is_awake(ball), 0); /* asleep on the gate */
+
+    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, false), B2S_OK);
+    assert_int_equal(b2s_fixture_is_collision_enabled(gate_f), 0);
+    step_n(w, 1e-3, 1000);
+    assert_true(pos_of(ball).y < 0.2);
+    assert_int_equal(b2s_body_count_contacts_with(ball, gate), 0);
+    assert_true(b2s_body_count_contacts_with(ball, floor_b) >= 1);
+
+    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, true), B2S_OK);
+    assert_int_equal(b2s_fixture_is_collision_enabled(gate_f), 1);
+    assert_int_equal(b2s_body_set_transform(ball, v2(0.0, 1.3), 0.0), B2S_OK);
+    assert_int_equal(b2s_body_set_velocity(ball, v2(0, 0), 0.0), B2S_OK);
+    step_n(w, 1e-3, 1000);
+    assert_true(pos_of(ball).y > 1.0);
+    assert_true(b2s_body_count_contacts_with(ball, gate) >= 1);
+
+    /* mask: the ball stops accepting the gate's category (1) but keeps the floor (2) */
+    b2sFilter floor_filter = {0x0002, 0xFFFF, 0};
+    assert_int_equal(b2s_fixture_set_filter(floor_f, floor_filter), B2S_OK);
+    b2sFilter ball_filter = {0x0004, 0x0002, 0};
+    assert_int_equal(b2s_fixture_set_filter(ball_f, ball_filter), B2S_OK);
+    step_n(w, 1e-3, 1000);
+    assert_true(pos_of(ball).y < 0.2);
+    assert_true(b2s_body_count_contacts_with(ball, floor_b) >= 1);
+    /* the stored filter is reported while collision is disabled, and restored after */
+    assert_int_equal(b2s_fixture_set_collision_enabled(ball_f, false), B2S_OK);
+    b2sFilter got;
+    assert_int_equal(b2s_fixture_get_filter(ball_f, &got), B2S_OK);
+    assert_true(got.category_bits == 0x0004 && got.mask_bits == 0x0002 && got.group_index == 0);
+    step_n(w, 1e-3, 500);
+    assert_true(pos_of(ball).y < -0.5); /* through the floor too */
+    assert_int_equal(b2s_fixture_set_collision_enabled(ball_f, true), B2S_OK);
+    assert_int_equal(b2s_fixture_get_filter(ball_f, &got), B2S_OK);
+    assert_true(got.category_bits == 0x0004 && got.mask_bits == 0x0002);
+    /* negative group: never collide, whatever the bits */
+    b2sBody b2 = make_ball(w, 3.0, 0.3, 0.05, 0.2, 0.5, 0.0, &ball_f);
+    b2sFilter neg = {0x0001, 0xFFFF, -3};
+    assert_int_equal(b2s_fixture_set_filter(ball_f, neg), B2S_OK);
+    floor_filter.group_index = -3;
+    assert_int_equal(b2s_fixture_set_filter(floor_f, floor_filter), B2S_OK);
+    step_n(w, 1e-3, 800);
+    assert_true(pos_of(b2).y < -0.5);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+/* A 1 kg ball with restitution e = 0.5 hits the floor at v: the contact query reports a normal
+ * impulse of m (1 + e) v (restitution acts on the approach speed at the start of the step). */
+static void test_contact_impulse(void **state)
+{
+    (void)state;
+    const double scales[] = {1.0, 10.0};
+    for (int k = 0; k < 2; ++k) {
+        const double m = 1.0, e = 0.5, r = 0.1, h = 1e-3;
+        b2sWorld w = make_world(scales[k], -G, false);
+        b2sFixture gf, bf;
+        b2sBody ground = make_ground(w, 0.0, 0.0, &gf);
+        b2sBody ball = make_ball(w, 0.0, 0.6, r, m, 0.0, e, &bf);
+        double v_before = 0.0, impulse = 0.0;
+        b2sContactInfo ci[4];
+        int hit_step = -1;
+        for (int i = 0; i < 2000 && hit_step < 0; ++i) {
+            v_before = vel_of(ball, NULL).y;
+            assert_int_equal(b2s_world_step(w, h, 8, 3), B2S_OK);
+            int n = b2s_body_get_contacts(ball, ci, 4);
+            assert_true(n >= 0);
+            if (n > 0 && ci[0].normal_impulse > 0.0) {
+                assert_int_equal(n, 1);
+                hit_step = i;
+                impulse = ci[0].normal_impulse;
+            }
+        }
+        assert_true(hit_step > 0);
+        const double v_in = -(v_before - G * h); /* approach speed inside the hit step */
+        assert_true(v_in > 3.0);
+        ASSERT_NEAR(impulse, m * (1.0 + e) * v_in, 0.03 * m * (1.0 + e) * v_in);
+        ASSERT_NEAR(vel_of(ball, NULL).y, e * v_in, 0.03 * v_in);
+        /* seen from the ball: the other body, both fixtures, the point, the normal downwards */
+        assert_int_equal(ci[0].other.id, ground.id);
+        assert_int_equal(ci[0].fixture.id, bf.id);
+        assert_int_equal(ci[0].other_fixture.id, gf.id);
+        assert_int_equal(ci[0].point_count, 1);
+        assert_false(ci[0].is_sensor);
+        ASSERT_NEAR(ci[0].normal.x, 0.0, 1e-6);
+        ASSERT_NEAR(ci[0].normal.y, -1.0, 1e-6);
+        ASSERT_NEAR(ci[0].point.x, 0.0, 1e-4);
+        ASSERT_NEAR(ci[0].point.y, 0.0, 0.012); /* the box has a 0.01/s m skin */
+        assert_true(ci[0].separation < 0.01 / scales[k]);
+        /* seen from the ground: same impulse, normal upwards */
+        assert_int_equal(b2s_body_get_contacts(ground, ci, 4), 1);
+        assert_int_equal(ci[0].other.id, ball.id);
+        ASSERT_NEAR(ci[0].normal.y, 1.0, 1e-6);
+        ASSERT_NEAR(ci[0].normal_impulse, impulse, 1e-9);
+        assert_int_equal(b2s_body_count_contacts_with(ground, ball), 1);
+        /* the count works without storage */
+        assert_int_equal(b2s_body_get_contacts(ball, NULL, 0), 1);
+        /* a sensor overlap is reported with no points and no impulse */
+        b2sFixtureDef fd = b2s_fixture_default_def();
+        fd.is_sensor = true;
+        assert_true(b2s_fixture_create_circle(ground, &fd, v2(2.0, 0.5), 0.3, NULL, 0).id != 0);
+        b2sBody probe = make_ball(w, 2.0, 0.9, 0.05, 0.1, 0.2, 0.0, NULL);
+        step_n(w, 1e-3, 200);
+        int n = b2s_body_get_contacts(probe, ci, 4);
+        bool saw_sensor = false;
+        for (int i = 0; i < n; ++i)
+            if (ci[i].is_sensor) {
+                saw_sensor = true;
+                assert_int_equal(ci[i].point_count, 0);
+                ASSERT_NEAR(ci[i].normal_impulse, 0.0, 0.0);
+            }
+        assert_true(saw_sensor);
+        assert_true(b2s_world_contact_count(w) >= 2);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+static void test_profile_and_counts(void **state)
+{
+    (void)state;
+    b2sWorld w = make_world(1.0, -G, false);
+    make_ground(w, 0.0, 0.5, NULL);
+    for (int i = 0; i < 20; ++i)
+        make_ball(w, -1.0 + 0.1 * i, 0.5 + 0.05 * i, 0.04, 0.1, 0.5, 0.2, NULL);
+    assert_int_equal(b2s_world_body_count(w), 21);
+    b2sProfile p;
+    assert_int_equal(b2s_world_get_profile(w, &p), B2S_OK);
+    assert_true(p.step_count == 0 && p.step_total_ms == 0.0);
+    step_n(w, 1e-3, 300);
+    assert_int_equal(b2s_world_get_profile(w, &p), B2S_OK);
+    assert_true(p.step_count == 300);
+    assert_true(p.step_ms >= 0.0 && p.step_total_ms >= p.step_ms);
+    assert_true(p.step_total_ms > 0.0);
+    assert_true(p.collide_ms >= 0.0 && p.solve_ms >= 0.0 && p.broadphase_ms >= 0.0);
+    assert_true(p.solve_ms <= p.step_ms + 1e-6);
+    assert_int_equal(b2s_world_get_profile(w, NULL), B2S_ERR_ARG);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+/* Fixtures come and go: destroying one updates the body's mass; a polygon and an edge collide. */
+static void test_fixture_lifecycle(void **state)
+{
+    (void)state;
+    b2sWorld w = make_world(1.0, -G, false);
+    b2sBody g = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    assert_true(b2s_fixture_create_edge(g, &fd, v2(-5, 0), v2(5, 0), NULL, 0).id != 0);
+    b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 0.0, 0.5);
+    fd.density = 2.0;
+    b2sVec2 hex[6];
+    for (int i = 0; i < 6; ++i)
+        hex[i] = v2(0.1 * cos(M_PI / 3 * i), 0.1 * sin(M_PI / 3 * i));
+    b2sFixture f1 = b2s_fixture_create_polygon(b, &fd, hex, 6, NULL, 0);
+    b2sFixture f2 = b2s_fixture_create_circle(b, &fd, v2(0.0, 0.2), 0.05, NULL, 0);
+    assert_true(f1.id != 0 && f2.id != 0);
+    b2sMassData md;
+    assert_int_equal(b2s_body_get_mass_data(b, &md), B2S_OK);
+    const double m_hex = 2.0 * 1.5 * sqrt(3.0) * 0.01, m_c = 2.0 * M_PI * 0.0025;
+    ASSERT_NEAR(md.mass, m_hex + m_c, 1e-5);
+    assert_int_equal(b2s_fixture_destroy(f2), B2S_OK);
+    assert_int_equal(b2s_fixture_destroy(f2), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_get_mass_data(b, &md), B2S_OK);
+    ASSERT_NEAR(md.mass, m_hex, 1e-5);
+    assert_int_equal(b2s_fixture_set_friction(f1, 0.9), B2S_OK);
+    assert_int_equal(b2s_fixture_set_restitution(f1, -1.0), B2S_ERR_ARG);
+    step_n(w, 1e-3, 1500);
+    /* the hexagon rests flat on the two-sided edge: centre at its apothem plus the skins */
+    ASSERT_NEAR(pos_of(b).y, 0.1 * sqrt(3.0) / 2.0 + 0.02, 0.01);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_version),
+        cmocka_unit_test(test_free_fall),
+        cmocka_unit_test(test_rolling_no_slip),
+        cmocka_unit_test(test_scale_invariance),
+        cmocka_unit_test(test_chain_winding),
+        cmocka_unit_test(test_open_chain_side),
+        cmocka_unit_test(test_stale_handles),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_mass_data),
+        cmocka_unit_test(test_forces_and_impulses),
+        cmocka_unit_test(test_frames_and_body_types),
+        cmocka_unit_test(test_revolute_joint),
+        cmocka_unit_test(test_filter_gate),
+        cmocka_unit_test(test_contact_impulse),
+        cmocka_unit_test(test_profile_and_counts),
+        cmocka_unit_test(test_fixture_lifecycle),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
