@@ -231,6 +231,7 @@ int b2s_body_get_type(b2sBody body, b2sBodyType *type);
 int b2s_body_get_transform(b2sBody body, b2sVec2 *position, double *angle);
 
 /// Teleport the body origin to position (m) with angle (rad). Contacts update at the next step.
+/// Wakes the body (Box2D would leave a sleeping body hanging where it was put).
 int b2s_body_set_transform(b2sBody body, b2sVec2 position, double angle);
 
 /// World position of the centre of mass, m.
@@ -240,14 +241,15 @@ int b2s_body_get_world_center(b2sBody body, b2sVec2 *center);
 int b2s_body_get_velocity(b2sBody body, b2sVec2 *linear, double *angular);
 
 /// Set the linear velocity of the centre of mass (m/s) and the angular velocity (rad/s).
-/// Ignored by Box2D for static bodies (returns B2S_ERR_STATE).
+/// Wakes the body. Static bodies cannot move (B2S_ERR_STATE).
 int b2s_body_set_velocity(b2sBody body, b2sVec2 linear, double angular);
 
 /// Velocity (m/s) of the material point of the body now at world point (m).
 int b2s_body_get_point_velocity(b2sBody body, b2sVec2 world_point, b2sVec2 *velocity);
 
 /// Apply a force (N, world frame) at a world point (m) until the end of the next step.
-/// Dynamic bodies only (others: B2S_ERR_STATE). wake: wake the body if it sleeps.
+/// Dynamic bodies only (others: B2S_ERR_STATE). wake: wake the body if it sleeps; with
+/// wake = false a sleeping body ignores the force (Box2D's rule, for all the apply functions).
 int b2s_body_apply_force(b2sBody body, b2sVec2 force, b2sVec2 point, bool wake);
 
 /// Apply a force (N, world frame) at the centre of mass until the end of the next step.
@@ -375,7 +377,8 @@ int b2s_fixture_destroy(b2sFixture fixture);
 /// The body a fixture is attached to.
 int b2s_fixture_get_body(b2sFixture fixture, b2sBody *body);
 
-/// Set the collision filter (takes effect at the next step; wakes the body).
+/// Set the collision filter (takes effect at the next step). Wakes the body and every body
+/// overlapping the fixture's bounding box.
 int b2s_fixture_set_filter(b2sFixture fixture, b2sFilter filter);
 
 /// The collision filter last set (also while collision is disabled).
@@ -383,7 +386,8 @@ int b2s_fixture_get_filter(b2sFixture fixture, b2sFilter *filter);
 
 /// Disable (false) or re-enable (true) all collision of a fixture, e.g. a gate that opens and
 /// closes: Box2D is given the filter {0, 0, 0} while disabled and the stored filter when enabled.
-/// Takes effect at the next step; wakes the body.
+/// Takes effect at the next step. Wakes the body and every body overlapping the fixture's
+/// bounding box (Box2D alone would leave a sleeping core inside a gate that closes on it).
 int b2s_fixture_set_collision_enabled(b2sFixture fixture, bool enabled);
 
 /// 1 if collision is enabled, 0 if disabled, or a negative b2sStatus.
@@ -447,7 +451,8 @@ int b2s_revolute_get_motor_torque(b2sJoint joint, double *torque);
 /// Motor on/off, target speed (rad/s) and largest torque (N m, >= 0). Wakes both bodies.
 int b2s_revolute_set_motor(b2sJoint joint, bool enable, double speed, double max_torque);
 
-/// Limit on/off and range (rad, lower <= upper). Wakes both bodies.
+/// Limit on/off and range (rad, lower <= upper). Wakes both bodies. Under load Box2D lets the
+/// angle pass a limit by up to its angular slop, 2 degrees (0.035 rad).
 int b2s_revolute_set_limits(b2sJoint joint, bool enable, double lower, double upper);
 
 /* ---------------------------------------------------------------- contacts */
@@ -462,7 +467,8 @@ typedef struct b2sContactInfo {
     b2sVec2 normal;         ///< unit, world frame, from this body towards the other (0 if none)
     double normal_impulse;  ///< N s, non-penetration impulse of the last step, summed over the
                             ///< points; it pushes the other body along +normal
-    double tangent_impulse; ///< N s, friction impulse of the last step, summed over the points
+    double tangent_impulse; ///< N s, friction impulse of the last step, summed over the points;
+                            ///< it pushes the other body along (normal.y, -normal.x)
     double separation;      ///< m, smallest separation of the points (negative = overlap)
     bool is_sensor;         ///< either fixture is a sensor
 } b2sContactInfo;

@@ -1,5 +1,7 @@
 #include "sim.h"
 
+#include "arm.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,12 +58,10 @@ static const ModelOps model_analytic = {
     .init = analytic_init,
     .step = analytic_step,
 };
-static const ModelOps model_arm = {
-    .name = "arm", .help = "Box2D arm rig (the thesis's Adams direct generic motion): not built yet"};
 static const ModelOps model_tubes = {
     .name = "tubes", .help = "Box2D tube network with gates and ports: not built yet"};
 
-const ModelOps *const sim_models[] = {&model_analytic, &model_arm, &model_tubes, NULL};
+const ModelOps *const sim_models[] = {&model_analytic, &arm_model_ops, &model_tubes, NULL};
 
 const ModelOps *sim_model_find(const char *name)
 {

@@ -1,0 +1,276 @@
+#include "arm.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "b2shim.h"
+
+/* Box2D's angles are counter-clockwise with y up; the thesis's theta grows as the ball rolls to
+ * +x, which is clockwise.  So theta = -(shell angle), phi = -(arm angle), gamma = phi - theta,
+ * and with the arm's core at body-local (0, -r) the core sits at centre + (-r sin phi, -r cos phi):
+ * exactly the `consistent` variant's kinematics (docs/models.md).
+ *
+ * Box2D keeps positions and angles in 32-bit floats.  So that long runs stay precise, the model
+ * accumulates theta and phi in doubles from each step's angle change, and every few metres moves
+ * the rig back to x = 0 (the floor is uniform) and its angles back to (-pi, pi], keeping the
+ * offsets in doubles. */
+
+#define ARM_RECENTRE_M 8.0  /* re-centre when the shell is this far from the origin, m */
+#define ARM_FLOOR_HALF 1e3  /* floor half-length, m */
+#define ARM_FRICTION 5.0    /* Coulomb coefficient shell/floor: ample for rolling without slip */
+/* Box2D works at 10 Box2D metres per metre here: its tolerances shrink to 0.5 mm.  An edge has a
+ * skin of two slops, a circle rests one slop deep in it, and friction holds the point midway
+ * between the circle's surface and the skin's (b2WorldManifold): 0.75 slop below the surface.
+ * A circle of radius R + slop/2 on a floor 1.5 slop below y = 0 therefore rides with its centre
+ * at height R and rolls on radius R, as the analytic model's shell does. */
+#define ARM_SCALE 10.0
+#define ARM_SLOP_M (0.005 / ARM_SCALE)
+#define ARM_VEL_ITERS 20
+#define ARM_POS_ITERS 10
+
+typedef struct Arm {
+    b2sWorld world;
+    b2sBody floor, shell, arm;
+    b2sJoint pin;
+    double x_offset;        ///< m: world x of the Box2D origin
+    double theta, phi;      ///< rad, accumulated in double
+    double last_shell_angle, last_arm_angle; ///< rad, Box2D angles after the last step
+    double box2d_s;         ///< wall-clock seconds inside b2s_world_step
+} Arm;
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double wrap_pi(double a)
+{
+    return a - 2.0 * M_PI * floor((a + M_PI) / (2.0 * M_PI));
+}
+
+static void arm_destroy(Sim *sim)
+{
+    Arm *m = sim->model_data;
+    if (!m)
+        return;
+    b2s_world_destroy(m->world);
+    free(m);
+    sim->model_data = NULL;
+}
+
+/* Puts the bodies where sim->q says, shell centre at x = R theta (the floor frame). */
+static int arm_place(Sim *sim, char *err, size_t errsz)
+{
+    Arm *m = sim->model_data;
+    const Robot *rb = &sim->robot;
+    double theta = sim->q[PL_THETA], td = sim->q[PL_THETA_DOT];
+    double phi = theta + sim->q[PL_GAMMA], pd = td + sim->q[PL_GAMMA_DOT];
+    double x = rb->R * theta;
+    m->x_offset = x - fmod(x, ARM_RECENTRE_M);
+    b2sVec2 c = {x - m->x_offset, rb->R};
+    b2sVec2 v = {rb->R * td, 0.0};
+    double sa = -wrap_pi(theta), aa = -wrap_pi(phi);
+    /* the arm's centre of mass is the core at centre + (-r sin phi, -r cos phi): its velocity is
+     * the centre's plus omega x that offset, with omega = -phi_dot */
+    b2sVec2 core_v = {v.x - pd * rb->r * cos(phi), pd * rb->r * sin(phi)};
+    int rc = b2s_body_set_transform(m->shell, c, sa);
+    rc |= b2s_body_set_velocity(m->shell, v, -td);
+    rc |= b2s_body_set_transform(m->arm, c, aa);
+    rc |= b2s_body_set_velocity(m->arm, core_v, -pd);
+    if (rc != 0) {
+        snprintf(err, errsz, "arm rig: cannot place the bodies");
+        return -1;
+    }
+    m->theta = theta;
+    m->phi = phi;
+    m->last_shell_angle = sa;
+    m->last_arm_angle = aa;
+    return 0;
+}
+
+static int arm_init(Sim *sim, char *err, size_t errsz)
+{
+    const Robot *rb = &sim->robot;
+    Arm *m = calloc(1, sizeof *m);
+    if (!m) {
+        snprintf(err, errsz, "out of memory");
+        return -1;
+    }
+    sim->model_data = m;
+    b2sWorldDef wd = b2s_world_default_def();
+    wd.gravity = (b2sVec2){0.0, -rb->g};
+    wd.allow_sleep = false;
+    wd.length_scale = ARM_SCALE;
+    m->world = b2s_world_create(&wd, err, errsz);
+    if (!m->world.id)
+        goto fail;
+
+    b2sBodyDef bd = b2s_body_default_def();
+    m->floor = b2s_body_create(m->world, &bd, err, errsz);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    fd.friction = ARM_FRICTION;
+    if (!m->floor.id ||
+        !b2s_fixture_create_edge(m->floor, &fd, (b2sVec2){-ARM_FLOOR_HALF, -1.5 * ARM_SLOP_M},
+                                 (b2sVec2){ARM_FLOOR_HALF, -1.5 * ARM_SLOP_M}, err, errsz).id)
+        goto fail;
+
+    bd.type = B2S_BODY_DYNAMIC;
+    bd.allow_sleep = false;
+    bd.position = (b2sVec2){0.0, rb->R};
+    m->shell = b2s_body_create(m->world, &bd, err, errsz);
+    fd.density = 1.0; /* replaced by the mass data below */
+    if (!m->shell.id || !b2s_fixture_create_circle(m->shell, &fd, (b2sVec2){0, 0}, rb->R + 0.5 * ARM_SLOP_M, err, errsz).id)
+        goto fail;
+    b2sMassData md = {.mass = rb->Ms, .center = {0, 0}, .inertia = rb->Is};
+    if (b2s_body_set_mass_data(m->shell, &md) != B2S_OK) {
+        snprintf(err, errsz, "arm rig: Box2D refused the shell's mass data");
+        goto fail;
+    }
+    /* the arm: no fixture, its mass is the core at (0, -r); inertia about the pivot */
+    m->arm = b2s_body_create(m->world, &bd, err, errsz);
+    if (!m->arm.id)
+        goto fail;
+    md = (b2sMassData){.mass = rb->mc, .center = {0, -rb->r}, .inertia = rb->Ic + rb->mc * rb->r * rb->r};
+    if (rb->Ic <= 0.0)
+        md.inertia *= 1.0 + 1e-9; /* Box2D needs a positive inertia about the centre */
+    if (b2s_body_set_mass_data(m->arm, &md) != B2S_OK) {
+        snprintf(err, errsz, "arm rig: Box2D refused the core's mass data (Ic = %g)", rb->Ic);
+        goto fail;
+    }
+    b2sRevoluteDef jd = b2s_revolute_default_def();
+    jd.body_a = m->shell;
+    jd.body_b = m->arm;
+    jd.anchor = (b2sVec2){0.0, rb->R};
+    m->pin = b2s_revolute_create(&jd, err, errsz);
+    if (!m->pin.id)
+        goto fail;
+    if (arm_place(sim, err, errsz) != 0)
+        goto fail;
+    return 0;
+fail:
+    arm_destroy(sim);
+    return -1;
+}
+
+static int arm_sync(Sim *sim, char *err, size_t errsz)
+{
+    /* the pin's reference angle is fixed at creation: rebuild so the joint stays consistent */
+    arm_destroy(sim);
+    return arm_init(sim, err, errsz);
+}
+
+static void arm_read(Sim *sim)
+{
+    Arm *m = sim->model_data;
+    double sa, aa, ws, wa;
+    b2s_body_get_transform(m->shell, NULL, &sa);
+    b2s_body_get_transform(m->arm, NULL, &aa);
+    b2s_body_get_velocity(m->shell, NULL, &ws);
+    b2s_body_get_velocity(m->arm, NULL, &wa);
+    m->theta -= wrap_pi(sa - m->last_shell_angle);
+    m->phi -= wrap_pi(aa - m->last_arm_angle);
+    m->last_shell_angle = sa;
+    m->last_arm_angle = aa;
+    sim->q[PL_THETA] = m->theta;
+    sim->q[PL_THETA_DOT] = -ws;
+    sim->q[PL_GAMMA] = m->phi - m->theta;
+    sim->q[PL_GAMMA_DOT] = -wa + ws;
+}
+
+static int arm_recentre(Arm *m)
+{
+    b2sVec2 c, v;
+    double sa, aa;
+    b2s_body_get_transform(m->shell, &c, &sa);
+    if (fabs(c.x) < ARM_RECENTRE_M && fabs(sa) < 4.0 * M_PI)
+        return 0;
+    double shift = ARM_RECENTRE_M * trunc(c.x / ARM_RECENTRE_M);
+    b2s_body_get_transform(m->arm, NULL, &aa);
+    double ws, wa;
+    b2sVec2 va;
+    b2s_body_get_velocity(m->shell, &v, &ws);
+    b2s_body_get_velocity(m->arm, &va, &wa);
+    c.x -= shift;
+    int rc = b2s_body_set_transform(m->shell, c, wrap_pi(sa));
+    rc |= b2s_body_set_transform(m->arm, c, wrap_pi(aa));
+    rc |= b2s_body_set_velocity(m->shell, v, ws);
+    rc |= b2s_body_set_velocity(m->arm, va, wa);
+    m->x_offset += shift;
+    m->last_shell_angle = wrap_pi(sa);
+    m->last_arm_angle = wrap_pi(aa);
+    return rc;
+}
+
+static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
+{
+    Arm *m = sim->model_data;
+    double zeta = sim->robot.zeta;
+    /* generalized forces Q_gamma = tau - zeta gamma_dot, Q_theta = -zeta theta_dot, as a torque
+     * T_c on the arm and T_s on the shell (clockwise positive): Q_gamma = T_c, Q_theta = T_s + T_c */
+    double tc = tau - zeta * sim->q[PL_GAMMA_DOT];
+    double ts = -tc - zeta * sim->q[PL_THETA_DOT];
+    int rc = b2s_body_apply_torque(m->arm, -tc, true);
+    rc |= b2s_body_apply_torque(m->shell, -ts, true);
+    double t0 = wall_s();
+    rc |= b2s_world_step(m->world, dt, ARM_VEL_ITERS, ARM_POS_ITERS);
+    m->box2d_s += wall_s() - t0;
+    if (rc != 0) {
+        snprintf(err, errsz, "arm rig: Box2D step failed");
+        return -1;
+    }
+    arm_read(sim);
+    if (arm_recentre(m) != 0) {
+        snprintf(err, errsz, "arm rig: re-centring failed");
+        return -1;
+    }
+    for (int i = 0; i < PL_N; i++) {
+        if (!isfinite(sim->q[i])) {
+            snprintf(err, errsz, "the arm rig diverged at t = %g s (try a smaller dt)", sim->t);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static void arm_fill(const Sim *sim, TmSample *s)
+{
+    const Arm *m = sim->model_data;
+    const Robot *rb = &sim->robot;
+    b2sVec2 c, v, cc, vc;
+    double ws, wa;
+    b2s_body_get_transform(m->shell, &c, NULL);
+    b2s_body_get_velocity(m->shell, &v, &ws);
+    b2s_body_get_world_center(m->arm, &cc);
+    b2s_body_get_velocity(m->arm, &vc, &wa);
+    s->v[TM_X] = c.x + m->x_offset;
+    s->v[TM_Y] = c.y;
+    s->v[TM_V] = v.x;
+    s->v[TM_XC] = cc.x + m->x_offset;
+    s->v[TM_YC] = cc.y;
+    /* energy measured from the rig's bodies, with the same zero as the analytic model's
+     * (shell centre at height R, core potential -mc g r cos phi) */
+    double ke = 0.5 * rb->Ms * (v.x * v.x + v.y * v.y) + 0.5 * rb->Is * ws * ws +
+                0.5 * rb->mc * (vc.x * vc.x + vc.y * vc.y) + 0.5 * rb->Ic * wa * wa;
+    double pe = rb->Ms * rb->g * (c.y - rb->R) + rb->mc * rb->g * (cc.y - rb->R);
+    s->v[TM_ENERGY] = ke + pe;
+}
+
+const ModelOps arm_model_ops = {
+    .name = "arm",
+    .help = "Box2D arm rig: the core on a massless arm, torque between arm and shell (Adams ch. 4.2.1)",
+    .init = arm_init,
+    .destroy = arm_destroy,
+    .step = arm_step,
+    .sync_state = arm_sync,
+    .fill = arm_fill,
+};
+
+double arm_box2d_seconds(const Sim *sim)
+{
+    return sim->model == &arm_model_ops && sim->model_data ? ((const Arm *)sim->model_data)->box2d_s : 0.0;
+}

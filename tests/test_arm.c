@@ -1,0 +1,160 @@
+/* The Box2D arm rig against the analytic `consistent` model: the project's cross-validation, as
+ * the thesis validated Simulink with Adams.  Also: energy of the frictionless rig, rolling without
+ * slip, state placement, and how far the published `thesis` variant is from the rig. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "arm.h"
+#include "sim.h"
+
+typedef struct Run {
+    int n;
+    double theta[1001], gamma[1001], x[1001], energy[1001], y[1001];
+} Run;
+
+static Run runs[3];
+
+/* Samples every 10 ms for `seconds`, with a drive pulse of `tau` for 1 s and friction zeta. */
+static void record(Run *out, const char *model, PlanarVariant variant, double tau, double zeta, double seconds)
+{
+    Sim sim;
+    char err[256];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    sim.cfg.variant = variant;
+    assert_int_equal(sim_set(&sim, "zeta", zeta == 0 ? "0" : "0.8", err, sizeof err), 0);
+    assert_true(sim.robot.zeta == zeta);
+    assert_int_equal(sim_set(&sim, "variant", variant == PLANAR_THESIS ? "thesis" : "consistent", err, sizeof err),
+                     0);
+    if (sim_set_model(&sim, model, err, sizeof err) != 0)
+        fail_msg("model %s: %s", model, err);
+    sim.drive = (Drive){.kind = DRIVE_PULSE, .value = tau, .t_on = 0.0, .t_off = 1.0};
+    out->n = (int)lround(seconds / 0.01);
+    for (int i = 0; i <= out->n; i++) {
+        if (i > 0)
+            assert_int_equal(sim_run(&sim, 0.01, err, sizeof err), SIM_OK);
+        TmSample s;
+        sim_sample(&sim, &s);
+        out->theta[i] = s.v[TM_THETA];
+        out->gamma[i] = s.v[TM_GAMMA];
+        out->x[i] = s.v[TM_X];
+        out->y[i] = s.v[TM_Y];
+        out->energy[i] = s.v[TM_ENERGY];
+    }
+    sim_free(&sim);
+}
+
+static void compare(const char *label, const Run *a, const Run *b, double rel_tol)
+{
+    double worst = 0.0, scale = 0.0;
+    for (int i = 0; i <= a->n; i++) {
+        worst = fmax(worst, fabs(a->theta[i] - b->theta[i]));
+        scale = fmax(scale, fabs(b->theta[i]));
+    }
+    print_message("%s: max |theta_rig - theta_analytic| = %.4g rad over 5 s (%.3f %% of max |theta| %.3f)\n", label,
+                  worst, 100 * worst / scale, scale);
+    assert_true(worst <= rel_tol * scale);
+}
+
+static void test_arm_tracks_analytic(void **state)
+{
+    (void)state;
+    const struct {
+        double tau, zeta;
+        const char *label;
+    } cases[] = {{1.0, 0.0, "Fig 4.4 (1 N m, no friction)"},
+                 {2.0, 0.0, "Fig 4.6a (2 N m)"},
+                 {1.0, 0.8, "Fig 4.8 (zeta 0.8)"}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        record(&runs[0], "arm", PLANAR_CONSISTENT, cases[k].tau, cases[k].zeta, 5.0);
+        record(&runs[1], "analytic", PLANAR_CONSISTENT, cases[k].tau, cases[k].zeta, 5.0);
+        /* at every sample, not only at the end */
+        compare(cases[k].label, &runs[0], &runs[1], 0.02);
+        for (int i = 0; i <= runs[0].n; i++)
+            assert_true(fabs(runs[0].gamma[i] - runs[1].gamma[i]) < 0.05 * (1 + fabs(runs[1].gamma[i])));
+    }
+}
+
+/* The published variant's sign of b is not what a real arm does: say how far it is. */
+static void test_thesis_variant_against_rig(void **state)
+{
+    (void)state;
+    record(&runs[0], "arm", PLANAR_CONSISTENT, 1.0, 0.0, 5.0);
+    record(&runs[2], "analytic", PLANAR_THESIS, 1.0, 0.0, 5.0);
+    double worst_t = 0, worst_g = 0;
+    for (int i = 0; i <= runs[0].n; i++) {
+        worst_t = fmax(worst_t, fabs(runs[0].theta[i] - runs[2].theta[i]));
+        worst_g = fmax(worst_g, fabs(runs[0].gamma[i] - runs[2].gamma[i]));
+    }
+    print_message("thesis variant vs rig, Fig 4.4 drive: max |d theta| = %.4f rad, max |d gamma| = %.4f rad\n",
+                  worst_t, worst_g);
+    /* visibly further from the rig than the consistent variant is */
+    record(&runs[1], "analytic", PLANAR_CONSISTENT, 1.0, 0.0, 5.0);
+    double worst_c = 0;
+    for (int i = 0; i <= runs[0].n; i++)
+        worst_c = fmax(worst_c, fabs(runs[0].gamma[i] - runs[1].gamma[i]));
+    assert_true(worst_g > 5 * worst_c);
+}
+
+static void test_arm_energy_and_rolling(void **state)
+{
+    (void)state;
+    Run *r = &runs[0];
+    record(r, "arm", PLANAR_CONSISTENT, 1.0, 0.0, 10.0);
+    double e1 = r->energy[100], worst = 0, slip = 0, bounce = 0;
+    for (int i = 100; i <= r->n; i++) /* after the pulse: no drive, no friction */
+        worst = fmax(worst, fabs(r->energy[i] - e1));
+    for (int i = 0; i <= r->n; i++) {
+        slip = fmax(slip, fabs(r->x[i] - 0.36 * r->theta[i]));
+        bounce = fmax(bounce, fabs(r->y[i] - 0.36));
+    }
+    print_message("frictionless rig over 9 s: energy drift %.3g J of %.3g J; slip %.3g m; |y - R| %.3g m\n", worst,
+                  fabs(e1), slip, bounce);
+    assert_true(worst < 5e-3 * fabs(e1));
+    assert_true(slip < 1e-3);
+    assert_true(bounce < 2e-4);
+}
+
+static void test_arm_state_placement(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, "arm", err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "gamma", 0.7, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "theta_dot", -1.0, err, sizeof err), 0);
+    TmSample s;
+    sim_sample(&sim, &s);
+    assert_true(fabs(s.v[TM_GAMMA] - 0.7) < 1e-6);
+    assert_true(fabs(s.v[TM_XC] - (s.v[TM_X] - 0.317 * sin(0.7))) < 1e-5);
+    assert_true(fabs(s.v[TM_YC] - (0.36 - 0.317 * cos(0.7))) < 1e-5);
+    assert_true(fabs(s.v[TM_V] + 0.36) < 1e-5);
+    /* one step later the state is continuous */
+    assert_int_equal(sim_run(&sim, 0.001, err, sizeof err), SIM_OK);
+    assert_true(fabs(sim.q[PL_GAMMA] - 0.7) < 0.01 && fabs(sim.q[PL_THETA_DOT] + 1.0) < 0.05);
+    /* switching back to the analytic model carries the state over */
+    double q[PL_N];
+    memcpy(q, sim.q, sizeof q);
+    assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+    assert_memory_equal(q, sim.q, sizeof q);
+    assert_true(arm_box2d_seconds(&sim) == 0.0);
+    sim_free(&sim);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_arm_tracks_analytic),
+        cmocka_unit_test(test_thesis_variant_against_rig),
+        cmocka_unit_test(test_arm_energy_and_rolling),
+        cmocka_unit_test(test_arm_state_placement),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
