@@ -52,6 +52,14 @@ EOT
     fi
 done
 
+# Fuzz seeds and inputs the fuzzer once found: any exit but a crash (0, 1 or 2) is fine.
+for f in tests/fuzz/seeds/* tests/fuzz/regress/*; do
+    [ -e "$f" ] || continue
+    n=$((n + 1))
+    (cd "$scratch" && "$bin" --headless "$top/$f" >/dev/null 2>&1); got=$?
+    case $got in 0|1|2) ;; *) echo "macro FAIL  $f crashed or hung (exit $got)"; fail=1 ;; esac
+done
+
 # Determinism: the same macro gives the same CSV, byte for byte.
 det="$scratch/det"; mkdir -p "$det"
 printf 'set zeta 0.3\ntorque step 0 0 0.5 3 step 1 0 1.5 -3\nlog a.csv every 0.002\nrun 4\n' > "$det/m.rr"

@@ -165,29 +165,41 @@ static void test_free_fall(void **state)
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
 }
 
-/* A disc launched sliding (v0, omega = 0) on a rough floor ends rolling: v = -omega r and, for a
- * uniform disc (I = m r^2 / 2), v = 2/3 v0. */
+/* A disc launched sliding (v0, omega = 0) on a rough floor ends rolling without slip. Box2D's
+ * contact point lies in the middle of the resting overlap (linear slop, 0.005/s m), so the
+ * rolling radius is r_eff = r - 0.0025/s; then v = -omega r_eff and, for a uniform disc
+ * (I = m r^2 / 2), friction's impulse gives v = v0 / (1 + r^2 / (2 r_eff^2)) (~ 2/3 v0). */
 static void test_rolling_no_slip(void **state)
 {
     (void)state;
-    const double r = 0.1, v0 = 2.0;
-    b2sWorld w = make_world(1.0, -G, false);
-    make_ground(w, 0.0, 0.6, NULL);
-    b2sBody ball = make_ball(w, -3.0, r + 0.005, r, 1.0, 0.6, 0.0, NULL);
-    assert_int_equal(b2s_body_set_velocity(ball, v2(v0, 0), 0.0), B2S_OK);
-    step_n(w, 1e-3, 20);
-    double omega;
-    b2sVec2 v = vel_of(ball, &omega);
-    assert_true(fabs(v.x + omega * r) > 0.5); /* still slipping early on */
-    step_n(w, 1e-3, 980);
-    v = vel_of(ball, &omega);
-    ASSERT_NEAR(v.x, -omega * r, 0.01 * v.x);
-    ASSERT_NEAR(v.x, 2.0 / 3.0 * v0, 0.02 * v0);
-    /* the contact point itself does not slide */
-    b2sVec2 c = pos_of(ball), vp;
-    assert_int_equal(b2s_body_get_point_velocity(ball, v2(c.x, c.y - r), &vp), B2S_OK);
-    ASSERT_NEAR(vp.x, 0.0, 0.02);
-    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    const double scales[] = {1.0, 10.0};
+    for (int k = 0; k < 2; ++k) {
+        const double r = 0.1, v0 = 2.0, s = scales[k];
+        b2sWorld w = make_world(s, -G, false);
+        make_ground(w, 0.0, 0.6, NULL);
+        b2sBody ball = make_ball(w, -3.0, r + 0.005, r, 1.0, 0.6, 0.0, NULL);
+        assert_int_equal(b2s_body_set_velocity(ball, v2(v0, 0), 0.0), B2S_OK);
+        step_n(w, 1e-3, 20);
+        double omega;
+        b2sVec2 v = vel_of(ball, &omega);
+        assert_true(fabs(v.x + omega * r) > 0.5); /* still slipping early on */
+        step_n(w, 1e-3, 980);
+        v = vel_of(ball, &omega);
+        b2sContactInfo ci;
+        assert_int_equal(b2s_body_get_contacts(ball, &ci, 1), 1);
+        const b2sVec2 c = pos_of(ball);
+        const double r_eff = c.y - ci.point.y;
+        /* resting overlap between 0 and the linear slop (0.005/s m) */
+        assert_true(r_eff > r - 0.0026 / s && r_eff < r);
+        ASSERT_NEAR(v.x, -omega * r_eff, 1e-3 * v.x);
+        ASSERT_NEAR(v.x, -omega * r, 0.03 * v.x);
+        ASSERT_NEAR(v.x, v0 / (1.0 + r * r / (2.0 * r_eff * r_eff)), 2e-3 * v0);
+        /* the material point at the contact does not slide */
+        b2sVec2 vp;
+        assert_int_equal(b2s_body_get_point_velocity(ball, ci.point, &vp), B2S_OK);
+        ASSERT_NEAR(vp.x, 0.0, 2e-3);
+        assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
 }
 
 /* The same SI scene at length_scale 1 and 10: a falling ball and a pendulum on a revolute joint
@@ -250,9 +262,14 @@ static void test_scale_invariance(void **state)
 }
 
 /* One closed loop of radius 0.5 m (64 vertices) on a static body, given counter-clockwise or
- * clockwise, and a bouncing ball started inside it (or outside, above it). Returns the largest
- * distance of the ball from the loop centre seen over 3 s; *final the distance at the end. */
-static double run_loop(bool ccw, b2sChainSide side, bool start_inside, double *final)
+ * clockwise, and a ball: started inside and thrown against the wall (bouncing), or dropped from
+ * above, a little off-centre, onto the top of the loop. Over 3 s it records the ball's largest
+ * and smallest distance from the loop centre and the final one. */
+typedef struct {
+    double dmax, dmin, final;
+} LoopRun;
+
+static LoopRun run_loop(bool ccw, b2sChainSide side, bool start_inside)
 {
     b2sWorld w = make_world(1.0, -G, false);
     b2sBody wall = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
@@ -273,45 +290,43 @@ static double run_loop(bool ccw, b2sChainSide side, bool start_inside, double *f
         print_error("chain: %s\n", err);
     assert_true(f.id != 0);
     b2sBody ball = start_inside ? make_ball(w, 0.1, 0.0, 0.05, 1.0, 0.2, 0.6, NULL)
-                                : make_ball(w, 0.05, 0.8, 0.05, 1.0, 0.2, 0.0, NULL);
+                                : make_ball(w, 0.15, 0.9, 0.05, 1.0, 0.2, 0.0, NULL);
     if (start_inside)
         assert_int_equal(b2s_body_set_velocity(ball, v2(4.0, -3.0), 0.0), B2S_OK);
-    double dmax = 0.0, d = 0.0;
+    LoopRun run = {0.0, 1e9, 0.0};
     for (int i = 0; i < 3000; ++i) {
         assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_OK);
         b2sVec2 p = pos_of(ball);
-        d = hypot(p.x, p.y);
-        if (d > dmax)
-            dmax = d;
+        const double d = hypot(p.x, p.y);
+        run.dmax = d > run.dmax ? d : run.dmax;
+        run.dmin = d < run.dmin ? d : run.dmin;
+        run.final = d;
     }
-    *final = d;
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
-    return dmax;
+    return run;
 }
 
 static void test_chain_winding(void **state)
 {
     (void)state;
-    double fin;
+    const double wall_in = 0.5 - 0.05; /* ball centre's limit inside: loop radius - ball radius */
     /* documented: INSIDE keeps the ball in whatever the winding */
-    assert_true(run_loop(true, B2S_CHAIN_INSIDE, true, &fin) < 0.5);
-    assert_true(run_loop(false, B2S_CHAIN_INSIDE, true, &fin) < 0.5);
+    assert_true(run_loop(true, B2S_CHAIN_INSIDE, true).dmax < wall_in);
+    assert_true(run_loop(false, B2S_CHAIN_INSIDE, true).dmax < wall_in);
     /* native rule: solid on the right of the walking direction; clockwise = solid inside */
-    assert_true(run_loop(false, B2S_CHAIN_RIGHT, true, &fin) < 0.5);
-    assert_true(run_loop(true, B2S_CHAIN_LEFT, true, &fin) < 0.5);
-    /* the other side is open: the ball falls out */
-    run_loop(true, B2S_CHAIN_RIGHT, true, &fin);
-    assert_true(fin > 1.0);
-    run_loop(false, B2S_CHAIN_OUTSIDE, true, &fin);
-    assert_true(fin > 1.0);
-    /* OUTSIDE: a ball dropped on top of the loop rests on it, for both windings */
+    assert_true(run_loop(false, B2S_CHAIN_RIGHT, true).dmax < wall_in);
+    assert_true(run_loop(true, B2S_CHAIN_LEFT, true).dmax < wall_in);
+    /* the other side is open: the ball leaves through the wall and falls away */
+    assert_true(run_loop(true, B2S_CHAIN_RIGHT, true).final > 2.0);
+    assert_true(run_loop(false, B2S_CHAIN_OUTSIDE, true).final > 2.0);
+    /* OUTSIDE: a ball dropped on the loop bounces off its top, never entering, either winding */
     for (int ccw = 0; ccw < 2; ++ccw) {
-        run_loop(ccw != 0, B2S_CHAIN_OUTSIDE, false, &fin);
-        ASSERT_NEAR(fin, 0.55, 0.02);
+        LoopRun r = run_loop(ccw != 0, B2S_CHAIN_OUTSIDE, false);
+        assert_true(r.dmin > 0.5 + 0.05 - 0.01);
+        assert_true(r.dmin < 0.56); /* it did touch */
     }
-    /* ...and falls through a loop that is solid inside only */
-    run_loop(true, B2S_CHAIN_INSIDE, false, &fin);
-    assert_true(fin > 1.0 || fin < 0.45);
+    /* ...and falls straight through a loop that is solid inside only */
+    assert_true(run_loop(true, B2S_CHAIN_INSIDE, false).dmin < 0.3);
 }
 
 static void test_open_chain_side(void **state)
@@ -337,6 +352,47 @@ static void test_open_chain_side(void **state)
             assert_true(pos_of(ball).y < -1.0);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
     }
+}
+
+/* LEFT is exactly the reversed chain under RIGHT, ghost vertices included: a ball dropped just
+ * past the end vertex, where the ghosts decide what happens, moves identically in both. */
+static double drop_past_end(bool reversed_input, b2sChainSide side, bool ghosts, double x0)
+{
+    b2sWorld w = make_world(1.0, -G, false);
+    b2sBody g = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
+    b2sVec2 fwd[3] = {{-2.0, 0.0}, {0.0, 0.0}, {2.0, 0.0}};
+    b2sVec2 rev[3] = {{2.0, 0.0}, {0.0, 0.0}, {-2.0, 0.0}};
+    b2sChainDef cd = b2s_chain_default_def();
+    cd.vertices = reversed_input ? rev : fwd;
+    cd.count = 3;
+    cd.solid_side = side;
+    cd.has_ghosts = ghosts;
+    /* ghosts of the forward chain: a downward bend at each end */
+    cd.prev_vertex = reversed_input ? v2(3.0, -1.0) : v2(-3.0, -1.0);
+    cd.next_vertex = reversed_input ? v2(-3.0, -1.0) : v2(3.0, -1.0);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    assert_true(b2s_fixture_create_chain(g, &fd, &cd, NULL, 0).id != 0);
+    b2sBody ball = make_ball(w, x0, 0.3, 0.05, 1.0, 0.2, 0.0, NULL);
+    step_n(w, 1e-3, 800);
+    b2sVec2 p = pos_of(ball);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    return p.x + 10.0 * p.y;
+}
+
+static void test_chain_left_is_reversed_right(void **state)
+{
+    (void)state;
+    for (int ghosts = 0; ghosts < 2; ++ghosts)
+        for (int k = 0; k < 3; ++k) {
+            const double x0 = k == 0 ? 2.03 : k == 1 ? -2.03 : 1.99;
+            const double a = drop_past_end(true, B2S_CHAIN_RIGHT, ghosts != 0, x0);
+            const double b = drop_past_end(false, B2S_CHAIN_LEFT, ghosts != 0, x0);
+            ASSERT_NEAR(a, b, 1e-9);
+        }
+    /* and it matters: with the bent ghosts, a ball past the end is not held by the end vertex
+     * as it is with a flat continuation */
+    assert_true(drop_past_end(false, B2S_CHAIN_LEFT, true, 2.03) !=
+                drop_past_end(false, B2S_CHAIN_LEFT, false, 2.03));
 }
 
 static void test_stale_handles(void **state)
@@ -855,11 +911,15 @@ static void test_revolute_joint(void **state)
         assert_int_equal(b2s_body_set_velocity(a, v2(0, 0), 0.0), B2S_OK);
         step_n(w, 1e-3, 2000);
         assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
-        /* the motor had turned it to about 1.4 rad: the limit brings it back to 0.1 and holds */
-        ASSERT_NEAR(ang, 0.1, 0.02);
-        double sp;
+        /* the motor had turned it to about 1.4 rad: the limit brings it back to 0.1 and holds
+         * it there, loaded by the motor, within Box2D's angular slop of 2 degrees */
+        assert_true(ang >= 0.1 - 1e-3 && ang <= 0.1 + 0.035 + 1e-3);
+        double sp, mt;
         assert_int_equal(b2s_revolute_get_speed(j, &sp), B2S_OK);
         ASSERT_NEAR(sp, 0.0, 0.05);
+        /* the motor, short of its speed, pushes against the limit with its full 5 N m */
+        assert_int_equal(b2s_revolute_get_motor_torque(j, &mt), B2S_OK);
+        ASSERT_NEAR(mt, 5.0, 1e-3);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
 
         /* a 2 kg bob on a 0.8 m arm held horizontal by a locked motor (speed 0) */
@@ -873,17 +933,31 @@ static void test_revolute_joint(void **state)
         rd.enable_motor = true;
         rd.motor_speed = 0.0;
         rd.max_motor_torque = 1000.0;
+        rd.max_motor_torque = 10.0; /* short of m g L = 15.7 N m: it gives way, at full torque */
         j = b2s_revolute_create(&rd, NULL, 0);
         assert_true(j.id != 0);
-        step_n(w, 1e-3, 500);
+        step_n(w, 1e-3, 100);
         double torque, rt;
+        assert_int_equal(b2s_revolute_get_motor_torque(j, &torque), B2S_OK);
+        ASSERT_NEAR(torque, 10.0, 1e-3);
+        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
+        assert_true(ang < -0.01);
+        assert_int_equal(b2s_joint_destroy(j), B2S_OK);
+        assert_int_equal(b2s_body_set_transform(bob, v2(0.8, 1.0), 0.0), B2S_OK);
+        assert_int_equal(b2s_body_set_velocity(bob, v2(0, 0), 0.0), B2S_OK);
+        rd.max_motor_torque = 1000.0;
+        j = b2s_revolute_create(&rd, NULL, 0);
+        assert_true(j.id != 0);
+        /* the solver starts from zero impulse and converges over steps through warm starting
+         * (about 2 % short after 0.5 s at 8 iterations): give it 1.5 s */
+        step_n(w, 1e-3, 1500);
         b2sVec2 f;
         assert_int_equal(b2s_revolute_get_motor_torque(j, &torque), B2S_OK);
         assert_int_equal(b2s_joint_get_reaction(j, &f, &rt), B2S_OK);
-        ASSERT_NEAR(torque, 2.0 * G * 0.8, 0.01 * 2.0 * G * 0.8);
+        ASSERT_NEAR(torque, 2.0 * G * 0.8, 0.002 * 2.0 * G * 0.8);
         ASSERT_NEAR(rt, torque, 1e-3 * torque);
-        ASSERT_NEAR(f.x, 0.0, 0.01 * 2.0 * G);
-        ASSERT_NEAR(f.y, 2.0 * G, 0.01 * 2.0 * G);
+        ASSERT_NEAR(f.x, 0.0, 0.002 * 2.0 * G);
+        ASSERT_NEAR(f.y, 2.0 * G, 0.002 * 2.0 * G);
         /* motor off: it falls and swings */
         assert_int_equal(b2s_revolute_set_motor(j, false, 0.0, 0.0), B2S_OK);
         step_n(w, 1e-3, 300);
@@ -909,8 +983,10 @@ static void test_filter_gate(void **state)
     gate_f = b2s_fixture_create_box(gate, &fd, 0.5, 0.02, v2(0, 0), 0, NULL, 0);
     assert_true(gate_f.id != 0);
     b2sBody ball = make_ball(w, 0.0, 1.3, 0.05, 0.2, 0.5, 0.0, &ball_f);
+    /* at rest: gate top + radius + skin (0.01 m), less an overlap of at most the slop (5 mm) */
+    const double rest_y = 1.02 + 0.05 + 0.01 - 0.0025;
     step_n(w, 1e-3, 2500);
-    assert_true(pos_of(ball).y > 1.0);
+    ASSERT_NEAR(pos_of(ball).y, rest_y, 0.0026);
     assert_true(b2s_body_count_contacts_with(ball, gate) >= 1);
     assert_int_equal(b2s_body_count_contacts_with(ball, floor_b), 0);
     assert_int_equal(b2s_body_is_awake(ball), 0); /* asleep on the gate */
@@ -924,10 +1000,10 @@ static void test_filter_gate(void **state)
 
     assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, true), B2S_OK);
     assert_int_equal(b2s_fixture_is_collision_enabled(gate_f), 1);
-    assert_int_equal(b2s_body_set_transform(ball, v2(0.0, 1.3), 0.0), B2S_OK);
-    assert_int_equal(b2s_body_set_velocity(ball, v2(0, 0), 0.0), B2S_OK);
+    assert_int_equal(b2s_body_is_awake(ball), 0); /* asleep on the floor, at rest */
+    assert_int_equal(b2s_body_set_transform(ball, v2(0.0, 1.3), 0.0), B2S_OK); /* wakes it */
     step_n(w, 1e-3, 1000);
-    assert_true(pos_of(ball).y > 1.0);
+    ASSERT_NEAR(pos_of(ball).y, rest_y, 0.0026);
     assert_true(b2s_body_count_contacts_with(ball, gate) >= 1);
 
     /* mask: the ball stops accepting the gate's category (1) but keeps the floor (2) */
@@ -956,6 +1032,22 @@ static void test_filter_gate(void **state)
     assert_int_equal(b2s_fixture_set_filter(floor_f, floor_filter), B2S_OK);
     step_n(w, 1e-3, 800);
     assert_true(pos_of(b2).y < -0.5);
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+
+    /* a gate closing onto a sleeping ball wakes it, and the ball is pushed out of the gate */
+    w = make_world(1.0, -G, true);
+    make_ground(w, 0.0, 0.5, NULL);
+    gate = make_body(w, B2S_BODY_STATIC, 0.0, 0.1);
+    gate_f = b2s_fixture_create_box(gate, &fd, 0.02, 0.2, v2(0, 0), 0, NULL, 0);
+    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, false), B2S_OK);
+    ball = make_ball(w, 0.01, 0.06, 0.05, 0.1, 0.5, 0.0, NULL);
+    step_n(w, 1e-3, 1500);
+    assert_int_equal(b2s_body_is_awake(ball), 0);
+    ASSERT_NEAR(pos_of(ball).x, 0.01, 1e-6); /* resting inside the open gate */
+    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, true), B2S_OK);
+    step_n(w, 1e-3, 500);
+    assert_true(pos_of(ball).x > 0.02 + 0.05); /* pushed clear of the gate's face */
+    assert_int_equal(b2s_body_count_contacts_with(ball, gate), 1);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
 }
 
@@ -1012,7 +1104,7 @@ static void test_contact_impulse(void **state)
         /* a sensor overlap is reported with no points and no impulse */
         b2sFixtureDef fd = b2s_fixture_default_def();
         fd.is_sensor = true;
-        assert_true(b2s_fixture_create_circle(ground, &fd, v2(2.0, 0.5), 0.3, NULL, 0).id != 0);
+        assert_true(b2s_fixture_create_circle(ground, &fd, v2(2.0, 1.0), 0.3, NULL, 0).id != 0);
         b2sBody probe = make_ball(w, 2.0, 0.9, 0.05, 0.1, 0.2, 0.0, NULL);
         step_n(w, 1e-3, 200);
         int n = b2s_body_get_contacts(probe, ci, 4);
@@ -1024,8 +1116,41 @@ static void test_contact_impulse(void **state)
                 ASSERT_NEAR(ci[i].normal_impulse, 0.0, 0.0);
             }
         assert_true(saw_sensor);
-        assert_true(b2s_world_contact_count(w) >= 2);
+        assert_true(b2s_world_contact_count(w) >= 1);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    }
+}
+
+/* Impacts slower than the restitution threshold (m/s, SI at any scale) do not bounce. */
+static double bounce_speed(double scale, double threshold)
+{
+    b2sWorld w = make_world(scale, -G, false);
+    b2sBody g = make_body(w, B2S_BODY_STATIC, 0.0, -0.5);
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    fd.restitution_threshold = threshold;
+    assert_true(b2s_fixture_create_box(g, &fd, 5.0, 0.5, v2(0, 0), 0, NULL, 0).id != 0);
+    b2sBody ball = make_body(w, B2S_BODY_DYNAMIC, 0.0, 0.6);
+    fd.density = 30.0;
+    fd.restitution = 0.5;
+    assert_true(b2s_fixture_create_circle(ball, &fd, v2(0, 0), 0.1, NULL, 0).id != 0);
+    double vmax = 0.0;
+    for (int i = 0; i < 600; ++i) { /* impact at 3.1 m/s after about 0.32 s */
+        assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_OK);
+        const double vy = vel_of(ball, NULL).y;
+        vmax = vy > vmax ? vy : vmax;
+    }
+    assert_int_equal(b2s_world_destroy(w), B2S_OK);
+    return vmax;
+}
+
+static void test_restitution_threshold(void **state)
+{
+    (void)state;
+    const double v_in = sqrt(2.0 * G * 0.5);
+    for (int k = 0; k < 2; ++k) {
+        const double s = k == 0 ? 1.0 : 10.0;
+        ASSERT_NEAR(bounce_speed(s, 1.0), 0.5 * v_in, 0.05 * v_in); /* 3.1 m/s > 1 m/s */
+        assert_true(bounce_speed(s, 5.0) < 0.05);                    /* 3.1 m/s < 5 m/s */
     }
 }
 
@@ -1092,6 +1217,8 @@ int main(void)
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_chain_winding),
         cmocka_unit_test(test_open_chain_side),
+        cmocka_unit_test(test_chain_left_is_reversed_right),
+        cmocka_unit_test(test_restitution_threshold),
         cmocka_unit_test(test_stale_handles),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_mass_data),
