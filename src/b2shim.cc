@@ -351,6 +351,16 @@ bool fixture_def_ok(const b2sFixtureDef *fd, double s, char *err, size_t errsz)
     return true;
 }
 
+// The raw value of an enum field written by C code: C may store any int there, and loading an
+// out-of-range value as the C++ enum type is undefined, so copy the bytes instead.
+template <typename E> unsigned enum_raw(const E &e)
+{
+    static_assert(sizeof(E) == sizeof(unsigned), "enum is not int-sized");
+    unsigned v;
+    std::memcpy(&v, &e, sizeof v);
+    return v;
+}
+
 b2Filter to_filter(b2sFilter f)
 {
     b2Filter r;
@@ -715,9 +725,9 @@ b2sBody b2s_body_create(b2sWorld world, const b2sBodyDef *def, char *err, size_t
         return none;
     }
     const double s = w->scale;
-    const int type = static_cast<int>(def->type);
-    if (type < B2S_BODY_STATIC || type > B2S_BODY_DYNAMIC) {
-        set_err(err, errsz, "unknown body type %d", type);
+    const unsigned type = enum_raw(def->type);
+    if (type > B2S_BODY_DYNAMIC) {
+        set_err(err, errsz, "unknown body type %d", static_cast<int>(type));
         return none;
     }
     if (!vec_ok(def->position, s) || !num_ok(def->angle)) {
@@ -1288,9 +1298,9 @@ b2sFixture b2s_fixture_create_chain(b2sBody body, const b2sFixtureDef *def,
         set_err(err, errsz, "chain definition is NULL");
         return null_fixture();
     }
-    const int side = static_cast<int>(chain->solid_side);
-    if (side < B2S_CHAIN_RIGHT || side > B2S_CHAIN_OUTSIDE) {
-        set_err(err, errsz, "unknown chain side %d", side);
+    const unsigned side = enum_raw(chain->solid_side);
+    if (side > B2S_CHAIN_OUTSIDE) {
+        set_err(err, errsz, "unknown chain side %d", static_cast<int>(side));
         return null_fixture();
     }
     const int min_count = chain->loop ? 3 : 2;
@@ -1333,18 +1343,13 @@ b2sFixture b2s_fixture_create_chain(b2sBody body, const b2sFixtureDef *def,
         // Right-hand side solid: a clockwise loop is solid inside, a counter-clockwise outside.
         reverse = side == B2S_CHAIN_INSIDE ? ccw : !ccw;
     }
-    if (ok && !chain->loop) {
-        if (chain->has_ghosts) {
-            if (!vec_ok(chain->prev_vertex, s) || !vec_ok(chain->next_vertex, s)) {
-                set_err(err, errsz, "ghost vertices must be finite");
-                ok = false;
-            } else {
-                prev = to_b2(chain->prev_vertex, s);
-                next = to_b2(chain->next_vertex, s);
-            }
+    if (ok && !chain->loop && chain->has_ghosts) {
+        if (!vec_ok(chain->prev_vertex, s) || !vec_ok(chain->next_vertex, s)) {
+            set_err(err, errsz, "ghost vertices must be finite");
+            ok = false;
         } else {
-            prev = v[0] + (v[0] - v[1]);
-            next = v[n - 1] + (v[n - 1] - v[n - 2]);
+            prev = to_b2(chain->prev_vertex, s);
+            next = to_b2(chain->next_vertex, s);
         }
     }
     if (ok && reverse) {
@@ -1356,6 +1361,14 @@ b2sFixture b2s_fixture_create_chain(b2sBody body, const b2sFixtureDef *def,
         b2Vec2 t = prev;
         prev = next;
         next = t;
+    }
+    if (ok && !chain->loop && !chain->has_ghosts) {
+        // Free ends: each ghost makes a right-angle bend towards the open (left) side, so that
+        // Box2D treats the end vertices as convex corners that collide, instead of as joints to
+        // a wall that goes on (which lets a shape just past the end slip by).
+        const b2Vec2 d0 = v[1] - v[0], d1 = v[n - 1] - v[n - 2];
+        prev = v[0] + b2Vec2(-d0.y, d0.x);
+        next = v[n - 1] + b2Vec2(-d1.y, d1.x);
     }
     for (int i = 1; i < n && ok; ++i)
         if (!far_enough(v[i - 1], v[i])) {

@@ -42,6 +42,8 @@
  * Box2D is tuned for moving objects of 0.1..10 Box2D metres. Example: a 2 cm core in a tube with
  * 3 mm clearance needs s >= 10 (skin 1 mm SI, slop 0.5 mm SI); at s = 1 the 1 cm skin of the tube
  * walls alone is wider than the clearance. The largest rotation per step is pi/2 at any scale.
+ * A resting contact overlaps the skin by up to the slop, and Box2D puts the contact point (where
+ * friction acts) midway in the overlap: a circle of radius r rolls on radius r - slop/2 or so.
  *
  * Chain winding rule (Box2D 2.4 chains are one-sided): walking along the chain from vertex i to
  * vertex i+1, a shape collides with the chain only from the RIGHT-hand side; from the left it passes
@@ -277,7 +279,10 @@ int b2s_body_get_mass_data(b2sBody body, b2sMassData *mass_data);
 int b2s_body_set_mass_data(b2sBody body, const b2sMassData *mass_data);
 
 /// Recompute the mass properties from the fixtures' densities (a dynamic body with no mass gets
-/// 1 kg, Box2D's rule).
+/// 1 kg, Box2D's rule). Refused with B2S_ERR_GEOMETRY if the result would have an inertia about
+/// the centre below 1e-4 of the inertia about the origin (tiny shapes far from the centre of
+/// mass, where Box2D's float arithmetic would reach its assertion); fixture creation applies
+/// the same check.
 int b2s_body_reset_mass_data(b2sBody body);
 
 /// Body-local point (m) -> world point (m).
@@ -335,10 +340,12 @@ typedef struct b2sChainDef {
     int count;               ///< number of vertices: >= 3 for a loop, >= 2 for an open chain
     bool loop;               ///< close the chain (do not repeat the first vertex); default false
     b2sChainSide solid_side; ///< default B2S_CHAIN_RIGHT
-    bool has_ghosts;         ///< open chains: use prev_vertex/next_vertex; default false: the
-                             ///< first and last segments are extended straight
-    b2sVec2 prev_vertex;     ///< m, ghost vertex before vertices[0] (for smooth joins)
-    b2sVec2 next_vertex;     ///< m, ghost vertex after vertices[count-1]
+    bool has_ghosts;         ///< open chains: use prev_vertex/next_vertex; default false:
+                             ///< free ends, the end vertices collide as convex corners (the
+                             ///< shim puts each ghost at a right angle on the open side)
+    b2sVec2 prev_vertex;     ///< m, ghost vertex before vertices[0]: where the wall this chain
+                             ///< joins comes from (smooth joins); used if has_ghosts
+    b2sVec2 next_vertex;     ///< m, ghost vertex after vertices[count-1]; used if has_ghosts
 } b2sChainDef;
 
 /// The defaults listed in b2sFixtureDef.
@@ -371,7 +378,9 @@ b2sFixture b2s_fixture_create_edge(b2sBody body, const b2sFixtureDef *def, b2sVe
 b2sFixture b2s_fixture_create_chain(b2sBody body, const b2sFixtureDef *def,
                                     const b2sChainDef *chain, char *err, size_t errsz);
 
-/// Destroy a fixture (the body's mass is recomputed if the fixture had density).
+/// Destroy a fixture (the body's mass is recomputed if the fixture had density). Refused with
+/// B2S_ERR_GEOMETRY, changing nothing, if the remaining fixtures would leave a dynamic body with
+/// an inertia about its centre too small for Box2D (see b2s_body_reset_mass_data).
 int b2s_fixture_destroy(b2sFixture fixture);
 
 /// The body a fixture is attached to.

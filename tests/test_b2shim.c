@@ -213,6 +213,12 @@ typedef struct {
 static void run_scale_scene(double scale, Trace *tr)
 {
     b2sWorld w = make_world(scale, -G, false);
+    /* tilted gravity, set after creation: SI in, SI out */
+    assert_int_equal(b2s_world_set_gravity(w, v2(0.5, -G)), B2S_OK);
+    b2sVec2 g;
+    assert_int_equal(b2s_world_get_gravity(w, &g), B2S_OK);
+    ASSERT_NEAR(g.x, 0.5, 1e-6);
+    ASSERT_NEAR(g.y, -G, 1e-6);
     b2sBody ball = make_ball(w, -2.0, 5.0, 0.05, 0.5, 0.2, 0.0, NULL);
     assert_int_equal(b2s_body_set_velocity(ball, v2(1.5, 2.0), -3.0), B2S_OK);
     b2sBody pivot = make_body(w, B2S_BODY_STATIC, 1.0, 2.0);
@@ -256,8 +262,8 @@ static void test_scale_invariance(void **state)
     }
     /* and the pendulum really swung: from horizontal (angle 0) down past -1 rad */
     assert_true(a.angle[1] < -1.0 || a.angle[2] < -1.0 || a.angle[3] < -1.0);
-    /* free flight, exact up to Euler's g h t / 2: x = x0 + vx t, 1.6 s */
-    ASSERT_NEAR(a.fall[3].x, -2.0 + 1.5 * 1.6, 1e-4);
+    /* free flight, exact up to Euler's g h t / 2, 1.6 s */
+    ASSERT_NEAR(a.fall[3].x, -2.0 + 1.5 * 1.6 + 0.5 * 0.5 * 1.6 * 1.6, 0.5 * 0.5 * 1e-3 * 1.6 + 1e-4);
     ASSERT_NEAR(a.fall[3].y, 5.0 + 2.0 * 1.6 - 0.5 * G * 1.6 * 1.6, 0.5 * G * 1e-3 * 1.6 + 1e-3);
 }
 
@@ -354,9 +360,11 @@ static void test_open_chain_side(void **state)
     }
 }
 
-/* LEFT is exactly the reversed chain under RIGHT, ghost vertices included: a ball dropped just
- * past the end vertex, where the ghosts decide what happens, moves identically in both. */
-static double drop_past_end(bool reversed_input, b2sChainSide side, bool ghosts, double x0)
+/* A floor polyline from (-2, 0) to (2, 0), solid above, given as is under LEFT or reversed under
+ * RIGHT, with free ends (no ghosts) or with explicit ghosts continuing it straight; a ball is
+ * dropped at x0. Returns the ball's position after 0.8 s. */
+static b2sVec2 drop_past_end(bool reversed_input, b2sChainSide side, bool straight_ghosts,
+                            double x0)
 {
     b2sWorld w = make_world(1.0, -G, false);
     b2sBody g = make_body(w, B2S_BODY_STATIC, 0.0, 0.0);
@@ -366,33 +374,45 @@ static double drop_past_end(bool reversed_input, b2sChainSide side, bool ghosts,
     cd.vertices = reversed_input ? rev : fwd;
     cd.count = 3;
     cd.solid_side = side;
-    cd.has_ghosts = ghosts;
-    /* ghosts of the forward chain: a downward bend at each end */
-    cd.prev_vertex = reversed_input ? v2(3.0, -1.0) : v2(-3.0, -1.0);
-    cd.next_vertex = reversed_input ? v2(-3.0, -1.0) : v2(3.0, -1.0);
+    cd.has_ghosts = straight_ghosts;
+    cd.prev_vertex = reversed_input ? v2(3.0, 0.0) : v2(-3.0, 0.0);
+    cd.next_vertex = reversed_input ? v2(-3.0, 0.0) : v2(3.0, 0.0);
     b2sFixtureDef fd = b2s_fixture_default_def();
     assert_true(b2s_fixture_create_chain(g, &fd, &cd, NULL, 0).id != 0);
     b2sBody ball = make_ball(w, x0, 0.3, 0.05, 1.0, 0.2, 0.0, NULL);
     step_n(w, 1e-3, 800);
     b2sVec2 p = pos_of(ball);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
-    return p.x + 10.0 * p.y;
+    return p;
 }
 
-static void test_chain_left_is_reversed_right(void **state)
+static void test_chain_ends(void **state)
 {
     (void)state;
+    /* LEFT is exactly the reversed chain under RIGHT, ghosts included */
     for (int ghosts = 0; ghosts < 2; ++ghosts)
         for (int k = 0; k < 3; ++k) {
             const double x0 = k == 0 ? 2.03 : k == 1 ? -2.03 : 1.99;
-            const double a = drop_past_end(true, B2S_CHAIN_RIGHT, ghosts != 0, x0);
-            const double b = drop_past_end(false, B2S_CHAIN_LEFT, ghosts != 0, x0);
-            ASSERT_NEAR(a, b, 1e-9);
+            const b2sVec2 a = drop_past_end(true, B2S_CHAIN_RIGHT, ghosts != 0, x0);
+            const b2sVec2 b = drop_past_end(false, B2S_CHAIN_LEFT, ghosts != 0, x0);
+            ASSERT_NEAR(a.x, b.x, 1e-9);
+            ASSERT_NEAR(a.y, b.y, 1e-9);
         }
-    /* and it matters: with the bent ghosts, a ball past the end is not held by the end vertex
-     * as it is with a flat continuation */
-    assert_true(drop_past_end(false, B2S_CHAIN_LEFT, true, 2.03) !=
-                drop_past_end(false, B2S_CHAIN_LEFT, false, 2.03));
+    /* over the chain the ball lands and rests on it */
+    const b2sVec2 rest = drop_past_end(false, B2S_CHAIN_LEFT, false, 1.9);
+    ASSERT_NEAR(rest.x, 1.9, 1e-6);
+    ASSERT_NEAR(rest.y, 0.05 + 0.01, 0.005); /* radius + skin - overlap */
+    /* a ball overlapping an end: free ends catch it on the corner and it rolls off outwards;
+     * a straight continuation (the wall "goes on" beyond the end) lets it fall straight past */
+    for (int end = 0; end < 2; ++end) {
+        const double x0 = end ? 2.03 : -2.03, out = end ? 1.0 : -1.0;
+        const b2sVec2 caught = drop_past_end(false, B2S_CHAIN_LEFT, false, x0);
+        const b2sVec2 missed = drop_past_end(false, B2S_CHAIN_LEFT, true, x0);
+        ASSERT_NEAR(missed.x, x0, 1e-6); /* straight down, untouched */
+        ASSERT_NEAR(missed.y, 0.3 - 0.5 * G * 0.8 * 0.8, 0.01);
+        assert_true(out * (caught.x - x0) > 0.1); /* rolled off the corner, outwards */
+        assert_true(caught.y > missed.y + 0.3);    /* and was held up for a while */
+    }
 }
 
 static void test_stale_handles(void **state)
@@ -1062,7 +1082,7 @@ static void test_contact_impulse(void **state)
         b2sWorld w = make_world(scales[k], -G, false);
         b2sFixture gf, bf;
         b2sBody ground = make_ground(w, 0.0, 0.0, &gf);
-        b2sBody ball = make_ball(w, 0.0, 0.6, r, m, 0.0, e, &bf);
+        b2sBody ball = make_ball(w, 0.3, 0.6, r, m, 0.0, e, &bf);
         double v_before = 0.0, impulse = 0.0;
         b2sContactInfo ci[4];
         int hit_step = -1;
@@ -1090,7 +1110,7 @@ static void test_contact_impulse(void **state)
         assert_false(ci[0].is_sensor);
         ASSERT_NEAR(ci[0].normal.x, 0.0, 1e-6);
         ASSERT_NEAR(ci[0].normal.y, -1.0, 1e-6);
-        ASSERT_NEAR(ci[0].point.x, 0.0, 1e-4);
+        ASSERT_NEAR(ci[0].point.x, 0.3, 1e-4);
         ASSERT_NEAR(ci[0].point.y, 0.0, 0.012); /* the box has a 0.01/s m skin */
         assert_true(ci[0].separation < 0.01 / scales[k]);
         /* seen from the ground: same impulse, normal upwards */
@@ -1217,7 +1237,7 @@ int main(void)
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_chain_winding),
         cmocka_unit_test(test_open_chain_side),
-        cmocka_unit_test(test_chain_left_is_reversed_right),
+        cmocka_unit_test(test_chain_ends),
         cmocka_unit_test(test_restitution_threshold),
         cmocka_unit_test(test_stale_handles),
         cmocka_unit_test(test_bad_input),
