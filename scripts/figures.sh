@@ -1,0 +1,92 @@
+#!/bin/sh
+# Draws the thesis's ch. 4.1 figures (Figs 4.4-4.8) from the scenario macros, as PNG.
+#
+#   scripts/figures.sh BIN OUTDIR        (make figures: scripts/figures.sh build/rollroller build/figures)
+#
+# For each scenario scripts/fig4_*.rr it runs the macro headless with a `log` line added after each
+# top-level `set variant V` line, so each variant goes to its own CSV, OUTDIR/FIG_V.csv (a header,
+# then a row every 5 ms).  The macro's own `expect` lines still run: a figure whose scenario fails
+# is not drawn (its messages give stdin line numbers: one more per `log` line added above).  The
+# macro's echo output goes to OUTDIR/FIG.txt.  gnuplot then draws:
+#   fig4_4.png   (a) displacement, (b) velocity of sphere and core, 1 N m for 1 s, zeta = 0
+#   fig4_5.png   the pulse input tau(t)
+#   fig4_6a.png  as fig4_4, 2 N m        fig4_6b.png  as fig4_4, 6 N m
+#   fig4_6.png   the thesis's Fig 4.6 layout: (a) velocity at 2 N m, (b) velocity at 6 N m
+#   fig4_8.png   as fig4_4, 1 N m for 1 s, zeta = 0.8
+# Both variants of the analytic model are overlaid (consistent solid, thesis dashed).  Displacement
+# is the thesis's state x1 = theta (sphere) and x3 = gamma (core, relative to the shell), velocity
+# x2 = theta_dot and x4 = gamma_dot, all in rad and rad/s; a third panel adds the core's angle from
+# the vertical, phi = theta + gamma.
+set -eu
+
+die() { echo "figures.sh: $*" >&2; exit 1; }
+
+[ $# -eq 2 ] || die "usage: scripts/figures.sh BIN OUTDIR   (e.g. build/rollroller build/figures)"
+bin=$1; out=$2
+here=$(dirname "$0")
+[ -x "$bin" ] || die "'$bin' is not an executable: build it first (make)"
+command -v gnuplot >/dev/null 2>&1 ||
+    die "gnuplot not found: install it (Debian: apt-get install gnuplot-nox, or run scripts/deps.sh)"
+# The path goes into a macro line: no blanks, no '#' (a comment), no braces.
+case $out in
+    *[[:space:]#\{\}]*) die "OUTDIR '$out' must not contain blanks, '#' or braces" ;;
+esac
+mkdir -p "$out" || die "cannot create '$out'"
+
+# pngcairo where this gnuplot has it (gnuplot-nox does), else the libgd png terminal.
+if gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1; then term=pngcairo
+elif gnuplot -e 'set terminal png' >/dev/null 2>&1; then term=png
+else die "this gnuplot has neither the pngcairo nor the png terminal"; fi
+
+gp() { gnuplot -c "$@" || die "gnuplot failed on $1 (drawing $3)"; echo "$3"; }
+
+for fig in fig4_4 fig4_6a fig4_6b fig4_8; do
+    macro=$here/$fig.rr
+    [ -r "$macro" ] || die "missing $macro"
+    rm -f "$out/${fig}_consistent.csv" "$out/${fig}_thesis.csv"
+    awk -v out="$out" -v fig="$fig" '
+        { print }
+        $1 == "set" && $2 == "variant" && /^set/ { print "log " out "/" fig "_" $3 ".csv every 0.005" }
+    ' "$macro" | "$bin" --headless - >"$out/$fig.txt" ||
+        { cat "$out/$fig.txt"; die "the scenario $macro failed (its messages are above); not drawing $fig"; }
+    for v in consistent thesis; do
+        [ -s "$out/${fig}_$v.csv" ] || die "$macro wrote no $out/${fig}_$v.csv"
+        echo "$out/${fig}_$v.csv"
+    done
+    echo "$out/$fig.txt"
+done
+
+# Fig 4.8: when the sphere's speed last exceeds 0.01 rad/s.
+for v in consistent thesis; do
+    awk -F, -v v="$v" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        { s = $c["theta_dot"]; if (s > 0.01 || s < -0.01) last = $c["t"] }
+        END { printf "fig4_8 %s: |theta_dot| < 0.01 rad/s from t = %.3f s\n", v, last + 0.005 }' \
+        "$out/fig4_8_$v.csv" >>"$out/fig4_8.txt"
+done
+
+# Greek where the terminal has the glyphs (the libgd png terminal gets plain names).
+if [ "$term" = pngcairo ]; then tau="τ"; zeta="ζ"; dth="dθ/dt"; else tau=tau; zeta=zeta; dth="dtheta/dt"; fi
+sign="sign: a positive $tau rolls the ball to -x, so $dth < 0 (the thesis calls the sphere's speed positive)"
+gp "$here/panels.gp" "$term" "$out/fig4_4.png" "$out/fig4_4_consistent.csv" "$out/fig4_4_thesis.csv" \
+    "Fig 4.4: $tau = 1 N m for 1 s, no friction ($zeta = 0)" \
+    "Fig 4.4 (a) Displacement of core and sphere" \
+    "Fig 4.4 (b) Velocity for both core and sphere" \
+    "$sign"
+gp "$here/fig4_5.gp" "$term" "$out/fig4_5.png" "$out/fig4_4_consistent.csv"
+gp "$here/panels.gp" "$term" "$out/fig4_6a.png" "$out/fig4_6a_consistent.csv" "$out/fig4_6a_thesis.csv" \
+    "Fig 4.6 (a): double pulse, $tau = 2 N m for 1 s, no friction" \
+    "displacement of core and sphere (for Fig 4.6 the thesis shows only the velocity)" \
+    "Fig 4.6 (a) Velocity response of sphere and core states with double pulse input to system (2$tau)" \
+    "$sign"
+gp "$here/panels.gp" "$term" "$out/fig4_6b.png" "$out/fig4_6b_consistent.csv" "$out/fig4_6b_thesis.csv" \
+    "Fig 4.6 (b): higher pulse, $tau = 6 N m for 1 s, no friction" \
+    "displacement of core and sphere (for Fig 4.6 the thesis shows only the velocity)" \
+    "Fig 4.6 (b) Velocity response of sphere and core states with higher pulse input to system (6$tau)" \
+    "$sign"
+gp "$here/fig4_6.gp" "$term" "$out/fig4_6.png" "$out/fig4_6a_consistent.csv" "$out/fig4_6a_thesis.csv" \
+    "$out/fig4_6b_consistent.csv" "$out/fig4_6b_thesis.csv"
+gp "$here/panels.gp" "$term" "$out/fig4_8.png" "$out/fig4_8_consistent.csv" "$out/fig4_8_thesis.csv" \
+    "Fig 4.8: $tau = 1 N m for 1 s, viscous friction $zeta = 0.8" \
+    "Fig 4.8 (a) Displacement of core and sphere with friction" \
+    "Fig 4.8 (b) Velocity for both core and sphere with friction" \
+    "$sign"
