@@ -283,6 +283,34 @@ static void test_small_oscillation_frequency(void **state)
     }
 }
 
+/* theta drops out of the equations once phi is the other coordinate, so its momentum obeys
+ * d/dt [J theta_dot + b cos(phi) phi_dot] = -tau - zeta (theta_dot - gamma_dot), J = Ms R^2 + Is + mc R^2:
+ * J theta_dot + b cos(phi) phi_dot + zeta (theta - gamma) = -integral of tau, in both variants
+ * with each variant's sign of b. */
+static void test_rolling_momentum_balance(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    double J = rb.Ms * rb.R * rb.R + rb.Is + rb.mc * rb.R * rb.R;
+    for (int v = 0; v < 2; v++) {
+        Ctx ctx = make_ctx((PlanarVariant)v, 0.8);
+        double x[PL_N] = {0}, impulse = 0.0, worst = 0.0;
+        for (long i = 0; i < 6000; i++) {
+            double t = (double)i * 1e-3;
+            double tau = t < 1.0 ? 2.0 : 0.0;
+            Ctx held = ctx;
+            held.drive = (Drive){.kind = DRIVE_CONST, .value = tau};
+            ode_rk4_step(deriv, &held, PL_N, t, x, 1e-3);
+            impulse += tau * 1e-3;
+            double phi = x[PL_THETA] + x[PL_GAMMA], phid = x[PL_THETA_DOT] + x[PL_GAMMA_DOT];
+            double p = J * x[PL_THETA_DOT] + ctx.c.b * cos(phi) * phid + 0.8 * (x[PL_THETA] - x[PL_GAMMA]);
+            worst = fmax(worst, fabs(p + impulse));
+        }
+        print_message("variant %d: rolling momentum balance holds to %.2e N m s\n", v, worst);
+        assert_true(worst < 1e-9);
+    }
+}
+
 static void test_adams_step(void **state)
 {
     (void)state;
@@ -350,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_mirror_symmetry),
         cmocka_unit_test(test_variants_differ),
         cmocka_unit_test(test_small_oscillation_frequency),
+        cmocka_unit_test(test_rolling_momentum_balance),
         cmocka_unit_test(test_adams_step),
         cmocka_unit_test(test_sim_determinism_and_pulse),
     };
