@@ -279,12 +279,6 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
         if (sim->model->init(sim, err, errsz) != 0)
             return -1;
     }
-    /* a log stays open across a reset: its rows restart at t = 0 with the reset state */
-    if (sim->log.fp) {
-        TmSample s;
-        sim_sample(sim, &s);
-        tm_log_row(&sim->log, &s);
-    }
     return 0;
 }
 
