@@ -5,15 +5,26 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "sim.h"
 
+/* CPU time, not wall-clock: other work on this shared two-core machine then barely moves the
+ * figures. */
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double children_cpu_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_CHILDREN, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 /* The yardstick: the equations and RK4 written out in one function, no indirection. */
@@ -97,9 +108,9 @@ int main(int argc, char **argv)
     snprintf(cmd, sizeof cmd, "%s --headless %s", bin, macro);
     double best = 1e9;
     for (int rep = 0; rep < 3; rep++) {
-        double t0 = now_s();
+        double t0 = children_cpu_s();
         int rc = system(cmd);
-        double el = now_s() - t0;
+        double el = children_cpu_s() - t0;
         if (rc != 0) {
             fprintf(stderr, "bench: '%s' failed (%d)\n", cmd, rc);
             return 1;
@@ -109,7 +120,7 @@ int main(int argc, char **argv)
     unlink(macro);
     unlink(csv);
     double steps = 2000.0 / 1e-3;
-    printf("headless 2000 s scenario (whole process, log every 10 ms + stats window): %.3f s, %.3g steps/s, "
+    printf("headless 2000 s scenario (whole process, log every 10 ms + stats window): %.3f s CPU, %.3g steps/s, "
            "real-time factor %.0f, %.2fx the bare loop's time\n",
            best, steps / best, 2000.0 / best, bare / (steps / best));
     printf("(sink %g)\n", sink);
