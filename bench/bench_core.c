@@ -60,13 +60,14 @@ static double bare_loop(long n, double h, double *sink)
     return (double)n / (now_s() - t0);
 }
 
-static double sim_loop(long n, SimIntegrator integ, double *sink)
+static double sim_loop(long n, SimIntegrator integ, bool turning, double *sink)
 {
     Sim sim;
     char err[256];
     if (sim_init(&sim, err, sizeof err) != 0)
         exit(1);
     sim.cfg.integrator = integ;
+    sim.cfg.turning = turning;
     sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0, .t_off = 1};
     double t0 = now_s();
     for (long i = 0; i < n; i++)
@@ -85,44 +86,57 @@ int main(int argc, char **argv)
     double bare = 0, ours = 0;
     for (int rep = 0; rep < 3; rep++) { /* best of three: the machine is shared */
         bare = fmax(bare, bare_loop(n, 1e-3, &sink));
-        ours = fmax(ours, sim_loop(n, SIM_RK4, &sink));
+        ours = fmax(ours, sim_loop(n, SIM_RK4, false, &sink));
     }
-    double dp = sim_loop(200000, SIM_DOPRI5, &sink);
+    double dp = sim_loop(200000, SIM_DOPRI5, false, &sink);
+    double with3d = sim_loop(1000000, SIM_RK4, true, &sink);
     printf("analytic model, bare C loop of the equations: %.3g RK4 steps/s (real-time factor %.0f at dt 1e-3)\n",
            bare, bare * 1e-3);
-    printf("analytic model, sim_step (RK4, telemetry ring on): %.3g steps/s, real-time factor %.0f at dt 1e-3,"
+    printf("analytic model, sim_step (RK4, telemetry ring on, turning off): %.3g steps/s, real-time factor %.0f at dt 1e-3,"
            " time per step %.2fx the bare loop's\n",
            ours, ours * 1e-3, bare / ours);
     printf("analytic model, sim_step (dopri5 rtol 1e-10): %.3g steps/s, real-time factor %.0f\n", dp, dp * 1e-3);
+    printf("analytic model + 3D turning model, sim_step (RK4): %.3g steps/s, real-time factor %.0f\n", with3d,
+           with3d * 1e-3);
 
-    /* the whole program: 2000 s headless, telemetry ring on, a CSV every 10 ms, a stats window */
-    char macro[] = "/tmp/rr_bench_XXXXXX";
-    int fd = mkstemp(macro);
-    if (fd < 0)
-        return 1;
-    char csv[64];
-    snprintf(csv, sizeof csv, "%s.csv", macro);
-    dprintf(fd, "set zeta 0\ntorque 1 for 1\nlog %s every 0.01\nstats start\nrun 2000\nexpect abs(mean(theta_dot)) > 0.5\n", csv);
-    close(fd);
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "%s --headless %s", bin, macro);
-    double best = 1e9;
-    for (int rep = 0; rep < 3; rep++) {
-        double t0 = children_cpu_s();
-        int rc = system(cmd);
-        double el = children_cpu_s() - t0;
-        if (rc != 0) {
-            fprintf(stderr, "bench: '%s' failed (%d)\n", cmd, rc);
+    /* the whole program: 2000 s headless, telemetry ring on, a CSV row every 10 ms; once the
+     * planar model alone, once with the 3D turning model beside it (the default) */
+    static const struct {
+        const char *label, *setup;
+    } runs[] = {
+        {"planar only (set turning off)", "set turning off\n"},
+        {"with the 3D turning model (default)", ""},
+    };
+    for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+        char macro[] = "/tmp/rr_bench_XXXXXX";
+        int fd = mkstemp(macro);
+        if (fd < 0)
             return 1;
+        char csv[64];
+        snprintf(csv, sizeof csv, "%s.csv", macro);
+        dprintf(fd, "set zeta 0\n%storque 1 for 1\nlog %s every 0.01\nrun 2000\nexpect abs(theta_dot) > 0.5\n",
+                runs[k].setup, csv);
+        close(fd);
+        char cmd[512];
+        snprintf(cmd, sizeof cmd, "%s --headless %s", bin, macro);
+        double best = 1e9;
+        for (int rep = 0; rep < 3; rep++) {
+            double t0 = children_cpu_s();
+            int rc = system(cmd);
+            double el = children_cpu_s() - t0;
+            if (rc != 0) {
+                fprintf(stderr, "bench: '%s' failed (%d)\n", cmd, rc);
+                return 1;
+            }
+            best = fmin(best, el);
         }
-        best = fmin(best, el);
+        unlink(macro);
+        unlink(csv);
+        double steps = 2000.0 / 1e-3;
+        printf("headless 2000 s scenario, %s, CSV every 10 ms: %.3f s CPU, %.3g steps/s, real-time factor %.0f,"
+               " %.2fx the bare loop's time\n",
+               runs[k].label, best, steps / best, 2000.0 / best, bare / (steps / best));
     }
-    unlink(macro);
-    unlink(csv);
-    double steps = 2000.0 / 1e-3;
-    printf("headless 2000 s scenario (whole process, log every 10 ms + stats window): %.3f s CPU, %.3g steps/s, "
-           "real-time factor %.0f, %.2fx the bare loop's time\n",
-           best, steps / best, 2000.0 / best, bare / (steps / best));
     printf("(sink %g)\n", sink);
     return 0;
 }

@@ -1,5 +1,6 @@
 #!/bin/sh
-# Draws the thesis's ch. 4.1 figures (Figs 4.4-4.8) from the scenario macros, as PNG.
+# Draws the thesis's ch. 4.1 figures (Figs 4.4-4.8) and the ch. 4.2.1 Adams figures (Figs 4.12,
+# 4.13) from the scenario macros, as PNG.
 #
 #   scripts/figures.sh BIN OUTDIR        (make figures: scripts/figures.sh build/rollroller build/figures)
 #
@@ -17,6 +18,11 @@
 # is the thesis's state x1 = theta (sphere) and x3 = gamma (core, relative to the shell), velocity
 # x2 = theta_dot and x4 = gamma_dot, all in rad and rad/s; a third panel adds the core's angle from
 # the vertical, phi = theta + gamma.
+# The Adams scenarios run in the three models instead: their macros get a `log` line after each
+# top-level `model M` line, so each model goes to OUTDIR/FIG_M.csv:
+#   fig4_12.png  (a) displacement, (b) velocity of sphere and core, preset adams, -25 N m for 10 s;
+#                analytic solid, arm dashed, tubes dotted
+#   fig4_13.png  (a) height y and (b) vertical momentum Ms vy of the sphere in that run (arm, tubes)
 set -eu
 
 die() { echo "figures.sh: $*" >&2; exit 1; }
@@ -90,3 +96,23 @@ gp "$here/panels.gp" "$term" "$out/fig4_8.png" "$out/fig4_8_consistent.csv" "$ou
     "Fig 4.8 (a) Displacement of core and sphere with friction" \
     "Fig 4.8 (b) Velocity for both core and sphere with friction" \
     "$sign"
+
+# Thesis Figs 4.12 and 4.13 (ch. 4.2.1): the Adams run in the analytic, arm and tube models.
+for fig in fig4_12 fig4_13; do
+    macro=$here/$fig.rr
+    [ -r "$macro" ] || die "missing $macro"
+    rm -f "$out/${fig}_analytic.csv" "$out/${fig}_arm.csv" "$out/${fig}_tubes.csv"
+    awk -v out="$out" -v fig="$fig" '
+        { print }
+        $1 == "model" && /^model/ { print "log " out "/" fig "_" $2 ".csv every 0.005" }
+    ' "$macro" | "$bin" --headless - >"$out/$fig.txt" ||
+        { cat "$out/$fig.txt"; die "the scenario $macro failed (its messages are above); not drawing $fig"; }
+    for m in analytic arm tubes; do
+        [ -s "$out/${fig}_$m.csv" ] || die "$macro wrote no $out/${fig}_$m.csv"
+        echo "$out/${fig}_$m.csv"
+    done
+    echo "$out/$fig.txt"
+done
+gp "$here/fig4_12.gp" "$term" "$out/fig4_12.png" "$out/fig4_12_analytic.csv" "$out/fig4_12_arm.csv" \
+    "$out/fig4_12_tubes.csv"
+gp "$here/fig4_13.gp" "$term" "$out/fig4_13.png" "$out/fig4_13_arm.csv" "$out/fig4_13_tubes.csv"

@@ -252,6 +252,8 @@ static void arm_fill(const Sim *sim, TmSample *s)
     s->v[TM_V] = v.x;
     s->v[TM_XC] = cc.x + m->x_offset;
     s->v[TM_YC] = cc.y;
+    s->v[TM_VY] = v.y;
+    s->v[TM_PY] = rb->Ms * v.y;
     /* energy measured from the rig's bodies, with the same zero as the analytic model's
      * (shell centre at height R, core potential -mc g r cos phi) */
     double ke = 0.5 * rb->Ms * (v.x * v.x + v.y * v.y) + 0.5 * rb->Is * ws * ws +

@@ -9,6 +9,7 @@
 
 #include "expr.h"
 #include "script.h"
+#include "tubes.h"
 
 /* ---- helpers ---------------------------------------------------------------------------- */
 
@@ -452,6 +453,24 @@ static CmdStatus do_torque(CmdCtx *ctx, int argc, char **argv)
     return CMD_OK;
 }
 
+/* `gate` and `port`: the tube model's gates and air ports (src/tubes.c, docs/geometry.md). */
+static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
+{
+    if (argc == 1) {
+        char buf[512];
+        if (tubes_describe(ctx->sim, argv[0], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
+            return CMD_BAD_INPUT;
+        cmd_printf(ctx, OUT_INFO, "%s", buf);
+        return CMD_OK;
+    }
+    if (argc != 3)
+        return cmd_fail(ctx, "usage: %s %s", argv[0], strcmp(argv[0], "gate") == 0 ? "G1..G4 I|II|III" : "P1..P4 O|S|I|T");
+    int rc = strcmp(argv[0], "gate") == 0
+                 ? tubes_gate_command(ctx->sim, argv[1], argv[2], ctx->err, sizeof ctx->err)
+                 : tubes_port_command(ctx->sim, argv[1], argv[2], ctx->err, sizeof ctx->err);
+    return rc == 0 ? CMD_OK : CMD_BAD_INPUT;
+}
+
 static CmdStatus do_run(CmdCtx *ctx, int argc, char **argv)
 {
     (void)argc;
@@ -591,10 +610,123 @@ static CmdStatus do_quit(CmdCtx *ctx, int argc, char **argv)
     return CMD_QUIT;
 }
 
+/* turner [hold [mm|gb] [POS] | free [mm|gb] [catch POS] | push F [mm|gb] [catch POS]] */
+static CmdStatus do_turner(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    const Robot *rb = &sim->robot;
+    static const char *const mode_name[] = {"free", "push", "hold"};
+    if (argc == 1) {
+        TurnOutputs o;
+        turn_outputs(&sim->turn, rb, &o);
+        const TurnInputs *in = &sim->turn_in;
+        cmd_printf(ctx, OUT_INFO, "turner: %s on %s, at %s %.6g m (shell frame %.4g, %.4g, %.4g m)%s",
+                   mode_name[in->turner], in->path == TURN_PATH_GB ? "GB" : "MM",
+                   o.ht_path == TURN_PATH_GB ? "GB y" : "MM s", o.ht_s,
+                   o.ht_pos[0], o.ht_pos[1], o.ht_pos[2], sim->turn.caught ? ", stopped by a dam/end" : "");
+        if (in->turner == TURNER_PUSH)
+            cmd_printf(ctx, OUT_INFO, "  pushed with %g N", in->push_N);
+        return CMD_OK;
+    }
+    TurnerMode mode;
+    double value = 0.0;
+    int i = 2;
+    TurnPath path = sim->turn.path;
+    if (strcmp(argv[1], "hold") == 0) {
+        mode = TURNER_HOLD;
+        path = TURN_PATH_GB; /* a bare number is a sideways offset on the GB */
+    } else if (strcmp(argv[1], "free") == 0) {
+        mode = TURNER_FREE;
+    } else if (strcmp(argv[1], "push") == 0) {
+        mode = TURNER_PUSH;
+        if (argc < 3)
+            return cmd_fail(ctx, "usage: turner push F [mm|gb] [catch POS]");
+        if (cmd_number(ctx, "turner push", argv[2], &value) != 0)
+            return CMD_BAD_INPUT;
+        i = 3;
+    } else {
+        return cmd_fail(ctx, "turner: '%s' is not one of hold, free, push", argv[1]);
+    }
+    bool path_given = false;
+    if (i < argc && (strcmp(argv[i], "mm") == 0 || strcmp(argv[i], "gb") == 0)) {
+        path = strcmp(argv[i], "mm") == 0 ? TURN_PATH_MM : TURN_PATH_GB;
+        path_given = true;
+        i++;
+    }
+    if (mode == TURNER_HOLD) {
+        if (i < argc && strcmp(argv[i], "catch") != 0) {
+            TurnPath p = path;
+            if (turn_ht_parse_position(rb, argv[i], &p, &value) != 0)
+                return cmd_fail(ctx, "turner hold: '%s' is not a position (front back left right centre, or m)",
+                                argv[i]);
+            if (path_given && p != path)
+                return cmd_fail(ctx, "turner hold: %s is not on the %s", argv[i], path == TURN_PATH_GB ? "GB" : "MM");
+            path = p;
+            i++;
+        } else { /* where it is now */
+            TurnOutputs o;
+            turn_outputs(&sim->turn, rb, &o);
+            path = (TurnPath)o.ht_path;
+            value = o.ht_s;
+        }
+    }
+    double catch_s = NAN;
+    if (i < argc && strcmp(argv[i], "catch") == 0 && mode != TURNER_HOLD) {
+        if (i + 1 >= argc)
+            return cmd_fail(ctx, "turner: catch needs a position");
+        TurnPath p = path;
+        if (turn_ht_parse_position(rb, argv[i + 1], &p, &catch_s) != 0)
+            return cmd_fail(ctx, "turner: catch '%s' is not a position (front back left right centre, or m)",
+                            argv[i + 1]);
+        if (p != path)
+            return cmd_fail(ctx, "turner: the dam at %s is not on the %s", argv[i + 1],
+                            path == TURN_PATH_GB ? "GB" : "MM");
+        i += 2;
+    }
+    if (i != argc)
+        return cmd_fail(ctx, "usage: turner [hold [mm|gb] [POS] | free [mm|gb] [catch POS] | push F [mm|gb] [catch POS]]");
+    if (sim_turner(sim, mode, path, value, catch_s, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
+}
+
 static CmdStatus do_block(CmdCtx *ctx, int argc, char **argv)
 {
     (void)argc;
     return cmd_fail(ctx, "'%s' only works in a macro file", argv[0]);
+}
+
+/* The dashboard's commands (rows at the end of the table).  One forwarder: with the dashboard's
+ * hooks set it hands the words over; headless it does what each row's help says. */
+static CmdStatus do_ui(CmdCtx *ctx, int argc, char **argv)
+{
+    const char *name = argv[0];
+    if (strcmp(name, "play") == 0 && ctx->ui && ctx->ui->play)
+        return ctx->ui->play(ctx, argv[1]);
+    if (ctx->ui && ctx->ui->ui_command)
+        return ctx->ui->ui_command(ctx, argc, argv);
+    if (strcmp(name, "play") == 0) {
+        if (strcmp(argv[1], "stop") == 0)
+            return CMD_OK;
+        if (!ctx->interp)
+            return cmd_fail(ctx, "play: no interpreter to run '%s'", argv[1]);
+        /* a nested macro: pushed on the interpreter's stack, it runs before the next line */
+        if (interp_load_file(ctx->interp, argv[1]) != 0)
+            return cmd_fail(ctx, "%s", ctx->interp->err);
+        return CMD_OK;
+    }
+    if (strcmp(name, "step") == 0) {
+        double n = 1.0;
+        if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
+            return CMD_BAD_INPUT;
+        if (n < 1.0 || n > 1e6 || n != floor(n))
+            return cmd_fail(ctx, "step %g: a whole number of steps from 1 to 1000000", n);
+        ctx->advance = (CmdAdvance){.seconds = n * ctx->sim->cfg.dt};
+        return CMD_ADVANCE;
+    }
+    if (strcmp(name, "record") == 0)
+        return cmd_fail(ctx, "record: only the dashboard records (it writes what is typed and keyed there)");
+    return CMD_OK; /* speed, pause, bind, keys, plot, ...: nothing to do without a screen */
 }
 
 const Command cmd_table[] = {
@@ -603,9 +735,11 @@ const Command cmd_table[] = {
      "  example: echo speed {theta_dot} rad/s, ripple {std(theta_dot)/abs(mean(theta_dot))}", do_echo, 0},
     {"model", "[analytic|arm|tubes]", 0, 1, "show or switch the planar physics model", NULL, do_model, 0},
     {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting",
-     "  robot: R Ms Is mc r rc Ic mt zeta g (SI units; Is, Ic, mt follow their inputs until set)\n"
+     "  robot: R Ms Is mc r rc Ic mt zeta g ht_a ht_b zeta_d (SI units; Is, Ic, mt, ht_a, ht_b\n"
+     "         follow their inputs until set)\n"
      "  settings: dt (s), variant consistent|thesis, integrator rk4|dopri5, rtol, atol,\n"
-     "            tol (default tolerance of ==), ring_dt (s between dashboard samples)",
+     "            tol (default tolerance of ==), ring_dt (s between dashboard samples),\n"
+     "            turning on|off (the 3D turning model beside the planar one)",
      do_set, 0},
     {"get", "NAME", 1, 1, "print a parameter, setting or telemetry value", NULL, do_get, 0},
     {"preset", "simulink|adams", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",
@@ -621,6 +755,15 @@ const Command cmd_table[] = {
      "                      a sum of Adams STEP(t, T0, H0, T1, H1) cubics, times from now\n"
      "  torque off          no drive",
      do_torque, 0},
+    {"gate", "[G1..G4 I|II|III]", 0, 2, "set a gate's function (model tubes); alone: show gates and ports",
+     "  I: all closed (the core stops at the gate)   II: the MM ring runs through, the GB spoke is closed\n"
+     "  III: either MM arc connects to the GB spoke, arc to arc is closed.  A closing edge the core still\n"
+     "  touches waits until it has left (telemetry gpend).  See docs/geometry.md.",
+     do_gate, 0},
+    {"port", "[P1..P4 O|S|I|T]", 0, 2, "set an air port's mode (model tubes); alone: show gates and ports",
+     "  O off, S suction, I injection, T injection/suction through the tank; pressures follow with the\n"
+     "  time constant t_rise (parameters p_supply, p_suction, t_rise, tank_V)",
+     do_gate, 0},
     {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
     {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
      "  a wait that times out counts as a failed expect", do_wait, 0},
@@ -636,10 +779,44 @@ const Command cmd_table[] = {
      do_stats, 0},
     {"columns", "", 0, 0, "list the telemetry columns and their units", NULL, do_columns, 0},
     {"reset", "[all]", 0, 1, "zero the state and time (all: also robot, settings, model)", NULL, do_reset, 0},
+    {"turner", "[hold [mm|gb] [POS] | free [mm|gb] [catch POS] | push F [mm|gb] [catch POS]]", 0, 5,
+     "hold, free or push the turner core (3D turning model); no argument: show it",
+     "  paths: gb, the gravity breaker along the axle (coordinate y, m, + left); mm, the ellipse\n"
+     "         (arc length s from the front point, m, + towards the left axle end)\n"
+     "  POS: front back (mm), centre (gb), left right (the axle ends, on either path), or a number\n"
+     "  turner hold centre   parked on the axle: rolls straight (the default)\n"
+     "  turner hold 0.02     2 cm left of centre on the gb: a gentle left turn\n"
+     "  turner hold right    at the right axle end (the thesis's circular turning)\n"
+     "  turner push 5 gb catch 0.05   air pushes it along the gb; a dam stops it at y = 0.05\n"
+     "  turner free mm       let it slide; it enters the mm at the next axle end",
+     do_turner, 0},
     {"quit", "", 0, 0, "stop the macro (the dashboard: leave)", NULL, do_quit, 0},
     {"repeat", "N ... end", 1, 1, "run the lines up to 'end' N times", NULL, do_block, CMD_F_BLOCK},
     {"macro", "NAME ... end", 1, 1, "define NAME as the lines up to 'end'; call it by name", NULL, do_block,
      CMD_F_BLOCK},
     {"end", "", 0, 0, "close a repeat or macro block", NULL, do_block, CMD_F_BLOCK},
+    /* the dashboard's (ui/loop.c); headless, CMD_F_UI rows are accepted and do nothing */
+    {"play", "FILE|stop", 1, 1, "run a macro file (the dashboard: in real time; Esc stops it)",
+     "  headless: runs FILE as a nested macro, then goes on with the next line", do_ui, CMD_F_FILES},
+    {"record", "FILE|stop", 1, 1, "the dashboard: write what is typed and keyed, with its times, as a macro",
+     "  replay it with --headless FILE or play FILE: it starts from the state recording began in", do_ui,
+     CMD_F_FILES | CMD_F_UI},
+    {"speed", "[SCALE|up|down]", 0, 1, "the dashboard's time scale, 1/64 to 64 (1 = real time)", NULL, do_ui,
+     CMD_F_UI},
+    {"pause", "[on|off]", 0, 1, "pause or resume the dashboard's clock (and a macro playing)", NULL, do_ui,
+     CMD_F_UI},
+    {"step", "[N]", 0, 1, "N physics steps (the dashboard pauses first); headless: run N steps", NULL, do_ui, 0},
+    {"bind", "KEY [COMMAND...]", 1, -1, "the dashboard: bind KEY to a command line ('-' unbinds), or show it",
+     "  KEY: a character, ^X, Up Down Left Right Space Tab Enter Esc Backspace Del Ins Home End PgUp PgDn F1..F12",
+     do_ui, CMD_F_UI},
+    {"keys", "", 0, 0, "the dashboard: list the key bindings", NULL, do_ui, CMD_F_UI},
+    {"plot", "[next|COLUMN...]", 0, 3, "the dashboard: choose the plotted series (up to 3)", NULL, do_ui,
+     CMD_F_UI},
+    {"cmdline", "[TEXT...]", 0, -1, "the dashboard: open the command line, TEXT typed in", NULL, do_ui, CMD_F_UI},
+    {"cycle", "gate|port NAME", 2, 2, "the dashboard: next function of a gate, next mode of a port", NULL,
+     do_ui, CMD_F_UI},
+    {"messages", "[older|newer|clear]", 0, 1, "the dashboard: scroll or clear the message area", NULL, do_ui,
+     CMD_F_UI},
+    {"redraw", "", 0, 0, "the dashboard: repaint the screen", NULL, do_ui, CMD_F_UI},
     {NULL, NULL, 0, 0, NULL, NULL, NULL, 0},
 };

@@ -18,6 +18,16 @@ const RobotParam robot_params[] = {
     {"mt", "kg", 0.001, 1000.0, OFF(mt), FLAG(mt_set), "turner (horizontal) core mass (default 1.05 mc)"},
     {"zeta", "N m s/rad", 0.0, 100.0, OFF(zeta), 0, "viscous friction"},
     {"g", "m/s^2", 0.0, 100.0, OFF(g), 0, "gravity"},
+    {"ht_a", "m", 0.001, 5.0, OFF(ht_a), FLAG(ht_a_set), "turner tube semi-axis along the axle (default r)"},
+    {"ht_b", "m", 0.001, 5.0, OFF(ht_b), FLAG(ht_b_set), "turner tube semi-axis across (default 0.26/0.317 r)"},
+    {"zeta_d", "N m s/rad", 0.0, 100.0, OFF(zeta_d), 0, "drilling friction at the contact (default 0)"},
+    {"clearance", "m", 0.0005, 0.01, OFF(clearance), 0, "tube model: gap between core and wall (default 2 mm)"},
+    {"p_supply", "Pa", 0.0, 1e6, OFF(p_supply), 0, "tube model: injection gauge pressure (default 6 kPa)"},
+    {"p_suction", "Pa", 0.0, 1e5, OFF(p_suction), 0, "tube model: suction below atmospheric (default 6 kPa)"},
+    {"t_rise", "s", 0.001, 10.0, OFF(t_rise), 0, "tube model: port pressure time constant (default 30 ms)"},
+    {"tank_V", "m^3", 1e-5, 1.0, OFF(tank_V), 0, "tube model: air tank volume (default 2 L)"},
+    {"crr", "", 0.0, 0.5, OFF(crr), 0, "tube model: rolling resistance, torque crr N R (default 0)"},
+    {"imu_noise", "", 0.0, 1.0, OFF(imu_noise), 0, "tube model: IMU noise std (rad, rad/s, x9.8 m/s^2)"},
     {NULL, NULL, 0, 0, 0, 0, NULL},
 };
 
@@ -31,12 +41,17 @@ void robot_update_derived(Robot *robot)
         robot->Ic = 2.0 / 5.0 * robot->mc * robot->r * robot->r;
     if (!robot->mt_set)
         robot->mt = 1.05 * robot->mc;
+    if (!robot->ht_a_set)
+        robot->ht_a = robot->r;
+    if (!robot->ht_b_set)
+        robot->ht_b = 0.26 / 0.317 * robot->r;
 }
 
 Robot robot_default(void)
 {
     Robot robot = {
         .R = 0.36, .Ms = 3.0, .mc = 1.0, .r = 0.317, .rc = 0.0215, .zeta = 0.8, .g = 9.8,
+        .clearance = 0.002, .p_supply = 6000.0, .p_suction = 6000.0, .t_rise = 0.03, .tank_V = 2e-3,
     };
     robot_update_derived(&robot);
     return robot;
@@ -81,6 +96,16 @@ int robot_check(const Robot *robot, char *err, size_t errsz)
     if (robot->r + robot->rc >= robot->R) {
         snprintf(err, errsz, "the tube does not fit in the shell: r + rc = %g m must be below R = %g m",
                  robot->r + robot->rc, robot->R);
+        return -1;
+    }
+    if (robot->ht_a + robot->rc >= robot->R || robot->ht_b + robot->rc >= robot->R) {
+        snprintf(err, errsz, "the turner tube does not fit in the shell: max(ht_a, ht_b) + rc = %g m must be below R = %g m",
+                 fmax(robot->ht_a, robot->ht_b) + robot->rc, robot->R);
+        return -1;
+    }
+    if (fabs(robot->r - robot->ht_b) < robot->rc) {
+        snprintf(err, errsz, "the turner tube crosses the forwarder tube: |r - ht_b| = %g m must be at least rc = %g m",
+                 fabs(robot->r - robot->ht_b), robot->rc);
         return -1;
     }
     if (robot->rc >= robot->r) {

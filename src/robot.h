@@ -18,9 +18,21 @@ typedef struct Robot {
     double mt;   ///< turner (horizontal) core mass, kg (derived: 1.05 mc unless set)
     double zeta; ///< viscous friction coefficient, N m s/rad
     double g;    ///< gravity, m/s^2
+    double ht_a; ///< turner tube (HT) semi-axis along the axle, m (derived: r unless set)
+    double ht_b; ///< HT semi-axis across, along the travel, m (derived: (0.26/0.317) r unless set)
+    double zeta_d; ///< drilling friction at the contact (spin about the vertical), N m s/rad
+    double clearance; ///< tube model: gap between the core and each tube wall, m
+    double p_supply;  ///< tube model: supply (injection) gauge pressure, Pa
+    double p_suction; ///< tube model: suction depth below atmospheric, Pa
+    double t_rise;    ///< tube model: time constant of a port's pressure, s
+    double tank_V;    ///< tube model: air tank volume, m^3
+    double crr;       ///< tube model: rolling-resistance coefficient of the shell on the floor
+    double imu_noise; ///< tube model: IMU noise, rad, rad/s and (x 9.8) m/s^2 standard deviation
     bool Is_set; ///< Is was given explicitly, so it no longer follows Ms and R
     bool Ic_set; ///< Ic was given explicitly, so it no longer follows mc and r
     bool mt_set; ///< mt was given explicitly, so it no longer follows mc
+    bool ht_a_set; ///< ht_a was given explicitly, so it no longer follows r
+    bool ht_b_set; ///< ht_b was given explicitly, so it no longer follows r
 } Robot;
 
 /// One row of the parameter table: the single place a parameter's name, unit, range and help live.

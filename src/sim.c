@@ -1,6 +1,7 @@
 #include "sim.h"
 
 #include "arm.h"
+#include "tubes.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -8,6 +9,10 @@
 #include <string.h>
 
 #define RING_CAPACITY 16384
+
+static void turning_reset(Sim *sim);
+static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz);
+static void turning_fill(const Sim *sim, TmSample *s);
 
 /* ---- the analytic planar model --------------------------------------------------------- */
 
@@ -58,10 +63,7 @@ static const ModelOps model_analytic = {
     .init = analytic_init,
     .step = analytic_step,
 };
-static const ModelOps model_tubes = {
-    .name = "tubes", .help = "Box2D tube network with gates and ports: not built yet"};
-
-const ModelOps *const sim_models[] = {&model_analytic, &arm_model_ops, &model_tubes, NULL};
+const ModelOps *const sim_models[] = {&model_analytic, &arm_model_ops, &tubes_model_ops, NULL};
 
 const ModelOps *sim_model_find(const char *name)
 {
@@ -82,10 +84,11 @@ SimConfig sim_config_default(void)
         .variant = PLANAR_CONSISTENT,
         .expect_tol = 1e-6,
         .ring_dt = 0.01,
+        .turning = true,
     };
 }
 
-const char *const sim_setting_names[] = {"dt", "variant", "integrator", "rtol", "atol", "tol", "ring_dt", NULL};
+const char *const sim_setting_names[] = {"dt", "variant", "integrator", "rtol", "atol", "tol", "ring_dt", "turning", NULL};
 
 static void sim_refresh(Sim *sim)
 {
@@ -159,6 +162,15 @@ int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *er
     } else if (strcmp(name, "ring_dt") == 0) {
         if (set_range(name, value, 1e-6, 10.0, "s", &c.ring_dt, err, errsz))
             return -1;
+    } else if (strcmp(name, "turning") == 0) {
+        if (strcmp(value, "on") == 0)
+            c.turning = true;
+        else if (strcmp(value, "off") == 0)
+            c.turning = false;
+        else {
+            snprintf(err, errsz, "turning: '%s' is not one of on, off", value);
+            return -1;
+        }
     } else {
         snprintf(err, errsz, "unknown parameter '%s'", name);
         return -1;
@@ -214,6 +226,8 @@ int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz)
         snprintf(buf, bufsz, "%.10g", sim->cfg.expect_tol);
     else if (strcmp(name, "ring_dt") == 0)
         snprintf(buf, bufsz, "%.10g", sim->cfg.ring_dt);
+    else if (strcmp(name, "turning") == 0)
+        snprintf(buf, bufsz, "%s", sim->cfg.turning ? "on" : "off");
     else
         return -1;
     return 0;
@@ -247,6 +261,8 @@ int sim_init(Sim *sim, char *err, size_t errsz)
     sim->robot = robot_default();
     sim->cfg = sim_config_default();
     sim->model = &model_analytic;
+    turn_init(&sim->turn, &sim->robot);
+    sim->turn_in = turn_inputs_default();
     if (tm_ring_init(&sim->ring, RING_CAPACITY) != 0) {
         snprintf(err, errsz, "out of memory for the telemetry ring");
         return -1;
@@ -274,6 +290,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     tm_ring_clear(&sim->ring);
     tm_stats_reset(&sim->stats);
     sim->stats_on = false;
+    turning_reset(sim);
     if (sim->model->destroy) {
         sim->model->destroy(sim);
         if (sim->model->init(sim, err, errsz) != 0)
@@ -342,7 +359,94 @@ int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t er
         memcpy(sim->q, old, sizeof old);
         return -1;
     }
+    turn_sync_planar(&sim->turn, q[PL_THETA] - old[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
     return 0;
+}
+
+/* ---- the 3D turning model -------------------------------------------------------------- */
+
+/* Zero state; the turner core's mode (a setting of its dams and ports) stays. */
+static void turning_reset(Sim *sim)
+{
+    turn_init(&sim->turn, &sim->robot);
+    if (sim->turn_in.turner == TURNER_HOLD)
+        turn_place_turner(&sim->turn, &sim->robot, sim->turn_in.path, sim->turn_in.hold_s, true, TURN_FWD_PRESCRIBED);
+}
+
+/* The planar model has stepped from q0 to sim->q: it supplies the forwarder core's motion. */
+static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz)
+{
+    TurnInputs *in = &sim->turn_in;
+    in->fwd = TURN_FWD_PRESCRIBED;
+    in->gamma0 = q0[PL_GAMMA];
+    in->gamma_dot0 = q0[PL_GAMMA_DOT];
+    /* a model that wraps gamma must not make the interpolant spin through a whole turn */
+    in->gamma1 = q0[PL_GAMMA] + remainder(sim->q[PL_GAMMA] - q0[PL_GAMMA], 2.0 * M_PI);
+    in->gamma_dot1 = sim->q[PL_GAMMA_DOT];
+    in->gamma_ddot0 = in->gamma_ddot1 = NAN; /* cubic Hermite: works for every planar model */
+    sim->turn.integrator = sim->cfg.integrator == SIM_RK4 ? TURN_RK4 : TURN_DOPRI5;
+    sim->turn.adaptive.rtol = sim->cfg.adaptive.rtol;
+    sim->turn.adaptive.atol = sim->cfg.adaptive.atol;
+    sim->turn.adaptive.h_min = sim->cfg.adaptive.h_min;
+    return turn_step(&sim->turn, &sim->robot, dt, in, err, errsz);
+}
+
+/* With the model off the floor path is the planar one: a straight line along X. */
+static void turning_fill(const Sim *sim, TmSample *s)
+{
+    TurnOutputs o;
+    turn_outputs(&sim->turn, &sim->robot, &o);
+    if (!sim->cfg.turning) {
+        o.X = sim->robot.R * sim->q[PL_THETA];
+        o.Y = 0.0;
+        o.heading = o.lean = o.yaw_rate = 0.0;
+        o.omega_roll = sim->q[PL_THETA_DOT];
+    }
+    s->v[TM_XF] = o.X;
+    s->v[TM_YF] = o.Y;
+    s->v[TM_HEADING] = o.heading;
+    s->v[TM_LEAN] = o.lean;
+    s->v[TM_YAW_RATE] = o.yaw_rate;
+    s->v[TM_HT_S] = o.ht_s;
+    s->v[TM_HT_X] = o.ht_pos[0];
+    s->v[TM_HT_Y] = o.ht_pos[1];
+    s->v[TM_HT_Z] = o.ht_pos[2];
+    s->v[TM_OMEGA_3D] = o.omega_roll;
+}
+
+int sim_turner(Sim *sim, TurnerMode mode, TurnPath path, double value, double catch_s, char *err, size_t errsz)
+{
+    if (!isfinite(value) || (mode == TURNER_HOLD && fabs(value) > 1e3) || (mode == TURNER_PUSH && fabs(value) > 1e4) ||
+        (isfinite(catch_s) && fabs(catch_s) > 1e3) || isinf(catch_s)) {
+        snprintf(err, errsz, "turner: out of range (positions: |S| <= 1000 m, push: |F| <= 10000 N)");
+        return -1;
+    }
+    TurnInputs *in = &sim->turn_in;
+    in->turner = mode;
+    in->path = path;
+    in->catch_s = mode == TURNER_HOLD ? NAN : catch_s;
+    in->push_N = mode == TURNER_PUSH ? value : 0.0;
+    if (mode == TURNER_HOLD) {
+        in->hold_s = value;
+        turn_place_turner(&sim->turn, &sim->robot, path, value, true, TURN_FWD_PRESCRIBED);
+    }
+    return 0;
+}
+
+int sim_turner_command(const Sim *sim, char *buf, size_t bufsz)
+{
+    const TurnInputs *in = &sim->turn_in;
+    const char *path = in->path == TURN_PATH_GB ? "gb" : "mm";
+    int n;
+    if (in->turner == TURNER_HOLD)
+        n = snprintf(buf, bufsz, "turner hold %s %.17g", path, in->hold_s);
+    else if (in->turner == TURNER_PUSH)
+        n = snprintf(buf, bufsz, "turner push %.17g %s", in->push_N, path);
+    else
+        n = snprintf(buf, bufsz, "turner free %s", path);
+    if (in->turner != TURNER_HOLD && isfinite(in->catch_s) && n > 0 && (size_t)n < bufsz)
+        snprintf(buf + n, bufsz - (size_t)n, " catch %.17g", in->catch_s);
+    return !(in->turner == TURNER_HOLD && in->path == TURN_PATH_GB && in->hold_s == 0.0);
 }
 
 /* ---- stepping and telemetry ------------------------------------------------------------ */
@@ -353,6 +457,7 @@ void sim_sample(const Sim *sim, TmSample *s)
     const double *q = sim->q;
     double phi = q[PL_THETA] + q[PL_GAMMA];
     double side = sim->coef.b < 0.0 ? -1.0 : 1.0; /* the thesis variant puts the core ahead */
+    memset(s, 0, sizeof *s); /* columns a model does not have read 0 */
     s->v[TM_T] = sim->t;
     s->v[TM_THETA] = q[PL_THETA];
     s->v[TM_THETA_DOT] = q[PL_THETA_DOT];
@@ -368,6 +473,7 @@ void sim_sample(const Sim *sim, TmSample *s)
     s->v[TM_YC] = rb->R - rb->r * cos(phi);
     s->v[TM_ENERGY] = planar_energy(&sim->coef, q);
     s->v[TM_POWER] = planar_power(&sim->coef, q, sim->tau);
+    turning_fill(sim, s);
     if (sim->model->fill)
         sim->model->fill(sim, s);
 }
@@ -378,7 +484,11 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
     /* Held over the step, evaluated at its midpoint: a pulse whose ends fall on step boundaries
      * is met exactly, whatever rounding t carries. */
     sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);
+    double q0[PL_N];
+    memcpy(q0, sim->q, sizeof q0);
     if (sim->model->step(sim, dt, sim->tau, err, errsz) != 0)
+        return SIM_ERROR;
+    if (sim->cfg.turning && turning_step(sim, q0, dt, err, errsz) != 0)
         return SIM_ERROR;
     sim->steps++;
     sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;

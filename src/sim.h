@@ -12,6 +12,7 @@
 #include "planar.h"
 #include "robot.h"
 #include "telemetry.h"
+#include "turning.h"
 
 typedef struct Sim Sim;
 
@@ -44,6 +45,7 @@ typedef struct SimConfig {
     PlanarVariant variant;    ///< analytic model variant
     double expect_tol;        ///< default absolute tolerance of `expect a == b`
     double ring_dt;           ///< seconds between ring-buffer samples
+    bool turning;             ///< step the 3D turning model after the planar one (`set turning on|off`)
 } SimConfig;
 
 SimConfig sim_config_default(void);
@@ -66,6 +68,12 @@ struct Sim {
     TmLog log;
     TmStats stats;      ///< statistics window for mean()/std()/... in expressions
     bool stats_on;
+    /// The 3D turning model (turning.h), stepped after the planar model when cfg.turning is on;
+    /// the planar model supplies the forwarder core's motion.
+    TurnModel turn;
+    /// Its inputs: sim fills the forwarder core's part each step; `turner` and gaits set the
+    /// turner core's mode (turn_in.turner, hold_s, push_N, catch_s).
+    TurnInputs turn_in;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };
@@ -98,6 +106,15 @@ extern const char *const sim_setting_names[];
 
 /// `state NAME VALUE`: theta, theta_dot, gamma, gamma_dot or phi, now.
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz);
+
+/// `turner`: hold the turner core at coordinate `value` (m) of `path` (placed there now), or free
+/// it, or push it with `value` N, on `path` (the junction gates divert it there at the next axle
+/// end); catch_s (NAN: none) is a closed dam on `path` that catches it.
+int sim_turner(Sim *sim, TurnerMode mode, TurnPath path, double value, double catch_s, char *err, size_t errsz);
+
+/// The `turner` command line that restores the turner core's mode (for recordings).  Returns 1 when
+/// it differs from the default (parked: `turner hold centre`), else 0; buf always gets the line.
+int sim_turner_command(const Sim *sim, char *buf, size_t bufsz);
 
 /// One physics step.
 SimStatus sim_step(Sim *sim, char *err, size_t errsz);

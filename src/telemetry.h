@@ -25,6 +25,56 @@ typedef enum TmCol {
     TM_YC,        ///< m
     TM_ENERGY,    ///< kinetic + potential energy, J
     TM_POWER,     ///< tau gamma_dot - zeta (theta_dot^2 + gamma_dot^2), W
+    /* the 3D turning model (turning.h); with `set turning off` they follow the planar model */
+    TM_XF,        ///< "X": shell centre on the floor, m
+    TM_YF,        ///< "Y": m
+    TM_HEADING,   ///< heading (the axle's normal in the floor plane), unwrapped, rad
+    TM_LEAN,      ///< elevation of the axle's left end, rad (< 0: leaning left)
+    TM_YAW_RATE,  ///< d heading / dt, rad/s
+    TM_HT_S,      ///< turner core path coordinate on the HT, m
+    TM_HT_X,      ///< turner core in the shell frame: forward, m
+    TM_HT_Y,      ///< along the axle (left), m
+    TM_HT_Z,      ///< up, m
+    TM_OMEGA_3D,  ///< the 3D model's rolling rate about the axle (beside theta_dot), rad/s
+    /* the Box2D tube model (tubes.h, docs/geometry.md); 0 in models without a tube network */
+    TM_CORE_SX,   ///< core centre in the shell frame, x (right when theta = 0), m
+    TM_CORE_SY,   ///< core centre in the shell frame, y (up when theta = 0), m
+    TM_CORE_EDGE, ///< tube the core is in: 1..4 arcs A1..A4, 5..8 half-spokes H1..H4
+    TM_CORE_S,    ///< core path coordinate along that tube, m
+    TM_CORE_DEV,  ///< core centre's distance from that tube's centre line, m
+    TM_G1,        ///< gate G1 function: 1 I, 2 II, 3 III
+    TM_G2,
+    TM_G3,
+    TM_G4,
+    TM_GPEND,     ///< gates whose closing waits for the core to leave the edge: bit i-1 for Gi
+    TM_P1M,       ///< port P1 mode: 0 O, 1 S, 2 I, 3 T
+    TM_P2M,
+    TM_P3M,
+    TM_P4M,
+    TM_P1,        ///< port P1 gauge pressure, Pa
+    TM_P2,
+    TM_P3,
+    TM_P4,
+    TM_PTANK,     ///< tank gauge pressure, Pa
+    TM_F_AIR,     ///< air force on the core along its tube (towards growing core_s), N
+    TM_S_J1,      ///< circular sensor at J1: 1 while the core passes
+    TM_S_J2,
+    TM_S_J3,
+    TM_S_J4,
+    TM_S_P1,      ///< circular sensor at P1
+    TM_S_P2,
+    TM_S_P3,
+    TM_S_P4,
+    TM_IMU_ATT,   ///< IMU attitude (rolling angle, thesis sense), rad
+    TM_IMU_RATE,  ///< IMU angular rate, rad/s
+    TM_IMU_AX,    ///< IMU specific force in the shell frame, x, m/s^2
+    TM_IMU_AY,    ///< IMU specific force in the shell frame, y, m/s^2
+    TM_GRAV_X,    ///< gravity sensor: unit vector of gravity in the shell frame, x
+    TM_GRAV_Y,    ///< y
+    TM_CONTACT,   ///< 1 while the shell touches the floor
+    TM_FN,        ///< normal force of the floor on the shell, N
+    TM_VY,        ///< shell centre vertical velocity, m/s
+    TM_PY,        ///< shell's translational momentum along the vertical, Ms vy, kg m/s
     TM_COUNT
 } TmCol;
 

@@ -1,10 +1,12 @@
 /* rollroller: terminal simulator and teleoperation console for the RollRoller spherical robot.
  * With no arguments it opens the dashboard; --headless FILE runs a macro file without one. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "headless.h"
+#include "loop.h"
 
 static void usage(FILE *fp)
 {
@@ -19,6 +21,7 @@ int main(int argc, char **argv)
 {
     const char *config = NULL, *macro = NULL;
     int headless = 0;
+    double bench_s = 0.0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -29,6 +32,13 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--headless") == 0 && i + 1 < argc) {
             headless = 1;
             macro = argv[++i];
+        } else if (strcmp(argv[i], "--bench-draw") == 0 && i + 1 < argc) {
+            /* for `make bench`: the dashboard driven for N s, then its frame rate and CPU shares */
+            bench_s = atof(argv[++i]);
+            if (!(bench_s > 0.0 && bench_s <= 600.0)) {
+                fprintf(stderr, "rollroller: --bench-draw SECONDS: from 0 to 600\n");
+                return 2;
+            }
         } else if (strcmp(argv[i], "--config") == 0 && i + 1 < argc) {
             config = argv[++i];
         } else {
@@ -44,6 +54,5 @@ int main(int argc, char **argv)
               stderr);
         return 2;
     }
-    fputs("rollroller: the dashboard is not built yet; use --headless FILE\n", stderr);
-    return 2;
+    return ui_run(config, bench_s);
 }

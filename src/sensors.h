@@ -1,0 +1,46 @@
+/* Sensors (thesis ch. 2.3, SPEC 2): what a closed-loop gait may read, never the true state.
+ *
+ *   - circular sensors: copper rings round the tube at the four junctions and the four ports; a
+ *     bit is 1 while the core's centre is within SENSOR_HALF_WIDTH of the ring along the tube;
+ *   - the IMU: attitude (the shell's rolling angle, thesis sense, rad), angular rate (rad/s) and
+ *     the accelerometer (specific force a - g of the shell centre in the shell frame, m/s^2), each
+ *     with Gaussian noise of standard deviation noise (rad), noise (rad/s) and noise * 9.8 m/s^2
+ *     from a seeded, deterministic generator (noise = 0: exact);
+ *   - the gravity sensor: the unit vector of gravity in the shell frame. */
+#ifndef RR_SENSORS_H
+#define RR_SENSORS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "tubenet.h"
+
+#define SENSOR_HALF_WIDTH 0.01  ///< m: half the width of a circular sensor ring, along the tube
+#define SENSOR_SEED 0x5eed2024u ///< the noise generator's seed at every model build
+
+typedef struct Sensors {
+    bool junction[TN_NJ]; ///< rings at J1..J4
+    bool port[TN_NJ];     ///< rings at P1..P4
+    double att;           ///< rad, IMU attitude (thesis sense: grows as the ball rolls to +x)
+    double rate;          ///< rad/s, IMU angular rate
+    double acc[2];        ///< m/s^2, IMU specific force in the shell frame
+    double grav[2];       ///< gravity direction in the shell frame (unit)
+    uint64_t rng;         ///< generator state
+    double v_prev[2];     ///< m/s, shell centre velocity at the last update
+    bool have_prev;
+} Sensors;
+
+void sensors_init(Sensors *s, uint64_t seed);
+
+/// The circular sensors' bits for the core at graph position pos.
+void sensors_update_rings(Sensors *s, const TnGeom *g, const TnPos *pos);
+
+/// The IMU and gravity sensor: shell rolling angle theta (thesis sense), rate theta_dot, shell
+/// angle in Box2D's sense (ccw, rad), centre velocity (m/s, world) after a step of dt, gravity g.
+void sensors_update_imu(Sensors *s, double dt, double theta, double theta_dot, double shell_angle,
+                        const double v[2], double g, double noise);
+
+/// One standard normal deviate from the generator (Box-Muller on a xorshift64*).
+double sensors_gauss(uint64_t *state);
+
+#endif

@@ -1,0 +1,49 @@
+/* Box2D tube model (`model tubes`, SPEC 3.3, docs/geometry.md): the real cross-section.  The shell
+ * carries the forwarder tube's walls (the MM ring and the two GB diameters, tubenet.h); the core is
+ * a free ball inside them; gates G1-G4 are edge fixtures switched on and off; ports P1-P4 push and
+ * pull the core with air (air.h); the shell rolls on a floor with friction and rolling resistance.
+ * The circular sensors, the IMU and the gravity sensor (sensors.h) are telemetry columns. */
+#ifndef RR_TUBES_H
+#define RR_TUBES_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "sim.h"
+#include "tubenet.h"
+
+extern const ModelOps tubes_model_ops;
+
+/// True when sim runs the tube model.
+bool tubes_active(const Sim *sim);
+
+/// `gate G1..G4 I|II|III` (case-insensitive).  Returns 0, or -1 with a message and nothing
+/// changed: unknown gate, a function a gate does not have, or a model without gates.  A closing
+/// edge the core still overlaps waits until the core has left it (telemetry `gpend`).
+int tubes_gate_command(Sim *sim, const char *gate, const char *function, char *err, size_t errsz);
+
+/// `port P1..P4 O|S|I|T` (case-insensitive).  Returns 0, or -1 with a message, nothing changed.
+int tubes_port_command(Sim *sim, const char *port, const char *mode, char *err, size_t errsz);
+
+/// One line describing the gates and ports now (for `gate` / `port` without arguments; `what`
+/// names the command in the message).  Returns 0, or -1 with a message when the model has none.
+int tubes_describe(const Sim *sim, const char *what, char *buf, size_t bufsz, char *err, size_t errsz);
+
+/// The network's geometry, or NULL when the tube model does not run.
+const TnGeom *tubes_geom(const Sim *sim);
+
+/// The core's room against every solid wall now (fixed walls and the gate edges that are closed),
+/// ideal geometry, m: negative when it overlaps one.  NAN when the tube model does not run.
+double tubes_wall_gap(const Sim *sim);
+
+/// Wall-clock seconds spent inside Box2D's step by the tube model, or 0.
+double tubes_box2d_seconds(const Sim *sim);
+
+/// The shell's velocity (m/s, world) and angular velocity (rad/s, ccw), for tests.  Returns 0 or -1.
+int tubes_shell_velocity(const Sim *sim, double v[2], double *omega);
+
+/// Put the core at a point of the shell frame (m) with a velocity relative to the shell (m/s,
+/// shell frame), for tests and demos.  The shell is left where it is.  Returns 0 or -1.
+int tubes_place_core(Sim *sim, double x, double y, double vx, double vy, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,689 @@
+/* The analytic 3D turning model (src/turning.c, docs/turning.md): energy, symmetry, the planar
+ * limit, the small-lean closed form of steady turns, the axle-end turn, the coupling API, the
+ * turner tube's geometry, its dams, ends and junctions, and the hook into the simulation. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ode.h"
+#include "planar.h"
+#include "sim.h"
+#include "turning.h"
+
+#define DEG (180.0 / M_PI)
+
+static void step_ok(TurnModel *m, const Robot *rb, double dt, const TurnInputs *in)
+{
+    char err[256];
+    if (turn_step(m, rb, dt, in, err, sizeof err) != 0)
+        fail_msg("turn_step: %s", err);
+}
+
+static TurnInputs torque_inputs(TurnerMode mode, TurnPath path, double s)
+{
+    TurnInputs in = turn_inputs_default();
+    in.fwd = TURN_FWD_TORQUE;
+    in.turner = mode;
+    in.path = path;
+    in.hold_s = s;
+    return in;
+}
+
+/* A model whose turner core is free on the given path at coordinate xi. */
+static void free_turner(TurnModel *m, TurnPath path, double xi, double xi_dot)
+{
+    m->path = path;
+    m->held = false;
+    m->x[TS_U] = xi;
+    m->x[TS_U_DOT] = xi_dot;
+}
+
+/* ---- planar limit ------------------------------------------------------------------------ */
+
+typedef struct PlanarRun {
+    PlanarCoef c;
+    double tau;
+} PlanarRun;
+
+static void planar_deriv(double t, const double *x, double *dx, void *vctx)
+{
+    (void)t;
+    PlanarRun *p = vctx;
+    dx[PL_THETA] = x[PL_THETA_DOT];
+    dx[PL_GAMMA] = x[PL_GAMMA_DOT];
+    planar_accel(&p->c, x, p->tau, &dx[PL_THETA_DOT], &dx[PL_GAMMA_DOT]);
+}
+
+/* No turner mass, same drive: the 3D model is the consistent planar model.  Its rolling angle
+ * is X / R (no slip) and its forwarder core angle gamma. */
+static void test_planar_limit(void **state)
+{
+    (void)state;
+    for (int z = 0; z < 2; z++) {
+        for (int v = 0; v < 2; v++) {
+            Robot rb = robot_default();
+            rb.mt = 0.0;
+            rb.zeta = z ? 0.8 : 0.0;
+            double tau0 = v ? 6.0 : 1.0; /* 6 N m throws the core over the top */
+            TurnModel m;
+            turn_init(&m, &rb);
+            TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.0);
+            PlanarRun p = {.c = planar_coef(&rb, PLANAR_CONSISTENT)};
+            double q[PL_N] = {0}, worst = 0.0, worst_g = 0.0, worst_w = 0.0;
+            for (int i = 0; i < 5000; i++) {
+                in.tau = p.tau = i < 1000 ? tau0 : 0.0;
+                step_ok(&m, &rb, 1e-3, &in);
+                ode_rk4_step(planar_deriv, &p, PL_N, 0.0, q, 1e-3);
+                worst = fmax(worst, fabs(m.x[TS_X] / rb.R - q[PL_THETA]));
+                worst_g = fmax(worst_g, fabs(m.x[TS_GAMMA] - q[PL_GAMMA]));
+                worst_w = fmax(worst_w, fabs(m.x[TS_WY] - q[PL_THETA_DOT]));
+            }
+            print_message("planar limit, tau %g for 1 s, zeta %.1f: theta(5 s) %.9f (planar %.9f), max |dtheta| %.2e, "
+                          "|dgamma| %.2e, |dtheta_dot| %.2e\n",
+                          tau0, rb.zeta, m.x[TS_X] / rb.R, q[PL_THETA], worst, worst_g, worst_w);
+            assert_true(worst < 1e-6);
+            assert_true(worst_g < 1e-6);
+            assert_true(fabs(m.x[TS_Y]) < 1e-12 && fabs(m.heading) < 1e-12);
+        }
+    }
+}
+
+/* ---- energy ------------------------------------------------------------------------------ */
+
+static void test_energy_conserved(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    rb.zeta = 0.0;
+    struct {
+        const char *what;
+        TurnerMode mode;
+        TurnPath path;
+        double s;
+    } cases[] = {
+        {"turner core free on the MM (sloshing)", TURNER_FREE, TURN_PATH_MM, 0.0},
+        {"turner core held at the right axle end", TURNER_HOLD, TURN_PATH_GB, -0.317},
+        {"turner core held on the MM, off the axle", TURNER_HOLD, TURN_PATH_MM, 0.3},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        TurnModel m;
+        turn_init(&m, &rb);
+        TurnInputs in = torque_inputs(cases[c].mode, cases[c].path, cases[c].s);
+        if (cases[c].mode == TURNER_FREE)
+            free_turner(&m, cases[c].path, cases[c].path == TURN_PATH_MM ? 0.7 : 0.1, 0.5);
+        else
+            turn_place_turner(&m, &rb, cases[c].path, cases[c].s, true, TURN_FWD_TORQUE);
+        /* rolling, with a sideways spin and the forwarder core swinging: a wobbling, turning ball */
+        m.x[TS_WY] = 2.0, m.x[TS_WX] = 0.3, m.x[TS_WZ] = 0.2;
+        m.x[TS_GAMMA] = 0.4;
+        double E0 = turn_energy(&m, &rb), worst = 0.0;
+        for (int i = 0; i < 10000; i++) {
+            step_ok(&m, &rb, 1e-3, &in);
+            worst = fmax(worst, fabs(turn_energy(&m, &rb) - E0));
+        }
+        TurnOutputs o;
+        turn_outputs(&m, &rb, &o);
+        print_message("energy, %s: E0 = %.6f J, max |E - E0| over 10 s = %.2e J (relative %.2e); "
+                      "heading %.3f rad, lean %.3f rad at the end\n",
+                      cases[c].what, E0, worst, worst / fabs(E0), o.heading, o.lean);
+        assert_true(fabs(E0) > 0.5);
+        assert_true(worst / fabs(E0) < 1e-8);
+    }
+    /* Free on the GB the core slides to an end and stops there, a plastic impact: conserved up
+     * to it, lower after it. */
+    TurnModel m;
+    turn_init(&m, &rb);
+    free_turner(&m, TURN_PATH_GB, 0.1, 0.5);
+    m.x[TS_WY] = 2.0, m.x[TS_WX] = 0.3, m.x[TS_WZ] = 0.2;
+    TurnInputs in = torque_inputs(TURNER_FREE, TURN_PATH_GB, 0.0);
+    double E0 = turn_energy(&m, &rb), worst = 0.0, E = E0;
+    int i = 0;
+    for (; i < 10000 && !m.held; i++) {
+        worst = fmax(worst, fabs(E - E0));
+        step_ok(&m, &rb, 1e-3, &in);
+        E = turn_energy(&m, &rb);
+    }
+    print_message("energy, turner core free on the GB: max |E - E0| %.2e J until it hits an end at %.3f s, then "
+                  "%.4f J lost in the impact\n", worst, 1e-3 * i, E0 - E);
+    assert_true(m.held && worst / fabs(E0) < 1e-8 && E < E0 - 1e-4);
+}
+
+/* E(t) - E(0) equals the work of drive, push and friction (rolling, drilling, tube). */
+static void test_power_balance(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    rb.zeta = 0.3;
+    rb.zeta_d = 0.1;
+    TurnModel m;
+    turn_init(&m, &rb);
+    free_turner(&m, TURN_PATH_MM, 0.5, 0.0);
+    m.x[TS_WY] = 1.5, m.x[TS_WX] = 0.2;
+    TurnInputs in = torque_inputs(TURNER_PUSH, TURN_PATH_MM, 0.0);
+    const double h = 1e-3;
+    double E0 = turn_energy(&m, &rb), W = 0.0, worst = 0.0;
+    for (int i = 0; i < 4000; i++) {
+        in.tau = sin(1.3 * i * h);
+        in.push_N = 2.0 * cos(0.7 * i * h);
+        /* Simpson on the step: power at the start, middle and end (the inputs are held) */
+        TurnModel mid = m;
+        double p0 = turn_power(&m, &rb, &in);
+        step_ok(&mid, &rb, 0.5 * h, &in);
+        double pm = turn_power(&mid, &rb, &in);
+        step_ok(&m, &rb, h, &in);
+        double p1 = turn_power(&m, &rb, &in);
+        W += h / 6.0 * (p0 + 4.0 * pm + p1);
+        worst = fmax(worst, fabs(turn_energy(&m, &rb) - E0 - W));
+    }
+    print_message("power balance over 4 s (drive, push, rolling, drilling and tube friction): "
+                  "work %.6f J, max |E - E0 - W| = %.2e J\n", W, worst);
+    assert_true(fabs(W) > 0.1);
+    assert_true(worst < 1e-7);
+}
+
+/* ---- symmetry ---------------------------------------------------------------------------- */
+
+/* Turner core centred (parked on the GB's centre, or on the MM's front point, held or free):
+ * the mass distribution stays symmetric about the sagittal plane, so the ball rolls straight. */
+static void test_straight_when_centred(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    double L = turn_ht_length(&rb);
+    struct {
+        const char *what;
+        TurnerMode mode;
+        TurnPath path;
+        double s;
+    } cases[] = {
+        {"parked at the GB centre", TURNER_HOLD, TURN_PATH_GB, 0.0},
+        {"free on the GB at its centre", TURNER_FREE, TURN_PATH_GB, 0.0},
+        {"held at the MM back point", TURNER_HOLD, TURN_PATH_MM, 0.5 * L},
+        {"free on the MM at the front point", TURNER_FREE, TURN_PATH_MM, 0.0},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        TurnModel m;
+        turn_init(&m, &rb);
+        turn_place_turner(&m, &rb, cases[c].path, cases[c].s, cases[c].mode == TURNER_HOLD, TURN_FWD_TORQUE);
+        TurnInputs in = torque_inputs(cases[c].mode, cases[c].path, cases[c].s);
+        double worst_h = 0.0, worst_y = 0.0;
+        for (int i = 0; i < 10000; i++) {
+            in.tau = i < 1000 ? 3.0 : (i < 6000 ? 0.0 : -2.0);
+            step_ok(&m, &rb, 1e-3, &in);
+            TurnOutputs o;
+            turn_outputs(&m, &rb, &o);
+            worst_h = fmax(worst_h, fabs(o.heading));
+            worst_y = fmax(worst_y, fabs(o.Y) + fabs(o.lean));
+        }
+        print_message("centred (%s): X(10 s) = %.4f m, max |heading| %.1e rad, max |Y| + |lean| %.1e\n",
+                      cases[c].what, m.x[TS_X], worst_h, worst_y);
+        assert_true(fabs(m.x[TS_X]) > 0.1);
+        assert_true(worst_h < 1e-9);
+        assert_true(worst_y < 1e-9);
+    }
+}
+
+/* Mirror images: the core at +y and at -y turn the ball by opposite angles. */
+static void test_mirror(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    double heading[2], Y[2], lean[2];
+    for (int k = 0; k < 2; k++) {
+        TurnModel m;
+        turn_init(&m, &rb);
+        TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, k ? -0.05 : 0.05);
+        for (int i = 0; i < 5000; i++) {
+            in.tau = i < 1000 ? -2.0 : 0.0;
+            step_ok(&m, &rb, 1e-3, &in);
+        }
+        TurnOutputs o;
+        turn_outputs(&m, &rb, &o);
+        heading[k] = o.heading, Y[k] = o.Y, lean[k] = o.lean;
+    }
+    print_message("mirror: heading %+.6f / %+.6f rad, Y %+.6f / %+.6f m, lean %+.6f / %+.6f rad\n", heading[0],
+                  heading[1], Y[0], Y[1], lean[0], lean[1]);
+    assert_true(heading[0] > 0.01); /* towards the core's side: left */
+    assert_true(lean[0] < 0.0);     /* and leaning to it */
+    assert_true(fabs(heading[0] + heading[1]) < 1e-12 && fabs(Y[0] + Y[1]) < 1e-12 && fabs(lean[0] + lean[1]) < 1e-12);
+}
+
+/* ---- steady turns and the closed form ----------------------------------------------------- */
+
+/* The SPEC 3.4 reference: pendulum-type frame, mc = 1 at r = 0.317 below the axle with the thesis's
+ * Ic, m_t = 1.05 on a lateral ring of radius 0.317 below the axle at offset d, no drilling
+ * friction.  J_P, S and I_int as docs/turning.md section 4 derives them. */
+static void test_closed_form_reference(void **state)
+{
+    (void)state;
+    const double R = 0.36, Ms = 3.0, Is = 2.0 / 3.0 * Ms * R * R, mc = 1.0, r = 0.317, mt = 1.05, g = 9.8;
+    const double Ic = 0.4 * mc * r * r;
+    struct {
+        double d, omega, rho, lean_deg;
+    } ref[] = {{0.02, 2.0, 17.6, -1.35}, {0.05, 4.0, 12.8, -1.88}};
+    for (int i = 0; i < 2; i++) {
+        double d = ref[i].d, zt = sqrt(r * r - d * d);
+        double S = mc * r + mt * zt;
+        double J_P = Is + Ms * R * R + mc * R * (R - r) + mt * R * (R - zt);
+        double I_int = Ic + mt * d * d;
+        TurnClosedForm cf = turn_closed_form(R, g, Is, J_P, S, I_int, mt * d, ref[i].omega, false);
+        print_message("SPEC 3.4 reference, d = %.2f m, omega = %.0f rad/s: rho %.3f m (SPEC %.1f), lean %.3f deg "
+                      "(SPEC %.2f); J_P %.5f, S %.5f, k %.5f\n",
+                      d, ref[i].omega, cf.rho, ref[i].rho, cf.lean * DEG, ref[i].lean_deg, cf.J_P, cf.S, cf.k);
+        assert_true(fabs(cf.rho - ref[i].rho) < 0.05);
+        assert_true(fabs(cf.lean * DEG - ref[i].lean_deg) < 0.005);
+    }
+}
+
+typedef struct TurnMeasure {
+    double rho, lean, omega, lean_lo, lean_hi;
+} TurnMeasure;
+
+/* Turner core held on the GB at y = d, forwarder core free in its tube, no friction, rolling at
+ * omega.  steady: start in the closed form's turn (lean, heading rate, shell spin with H_z = 0);
+ * else upright and straight.  Means over the last 80 % of T: rho = path / heading change. */
+static TurnMeasure steady_turn(double d, double omega, double zeta_d, bool steady, double T)
+{
+    Robot rb = robot_default();
+    rb.zeta = 0.0;
+    rb.zeta_d = zeta_d;
+    TurnClosedForm cf = turn_closed_form_robot(&rb, d, omega, zeta_d > 0.0);
+    double a = steady ? cf.lean : 0.0, Om = steady ? cf.Omega : 0.0;
+    TurnModel m;
+    turn_init(&m, &rb);
+    m.x[TS_QW] = cos(0.5 * a), m.x[TS_QX] = sin(0.5 * a); /* axle (0, cos a, sin a) */
+    m.x[TS_WX] = 0.0, m.x[TS_WY] = omega * cos(a), m.x[TS_WZ] = omega * sin(a) + Om;
+    m.x[TS_GAMMA_DOT] = -omega; /* the forwarder core hangs: it does not turn about the axle */
+    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
+    turn_place_turner(&m, &rb, TURN_PATH_GB, d, true, TURN_FWD_TORQUE);
+    const double dt = 1e-3;
+    long n = lround(T / dt), n0 = n / 5;
+    double path = 0.0, lean = 0.0, h0 = 0.0, lo = 1e9, hi = -1e9;
+    TurnOutputs o;
+    turn_outputs(&m, &rb, &o);
+    double px = o.X, py = o.Y;
+    for (long i = 0; i < n; i++) {
+        step_ok(&m, &rb, dt, &in);
+        turn_outputs(&m, &rb, &o);
+        if (i == n0)
+            h0 = o.heading, path = 0.0, lean = 0.0;
+        path += hypot(o.X - px, o.Y - py);
+        px = o.X, py = o.Y;
+        lean += o.lean;
+        lo = fmin(lo, o.lean), hi = fmax(hi, o.lean);
+    }
+    double span = (double)(n - n0) * dt;
+    TurnMeasure r = {.rho = path / (o.heading - h0), .lean = lean / (double)(n - n0),
+                     .omega = path / span / rb.R, .lean_lo = lo, .lean_hi = hi};
+    return r;
+}
+
+static void test_steady_turns_match_closed_form(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    const double ds[] = {0.005, 0.01, 0.02, 0.04};
+    const double ws[] = {0.3, 1.0, 2.0, 4.0, 8.0};
+    double rho[4][5];
+    print_message("steady turns, turner core held on the GB at y = d, started in the closed form's turn, 40 s:\n");
+    print_message("   d (m)  omega   rho model   rho closed   diff    lean model  lean closed  diff\n");
+    double worst = 0.0;
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 5; j++) {
+            TurnMeasure t = steady_turn(ds[i], ws[j], 0.0, true, 40.0);
+            TurnClosedForm cf = turn_closed_form_robot(&rb, ds[i], t.omega, false);
+            double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
+            print_message("  %6.3f  %5.2f  %10.4f  %11.4f  %+6.2f%%  %9.4f deg %9.4f deg %+6.2f%%\n", ds[i], t.omega,
+                          t.rho, cf.rho, 100.0 * er, t.lean * DEG, cf.lean * DEG, 100.0 * el);
+            assert_true(fabs(er) < 0.02);
+            assert_true(fabs(el) < 0.02);
+            worst = fmax(worst, fmax(fabs(er), fabs(el)));
+            rho[i][j] = t.rho;
+        }
+    }
+    /* drilling friction at the contact: k = 0 */
+    for (int j = 0; j < 5; j++) {
+        TurnMeasure t = steady_turn(0.02, ws[j], 0.05, true, 40.0);
+        TurnClosedForm cf = turn_closed_form_robot(&rb, 0.02, t.omega, true);
+        double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
+        print_message("  %6.3f  %5.2f  %10.4f  %11.4f  %+6.2f%%  %9.4f deg %9.4f deg %+6.2f%%  (drilling friction, k = 0)\n",
+                      0.02, t.omega, t.rho, cf.rho, 100.0 * er, t.lean * DEG, cf.lean * DEG, 100.0 * el);
+        assert_true(fabs(er) < 0.02 && fabs(el) < 0.02);
+        worst = fmax(worst, fmax(fabs(er), fabs(el)));
+    }
+    print_message("  worst difference over the grid: %.2f %%\n", 100.0 * worst);
+    /* the two regimes: at low speed the lean sets the radius (rho -> R (1 + k) S / (m_t d), no
+     * omega in it); at high speed it grows as omega^2 */
+    for (int i = 0; i < 4; i++) {
+        TurnClosedForm slow = turn_closed_form_robot(&rb, ds[i], 1e-6, false);
+        double low = rho[i][0] / slow.rho, high = rho[i][4] / rho[i][3];
+        print_message("  d %.3f: rho(0.3) / rho(omega -> 0) = %.3f (lean-set), rho(8) / rho(4) = %.2f (gyroscopic, "
+                      "-> 4)\n", ds[i], low, high);
+        assert_true(low > 0.97 && low < 1.05);
+        assert_true(high > 3.0);
+    }
+}
+
+/* The same from an upright, straight start: the ball falls into the turn by itself and nutates
+ * about it (no damping), so the lean swings between 0 and about twice its mean. */
+static void test_turn_from_straight_start(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    const double ws[] = {1.0, 2.0, 4.0, 8.0};
+    print_message("from a straight start, d = 0.01 m, 40 s:\n");
+    for (int j = 0; j < 4; j++) {
+        TurnMeasure t = steady_turn(0.01, ws[j], 0.0, false, 40.0);
+        TurnClosedForm cf = turn_closed_form_robot(&rb, 0.01, t.omega, false);
+        double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
+        print_message("  omega %.2f: rho %.4f m (closed form %.4f, %+.2f%%), mean lean %.4f deg (%.4f, %+.2f%%), lean "
+                      "swings %.3f..%.3f deg\n",
+                      t.omega, t.rho, cf.rho, 100.0 * er, t.lean * DEG, cf.lean * DEG, 100.0 * el, t.lean_lo * DEG,
+                      t.lean_hi * DEG);
+        assert_true(fabs(er) < 0.02 && fabs(el) < 0.02);
+    }
+}
+
+/* The thesis's circular turning: the core at the axle end (d = ht_a = 0.317 m).  The lean is not
+ * small; the closed form does not hold at low speed.  Reported, with loose sanity checks. */
+static void test_axle_end_turn(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    const double ws[] = {1.0, 2.0, 4.0, 8.0, 12.0};
+    print_message("turner core at the left axle end (d = %.3f m), from a straight start, 30 s, no friction:\n", rb.ht_a);
+    for (int j = 0; j < 5; j++) {
+        TurnMeasure t = steady_turn(rb.ht_a, ws[j], 0.0, false, 30.0);
+        TurnClosedForm cf = turn_closed_form_robot(&rb, rb.ht_a, t.omega, false);
+        print_message("  omega %5.2f rad/s (mean; started at %.0f): radius %.3f m, mean lean %.2f deg (swings "
+                      "%.2f..%.2f); closed form %.3f m (%+.0f%%), %.2f deg (%+.0f%%)\n",
+                      t.omega, ws[j], t.rho, t.lean * DEG, t.lean_lo * DEG, t.lean_hi * DEG, cf.rho,
+                      100.0 * (t.rho / cf.rho - 1.0), cf.lean * DEG, 100.0 * (t.lean / cf.lean - 1.0));
+        assert_true(t.rho > 0.2 && t.lean < 0.0);
+        if (ws[j] <= 2.0)
+            assert_true(fabs(t.lean / cf.lean - 1.0) > 0.1); /* only the full model holds here */
+        if (ws[j] >= 12.0)
+            assert_true(fabs(t.rho / cf.rho - 1.0) < 0.02); /* gyroscopic: the lean is small again */
+    }
+}
+
+/* ---- coupling API ------------------------------------------------------------------------ */
+
+/* A model driven by the forwarder core's motion (as the planar model supplies it) reproduces the
+ * model that integrates that core itself. */
+static void test_prescribed_matches_torque(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    for (int quintic = 0; quintic < 2; quintic++) {
+        TurnModel a, b;
+        turn_init(&a, &rb);
+        turn_place_turner(&a, &rb, TURN_PATH_GB, -0.05, true, TURN_FWD_TORQUE);
+        b = a;
+        TurnInputs ia = torque_inputs(TURNER_HOLD, TURN_PATH_GB, -0.05);
+        TurnInputs ib = ia;
+        ib.fwd = TURN_FWD_PRESCRIBED;
+        const double h = 1e-3;
+        for (int i = 0; i < 5000; i++) {
+            ia.tau = i < 1000 ? 2.0 : 0.0;
+            /* the accelerations from the torque model's own derivative, by a tiny step difference */
+            ib.gamma0 = a.x[TS_GAMMA], ib.gamma_dot0 = a.x[TS_GAMMA_DOT];
+            double acc0 = NAN, acc1 = NAN;
+            if (quintic) {
+                TurnModel probe = a;
+                step_ok(&probe, &rb, 1e-7, &ia);
+                acc0 = (probe.x[TS_GAMMA_DOT] - a.x[TS_GAMMA_DOT]) / 1e-7;
+            }
+            step_ok(&a, &rb, h, &ia);
+            if (quintic) {
+                TurnModel probe = a;
+                TurnInputs back = ia;
+                step_ok(&probe, &rb, 1e-7, &back);
+                acc1 = (probe.x[TS_GAMMA_DOT] - a.x[TS_GAMMA_DOT]) / 1e-7;
+            }
+            ib.gamma1 = a.x[TS_GAMMA], ib.gamma_dot1 = a.x[TS_GAMMA_DOT];
+            ib.gamma_ddot0 = acc0, ib.gamma_ddot1 = acc1;
+            step_ok(&b, &rb, h, &ib);
+        }
+        double dX = fabs(a.x[TS_X] - b.x[TS_X]), dY = fabs(a.x[TS_Y] - b.x[TS_Y]), dh = fabs(a.heading - b.heading);
+        print_message("prescribed forwarder core (%s Hermite) against the torque model, 5 s: |dX| %.1e m, |dY| %.1e m, "
+                      "|dheading| %.1e rad (heading %.4f)\n",
+                      quintic ? "quintic" : "cubic", dX, dY, dh, a.heading);
+        assert_true(fabs(a.heading) > 0.05);
+        assert_true(dX < 1e-5 && dY < 1e-5 && dh < 1e-5);
+    }
+}
+
+/* ---- turner tube geometry ---------------------------------------------------------------- */
+
+static void test_ht_geometry(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    double a = rb.ht_a, b = rb.ht_b;
+    assert_true(fabs(a - 0.317) < 1e-12 && fabs(b - 0.26) < 1e-12);
+    /* Ramanujan's second perimeter approximation: error ~ 3 h^5 / 2^17 * pi (a+b), < 1e-12 m here */
+    double hh = (a - b) * (a - b) / ((a + b) * (a + b));
+    double ram = M_PI * (a + b) * (1.0 + 3.0 * hh / (10.0 + sqrt(4.0 - 3.0 * hh)));
+    double L = turn_ht_length(&rb);
+    print_message("HT perimeter %.12f m (Ramanujan %.12f)\n", L, ram);
+    assert_true(fabs(L - ram) < 1e-10);
+    TurnModel m;
+    turn_init(&m, &rb);
+    double worst = 0.0, worst_inv = 0.0;
+    for (int i = -40; i <= 40; i++) {
+        double u = 0.173 * i;
+        free_turner(&m, TURN_PATH_MM, u, 0.0);
+        TurnOutputs o;
+        turn_outputs(&m, &rb, &o);
+        double s = turn_ht_s_of_u(&rb, u);
+        double sw = s - L * ceil(s / L - 0.5);
+        worst = fmax(worst, fabs(o.ht_s - sw));
+        double uu = turn_ht_u_of_s(&rb, sw);
+        worst_inv = fmax(worst_inv, fabs(remainder(uu - u, 2.0 * M_PI)));
+    }
+    print_message("arc length: series against quadrature %.1e m, u(s(u)) - u %.1e rad\n", worst, worst_inv);
+    assert_true(worst < 1e-12 && worst_inv < 1e-12);
+    /* named points */
+    TurnPath p = TURN_PATH_GB;
+    double s;
+    assert_int_equal(turn_ht_parse_position(&rb, "left", &p, &s), 0);
+    assert_true(p == TURN_PATH_GB && s == a);
+    p = TURN_PATH_MM;
+    assert_int_equal(turn_ht_parse_position(&rb, "right", &p, &s), 0);
+    assert_true(p == TURN_PATH_MM && fabs(s + 0.25 * L) < 1e-15);
+    assert_int_equal(turn_ht_parse_position(&rb, "back", &p, &s), 0);
+    turn_place_turner(&m, &rb, p, s, true, TURN_FWD_TORQUE);
+    TurnOutputs o;
+    turn_outputs(&m, &rb, &o);
+    assert_true(fabs(o.ht_pos[0] + b) < 1e-15 && fabs(o.ht_pos[1]) < 1e-15);
+    assert_int_equal(turn_ht_parse_position(&rb, "centre", &p, &s), 0);
+    assert_true(p == TURN_PATH_GB && s == 0.0);
+    assert_int_equal(turn_ht_parse_position(&rb, "sideways", &p, &s), -1);
+}
+
+/* ---- dams, GB ends, junctions ------------------------------------------------------------- */
+
+static void test_dams_ends_junctions(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    rb.zeta = 0.0;
+    TurnModel m;
+    turn_init(&m, &rb);
+    m.x[TS_WY] = 2.0;
+    m.x[TS_GAMMA_DOT] = -2.0;
+    /* pushed along the GB, a dam at y = 0.05 stops it: a plastic impact, energy lost */
+    TurnInputs in = torque_inputs(TURNER_PUSH, TURN_PATH_GB, 0.0);
+    in.push_N = 5.0;
+    in.catch_s = 0.05;
+    turn_place_turner(&m, &rb, TURN_PATH_GB, 0.0, false, TURN_FWD_TORQUE);
+    int i = 0;
+    double E_before = 0.0;
+    while (!m.held && i++ < 5000) {
+        E_before = turn_energy(&m, &rb);
+        step_ok(&m, &rb, 1e-3, &in);
+    }
+    double E_after = turn_energy(&m, &rb);
+    TurnOutputs o;
+    turn_outputs(&m, &rb, &o);
+    print_message("push 5 N along the GB, dam at 0.05 m: stopped after %d ms at y = %.6f m, energy %.6f -> %.6f J\n", i,
+                  o.ht_s, E_before, E_after);
+    assert_true(m.held && m.caught && o.ht_path == TURN_PATH_GB && o.ht_s == 0.05);
+    assert_true(E_after < E_before);
+    for (int k = 0; k < 500; k++)
+        step_ok(&m, &rb, 1e-3, &in);
+    turn_outputs(&m, &rb, &o);
+    assert_true(m.held && o.ht_s == 0.05); /* stays while the dam is closed */
+    /* dam open: it runs to the left end and stays there while pushed against it */
+    in.catch_s = NAN;
+    for (int k = 0; k < 3000; k++)
+        step_ok(&m, &rb, 1e-3, &in);
+    turn_outputs(&m, &rb, &o);
+    assert_true(m.held && m.caught && o.ht_s == rb.ht_a);
+    /* pushed back gently, it stays: the ball leans towards it and the GB slopes down to the end */
+    TurnOutputs lo;
+    turn_outputs(&m, &rb, &lo);
+    in.push_N = -0.5 * rb.mt * rb.g * fabs(sin(lo.lean));
+    for (int k = 0; k < 50; k++)
+        step_ok(&m, &rb, 1e-3, &in);
+    assert_true(m.held);
+    /* pushed back hard, it leaves the end */
+    in.push_N = -30.0;
+    for (int k = 0; k < 200; k++)
+        step_ok(&m, &rb, 1e-3, &in);
+    turn_outputs(&m, &rb, &o);
+    print_message("at the left end the ball leans %.1f deg; pushed back with 30 N: y = %.4f m after 0.2 s\n",
+                  lo.lean * DEG, o.ht_s);
+    assert_true(!m.held && o.ht_s < rb.ht_a - 0.01);
+    /* freed towards the MM: at the right end the junction gate diverts it into the ellipse */
+    in.turner = TURNER_PUSH;
+    in.path = TURN_PATH_MM;
+    for (int k = 0; k < 3000 && m.path == TURN_PATH_GB; k++)
+        step_ok(&m, &rb, 1e-3, &in);
+    turn_outputs(&m, &rb, &o);
+    print_message("asked into the MM: now on %s at s = %.4f m (shell frame %.3f, %.3f, %.3f)\n",
+                  o.ht_path == TURN_PATH_MM ? "MM" : "GB", o.ht_s, o.ht_pos[0], o.ht_pos[1], o.ht_pos[2]);
+    assert_true(o.ht_path == TURN_PATH_MM && fabs(o.ht_pos[1] + rb.ht_a) < 1e-12);
+    /* and back: free on the MM, asked into the GB, it is diverted at the next axle end */
+    in.turner = TURNER_FREE;
+    in.path = TURN_PATH_GB;
+    free_turner(&m, TURN_PATH_MM, 0.2, 3.0);
+    for (int k = 0; k < 3000 && m.path == TURN_PATH_MM; k++)
+        step_ok(&m, &rb, 1e-3, &in);
+    turn_outputs(&m, &rb, &o);
+    assert_true(o.ht_path == TURN_PATH_GB && fabs(fabs(o.ht_s) - rb.ht_a) < 1e-12);
+}
+
+/* ---- the simulation's hook ---------------------------------------------------------------- */
+
+static void test_sim_hook(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    static const char *const cols[] = {"X", "Y", "heading", "lean", "yaw_rate", "ht_s", "ht_x", "ht_y", "ht_z", "omega_3d"};
+    for (size_t i = 0; i < sizeof cols / sizeof cols[0]; i++)
+        assert_true(telemetry_find(cols[i]) >= 0);
+    char buf[32];
+    assert_int_equal(sim_get(&sim, "turning", buf, sizeof buf), 0);
+    assert_string_equal(buf, "on");
+    /* parked turner core: straight, and the path follows the planar model closely */
+    sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
+    assert_int_equal(sim_run(&sim, 5.0, err, sizeof err), SIM_OK);
+    TmSample s;
+    sim_sample(&sim, &s);
+    print_message("coupled, parked turner core, 1 N m for 1 s, zeta 0.8: planar x %.5f m, 3D X %.5f m, Y %.1e m, "
+                  "heading %.1e rad\n",
+                  s.v[TM_X], s.v[TM_XF], s.v[TM_YF], s.v[TM_HEADING]);
+    assert_true(fabs(s.v[TM_XF] - s.v[TM_X]) < 0.05 * fabs(s.v[TM_X]));
+    assert_true(fabs(s.v[TM_YF]) < 1e-9 && fabs(s.v[TM_HEADING]) < 1e-9);
+    /* `state` carries over */
+    assert_int_equal(sim_set_state(&sim, "theta_dot", -3.0, err, sizeof err), 0);
+    sim_sample(&sim, &s);
+    assert_true(fabs(s.v[TM_OMEGA_3D] + 3.0) < 1e-12);
+    /* at the right axle end it turns right while rolling forward */
+    assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, -sim.robot.ht_a, NAN, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "theta_dot", 4.0, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "gamma_dot", -4.0, err, sizeof err), 0);
+    assert_int_equal(sim_run(&sim, 3.0, err, sizeof err), SIM_OK);
+    sim_sample(&sim, &s);
+    print_message("coupled, turner core at the right axle end, theta_dot 4: X %.3f Y %.3f m, heading %.1f deg, lean "
+                  "%.1f deg after 3 s\n",
+                  s.v[TM_XF], s.v[TM_YF], s.v[TM_HEADING] * DEG, s.v[TM_LEAN] * DEG);
+    assert_true(s.v[TM_HEADING] < -0.3 && s.v[TM_YF] < 0.0 && s.v[TM_LEAN] > 0.0);
+    assert_true(fabs(s.v[TM_HT_Y] + sim.robot.ht_a) < 1e-12);
+    char line[128];
+    assert_int_equal(sim_turner_command(&sim, line, sizeof line), 1);
+    assert_string_equal(line, "turner hold gb -0.317");
+    /* reset keeps the turner core's mode */
+    assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+    sim_sample(&sim, &s);
+    assert_true(fabs(s.v[TM_HT_Y] + sim.robot.ht_a) < 1e-12 && s.v[TM_XF] == 0.0);
+    /* off: the floor path is the planar straight line */
+    assert_int_equal(sim_set(&sim, "turning", "off", err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "theta_dot", 2.0, err, sizeof err), 0);
+    assert_int_equal(sim_run(&sim, 1.0, err, sizeof err), SIM_OK);
+    sim_sample(&sim, &s);
+    assert_true(s.v[TM_XF] == s.v[TM_X] && s.v[TM_HEADING] == 0.0 && s.v[TM_OMEGA_3D] == s.v[TM_THETA_DOT]);
+    assert_int_equal(sim_set(&sim, "turning", "sideways", err, sizeof err), -1);
+    assert_int_equal(sim_turner(&sim, TURNER_PUSH, TURN_PATH_MM, 2.5, 0.1, err, sizeof err), 0);
+    assert_int_equal(sim_turner_command(&sim, line, sizeof line), 1);
+    assert_string_equal(line, "turner push 2.5 mm catch 0.10000000000000001");
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, 0.0, NAN, err, sizeof err), 0);
+    assert_int_equal(sim_turner_command(&sim, line, sizeof line), 0);
+    sim_free(&sim);
+}
+
+/* The adaptive integrator and RK4 agree on a turning run. */
+static void test_dopri5_matches_rk4(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    TurnModel a, b;
+    turn_init(&a, &rb);
+    a.x[TS_WY] = 3.0;
+    a.x[TS_GAMMA_DOT] = -3.0;
+    turn_place_turner(&a, &rb, TURN_PATH_GB, 0.1, true, TURN_FWD_TORQUE);
+    b = a;
+    b.integrator = TURN_DOPRI5;
+    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.1);
+    for (int i = 0; i < 3000; i++) {
+        step_ok(&a, &rb, 1e-3, &in);
+        step_ok(&b, &rb, 1e-3, &in);
+    }
+    double d = fmax(fabs(a.x[TS_X] - b.x[TS_X]), fmax(fabs(a.x[TS_Y] - b.x[TS_Y]), fabs(a.heading - b.heading)));
+    print_message("RK4 against dopri5 over 3 s of turning: %.1e (heading %.4f rad)\n", d, a.heading);
+    assert_true(d < 1e-8);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_planar_limit),
+        cmocka_unit_test(test_energy_conserved),
+        cmocka_unit_test(test_power_balance),
+        cmocka_unit_test(test_straight_when_centred),
+        cmocka_unit_test(test_mirror),
+        cmocka_unit_test(test_closed_form_reference),
+        cmocka_unit_test(test_steady_turns_match_closed_form),
+        cmocka_unit_test(test_turn_from_straight_start),
+        cmocka_unit_test(test_axle_end_turn),
+        cmocka_unit_test(test_prescribed_matches_torque),
+        cmocka_unit_test(test_ht_geometry),
+        cmocka_unit_test(test_dams_ends_junctions),
+        cmocka_unit_test(test_sim_hook),
+        cmocka_unit_test(test_dopri5_matches_rk4),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,37 @@
+/* The command line: GNU readline through its callback interface inside curses.  Bytes from the
+ * keyboard are fed one at a time; readline never touches the terminal (prep/deprep off, its
+ * output into /dev/null); we draw its line ourselves.  History is kept between runs under
+ * $XDG_STATE_HOME/rollroller/history (or ~/.local/state/...); Tab completes command names and
+ * their arguments from the command table. */
+#ifndef RR_CMDLINE_H
+#define RR_CMDLINE_H
+
+#include <curses.h>
+#include <stdbool.h>
+
+#include "ui.h"
+
+/// Sets readline up and loads the history.  Returns 0 or -1.
+int cmdline_init(Ui *ui);
+/// Saves the history and removes the handler.
+void cmdline_free(void);
+
+/// Opens the command line, with PREFILL typed in already (or NULL).
+void cmdline_open(const char *prefill);
+/// Closes it, dropping the line being edited.
+void cmdline_close(void);
+bool cmdline_is_open(void);
+
+/// Feeds one key from curses (wgetch codes).  Enter queues the line and closes the command line;
+/// Esc and ^C cancel it.
+void cmdline_key(int key);
+/// The next line entered, or NULL.  The caller frees it.
+char *cmdline_take(void);
+
+/// Draws the line at row Y of WIN over WIDTH columns and returns the cursor column.
+int cmdline_draw(WINDOW *win, int y, int width);
+
+/// The history file's path ("" when there is no home to put it in).
+const char *cmdline_history_path(void);
+
+#endif

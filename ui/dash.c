@@ -1,0 +1,767 @@
+/* wide-character curses (waddnwstr) and wcwidth */
+#define _XOPEN_SOURCE 700
+#define NCURSES_WIDECHAR 1
+
+#include "dash.h"
+
+#include <curses.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cmdline.h"
+#include "plot.h"
+#include "tubenet.h"
+#include "turning.h"
+
+/* Colour pairs. */
+enum { C_SHELL = 1, C_CORE, C_FLOOR, C_ERROR, C_TUBE, C_S1, C_S2, C_S3, C_DIM, C_HIGHLIGHT, C_OK };
+
+#define RAD2DEG (180.0 / M_PI)
+
+static Canvas cv_xsec, cv_plot, cv_floor, cv_turn;
+static bool colors;
+static int msg_rows = 3;
+
+typedef struct Rect {
+    int y, x, h, w;
+} Rect;
+
+void dash_init(Ui *ui)
+{
+    canvas_init(&cv_xsec);
+    canvas_init(&cv_plot);
+    canvas_init(&cv_floor);
+    canvas_init(&cv_turn);
+    colors = has_colors() && COLORS >= 8;
+    ui->colors = colors;
+    if (!colors)
+        return;
+    init_pair(C_SHELL, COLOR_CYAN, -1);
+    init_pair(C_CORE, COLOR_YELLOW, -1);
+    init_pair(C_FLOOR, COLOR_GREEN, -1);
+    init_pair(C_ERROR, COLOR_RED, -1);
+    init_pair(C_TUBE, COLOR_BLUE, -1);
+    init_pair(C_S1, COLOR_CYAN, -1);
+    init_pair(C_S2, COLOR_YELLOW, -1);
+    init_pair(C_S3, COLOR_MAGENTA, -1);
+    init_pair(C_DIM, COLOR_WHITE, -1);
+    init_pair(C_HIGHLIGHT, COLOR_BLACK, COLOR_YELLOW);
+    init_pair(C_OK, COLOR_GREEN, -1);
+}
+
+void dash_free(void)
+{
+    canvas_free(&cv_xsec);
+    canvas_free(&cv_plot);
+    canvas_free(&cv_floor);
+    canvas_free(&cv_turn);
+}
+
+int dash_message_rows(void)
+{
+    return msg_rows;
+}
+
+static void ink_on(int pair, attr_t extra)
+{
+    if (colors && pair)
+        attron(COLOR_PAIR(pair));
+    if (extra)
+        attron(extra);
+}
+
+static void ink_off(int pair, attr_t extra)
+{
+    if (colors && pair)
+        attroff(COLOR_PAIR(pair));
+    if (extra)
+        attroff(extra);
+}
+
+/* Text clipped to WIDTH columns (the text here is ASCII, or UTF-8 from the user). */
+static void put_clip(int y, int x, int width, const char *text)
+{
+    if (width <= 0)
+        return;
+    mvaddnstr(y, x, text, width);
+}
+
+static void panel(Rect r, const char *title)
+{
+    if (r.h < 2 || r.w < 2)
+        return;
+    ink_on(C_DIM, 0);
+    mvaddch(r.y, r.x, ACS_ULCORNER);
+    mvhline(r.y, r.x + 1, ACS_HLINE, r.w - 2);
+    mvaddch(r.y, r.x + r.w - 1, ACS_URCORNER);
+    mvvline(r.y + 1, r.x, ACS_VLINE, r.h - 2);
+    mvvline(r.y + 1, r.x + r.w - 1, ACS_VLINE, r.h - 2);
+    mvaddch(r.y + r.h - 1, r.x, ACS_LLCORNER);
+    mvhline(r.y + r.h - 1, r.x + 1, ACS_HLINE, r.w - 2);
+    mvaddch(r.y + r.h - 1, r.x + r.w - 1, ACS_LRCORNER);
+    ink_off(C_DIM, 0);
+    if (title && r.w > 6) {
+        ink_on(0, A_BOLD);
+        char t[128];
+        snprintf(t, sizeof t, " %s ", title);
+        put_clip(r.y, r.x + 2, r.w - 4, t);
+        ink_off(0, A_BOLD);
+    }
+}
+
+/* ---- telemetry look-ups: models add columns as they land ------------------------------ */
+
+static int col(const char *name)
+{
+    return telemetry_find(name);
+}
+
+/* The first of a few spellings a model may export; -1 when none is there. */
+static int col_any(const char *const *fmts, int index)
+{
+    char name[64];
+    for (int i = 0; fmts[i]; i++) {
+        snprintf(name, sizeof name, fmts[i], index);
+        int c = telemetry_find(name);
+        if (c >= 0)
+            return c;
+    }
+    return -1;
+}
+
+/* Gate functions (1..3 = I..III), port modes (0..3 = O S I T), port pressures, sensor bits. */
+static const char *const gate_names[] = {"g%d", "G%d", "gate%d", NULL};
+static const char *const port_names[] = {"p%dm", "P%d", "port%d", NULL};
+static const char *const pressure_names[] = {"p%d", "pressure%d", NULL};          /* Pa */
+static const char *const sensor_j_names[] = {"s_j%d", NULL};                      /* at junction Ji */
+static const char *const sensor_p_names[] = {"s_p%d", NULL};                      /* at port Pi */
+
+static double sval(const TmSample *s, int c)
+{
+    return c >= 0 ? s->v[c] : 0.0;
+}
+
+/* ---- status and bottom lines ---------------------------------------------------------- */
+
+static void draw_status(Ui *ui)
+{
+    char buf[512];
+    const Sim *sim = &ui->sim;
+    char speed[32];
+    if (ui->speed >= 1.0)
+        snprintf(speed, sizeof speed, "x%g", ui->speed);
+    else
+        snprintf(speed, sizeof speed, "x1/%g", 1.0 / ui->speed);
+    snprintf(buf, sizeof buf, " rollroller  %s/%s  t %.3f s  %s (RTF %.2f)  step %.2f us  %.0f fps  draw %.1f%%",
+             sim->model->name, planar_variant_name(sim->cfg.variant), sim->t, speed, ui->stats.rtf,
+             ui->stats.step_us, ui->stats.fps, 100.0 * ui->stats.draw_share);
+    ink_on(0, A_REVERSE);
+    mvhline(0, 0, ' ', COLS);
+    put_clip(0, 0, COLS, buf);
+    /* flags at the right end */
+    char flags[300] = "";
+    if (ui->paused)
+        strcat(flags, " PAUSED ");
+    if (ui->rec)
+        strcat(flags, " REC ");
+    if (ui->playing) {
+        size_t n = strlen(flags);
+        snprintf(flags + n, sizeof flags - n, " PLAY %.60s ", ui->play_file);
+    } else if (interp_busy(&ui->in)) {
+        strcat(flags, " RUN ");
+    }
+    int len = (int)strlen(flags);
+    if (len) {
+        ink_on(C_ERROR, A_BOLD);
+        put_clip(0, COLS - len > 0 ? COLS - len : 0, COLS, flags);
+        ink_off(C_ERROR, A_BOLD);
+    }
+    ink_off(0, A_REVERSE);
+}
+
+static void draw_bottom(Ui *ui, int y)
+{
+    mvhline(y, 0, ' ', COLS);
+    if (cmdline_is_open())
+        return; /* drawn last, with the cursor */
+    const char *hint = " q quit  : command line  ? keys  Up/Down drive  Space stop  p pause  +/- speed  r reset";
+    ink_on(C_DIM, 0);
+    put_clip(y, 0, COLS, hint);
+    ink_off(C_DIM, 0);
+    (void)ui;
+}
+
+/* ---- cross-section of the forwarder tube ---------------------------------------------- */
+
+static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
+{
+    panel(r, "cross-section");
+    const Sim *sim = &ui->sim;
+    /* gates, ports and sensors: the tube model's (tubenet.h geometry); other models have none */
+    bool tubes = strcmp(sim->model->name, "tubes") == 0;
+    int gates[4], ports[4], press[4], sens_j[4], sens_p[4];
+    bool any_gate = false, any_port = false;
+    for (int i = 0; i < 4; i++) {
+        gates[i] = tubes ? col_any(gate_names, i + 1) : -1;
+        ports[i] = tubes ? col_any(port_names, i + 1) : -1;
+        press[i] = tubes ? col_any(pressure_names, i + 1) : -1;
+        sens_j[i] = tubes ? col_any(sensor_j_names, i + 1) : -1;
+        sens_p[i] = tubes ? col_any(sensor_p_names, i + 1) : -1;
+        any_gate |= gates[i] >= 0;
+        any_port |= ports[i] >= 0;
+    }
+    bool any_sensor = false; /* drawn on the ring, no text row */
+    int text_rows = (any_gate ? 1 : 0) + (any_port ? 1 : 0) + (any_sensor ? 1 : 0);
+    int ch = r.h - 2 - text_rows, cw = r.w - 2;
+    if (ch < 3 || cw < 6)
+        return;
+    canvas_reset(&cv_xsec, cw, ch);
+    int w = cv_xsec.w, h = cv_xsec.h;
+    const Robot *rb = &sim->robot;
+    double Rpx = fmin((h - 4) / 2.0, (w - 2) / 2.0);
+    double scale = Rpx / rb->R; /* dots per metre */
+    double cx = w / 2.0, cy = h - 4 - Rpx;
+    double side = sim->coef.b < 0.0 ? -1.0 : 1.0;
+    double theta = sval(s, TM_THETA), x = sval(s, TM_X);
+    /* floor and its ticks, scrolling with x */
+    int floor_y = (int)lround(cy + Rpx + 1);
+    canvas_line(&cv_xsec, 0, floor_y, w - 1, floor_y, C_FLOOR);
+    double span_m = w / scale;
+    long k0 = (long)floor((x - span_m) / 0.1), k1 = (long)ceil((x + span_m) / 0.1);
+    for (long k = k0; isfinite(x) && k <= k1 && k - k0 < 2000; k++) {
+        double sx = cx + (k * 0.1 - x) * scale;
+        if (sx < 0 || sx >= w)
+            continue;
+        int len = k % 10 == 0 ? 3 : 1;
+        canvas_line(&cv_xsec, sx, floor_y + 1, sx, floor_y + len, C_FLOOR);
+    }
+    canvas_circle(&cv_xsec, cx, cy, Rpx, C_SHELL);
+    canvas_circle(&cv_xsec, cx, cy, rb->r * scale, C_TUBE);
+    /* body-fixed marks: a spoke at body angle 0 and pi shows the shell turning; the tube model's
+     * gravity-breaker diameters at 0 and pi/2 */
+    for (int k = 0; k < (tubes ? 4 : 2); k++) {
+        double beta = k * (tubes ? M_PI / 2 : M_PI) + theta;
+        double sx = side * sin(beta), sy = cos(beta); /* screen y down: body "down" is +y */
+        double r0 = tubes ? 0.0 : rb->r * 1.12, r1 = tubes ? rb->r : rb->R * 0.96;
+        if (!tubes)
+            canvas_line(&cv_xsec, cx + sx * r0 * scale, cy + sy * r0 * scale, cx + sx * r1 * scale,
+                        cy + sy * r1 * scale, C_SHELL);
+        else
+            canvas_line(&cv_xsec, cx, cy, cx + sx * r1 * scale, cy + sy * r1 * scale, C_TUBE);
+    }
+    /* the core, from its world position */
+    double xc = sval(s, TM_XC) - x, yc = sval(s, TM_YC) - sval(s, TM_Y);
+    double core_r = fmax(rb->rc * scale, 2.2);
+    canvas_disc(&cv_xsec, cx + xc * scale, cy - yc * scale, core_r, C_CORE);
+    if (tubes) {
+        /* body angles are counter-clockwise (Box2D's sense); the shell has turned by -theta */
+        double rr = rb->r * scale;
+        for (int i = 0; i < 4; i++) {
+            double a = tn_junction_angle(i) - theta, jx = cx + rr * cos(a), jy = cy - rr * sin(a);
+            if (gates[i] >= 0) {
+                int v = (int)lround(s->v[gates[i]]);
+                canvas_disc(&cv_xsec, jx, jy, 1.3, v == 1 ? C_ERROR : v == 2 ? C_OK : C_S3);
+            }
+            if (sens_j[i] >= 0 && s->v[sens_j[i]] > 0.5)
+                canvas_circle(&cv_xsec, jx, jy, 2.6, C_CORE);
+            double b = tn_port_angle(i) - theta;
+            if (ports[i] >= 0) {
+                int m = (int)lround(s->v[ports[i]]);
+                int pc = m == 0 ? C_DIM : m == 1 ? C_TUBE : m == 2 ? C_ERROR : C_S3;
+                canvas_line(&cv_xsec, cx + rr * 1.04 * cos(b), cy - rr * 1.04 * sin(b), cx + rr * 1.16 * cos(b),
+                            cy - rr * 1.16 * sin(b), pc);
+            }
+            if (sens_p[i] >= 0 && s->v[sens_p[i]] > 0.5)
+                canvas_circle(&cv_xsec, cx + rr * cos(b), cy - rr * sin(b), 2.6, C_CORE);
+        }
+    }
+    /* contact point */
+    canvas_dot(&cv_xsec, (int)lround(cx), floor_y - 1, C_FLOOR);
+    canvas_blit(&cv_xsec, stdscr, r.y + 1, r.x + 1, ui->utf8);
+
+    int ty = r.y + 1 + ch;
+    char line[128];
+    static const char *const roman[] = {"?", "I", "II", "III"};
+    static const char *const modes = "OSIT";
+    if (any_gate) {
+        size_t n = (size_t)snprintf(line, sizeof line, "G");
+        for (int i = 0; i < 4 && n < sizeof line; i++) {
+            int v = (int)lround(sval(s, gates[i]));
+            int k = snprintf(line + n, sizeof line - n, " %s", gates[i] < 0 ? "-" : roman[v >= 1 && v <= 3 ? v : 0]);
+            n += k > 0 ? (size_t)k : 0;
+        }
+        put_clip(ty++, r.x + 1, cw, line);
+    }
+    if (any_port) {
+        size_t n = (size_t)snprintf(line, sizeof line, "P");
+        for (int i = 0; i < 4 && n < sizeof line; i++) {
+            int v = (int)lround(sval(s, ports[i]));
+            char m = ports[i] < 0 ? '-' : (v >= 0 && v <= 3 ? modes[v] : '?');
+            int k = snprintf(line + n, sizeof line - n, press[i] >= 0 && cw >= 26 ? " %c%.0fk" : " %c", m,
+                             sval(s, press[i]) / 1000.0);
+            n += k > 0 ? (size_t)k : 0;
+        }
+        put_clip(ty++, r.x + 1, cw, line);
+    }
+    (void)any_sensor;
+}
+
+/* ---- numbers ---------------------------------------------------------------------------- */
+
+typedef struct NumRow {
+    const char *col;
+    double scale;
+    const char *unit;
+} NumRow;
+
+static const NumRow num_rows[] = {
+    {"theta_dot", 1, "rad/s"}, {"v", 1, "m/s"},         {"x", 1, "m"},          {"theta", 1, "rad"},
+    {"gamma", RAD2DEG, "deg"}, {"phi", RAD2DEG, "deg"}, {"tau", 1, "N m"},      {"energy", 1, "J"},
+    {"gamma_dot", 1, "rad/s"}, {"power", 1, "W"},       {"X", 1, "m"},          {"Y", 1, "m"},
+    {"heading", RAD2DEG, "deg"}, {"lean", RAD2DEG, "deg"}, {"yaw_rate", 1, "rad/s"},
+    {NULL, 0, NULL},
+};
+
+/* Columns the numbers panel leaves to other panels (or that say nothing new). */
+static bool num_skip_find(const char *name)
+{
+    static const char *const skip[] = {"t", "y", "xc", "yc", "phi_dot", "gait", "gait_step", "mode", NULL};
+    for (int i = 0; skip[i]; i++)
+        if (strcmp(skip[i], name) == 0)
+            return true;
+    for (int k = 1; k <= 16; k++) {
+        int c = col(name);
+        if (k <= 4 && (col_any(gate_names, k) == c || col_any(port_names, k) == c || col_any(pressure_names, k) == c ||
+                       col_any(sensor_j_names, k) == c || col_any(sensor_p_names, k) == c))
+            return true;
+    }
+    return false;
+}
+
+/* The column table is fixed at build time: look the answers up once. */
+static bool num_skip(int c)
+{
+    static signed char cache[TM_COUNT];
+    if (!cache[c])
+        cache[c] = num_skip_find(telemetry_columns[c].name) ? 1 : -1;
+    return cache[c] > 0;
+}
+
+static void num_line(int y, int x, int w, const char *label, double v, const char *unit)
+{
+    char buf[96];
+    if (fabs(v) < 1e5)
+        snprintf(buf, sizeof buf, "%-10s%+10.4f %s", label, v, unit);
+    else
+        snprintf(buf, sizeof buf, "%-10s%+10.3e %s", label, v, unit);
+    put_clip(y, x, w, buf);
+}
+
+static void draw_numbers(Ui *ui, const TmSample *s, Rect r)
+{
+    panel(r, "numbers");
+    int y = r.y + 1, x = r.x + 1, w = r.w - 2, last = r.y + r.h - 2;
+    /* the last row: the parameters a user changes most */
+    int rows_for_values = last - y; /* keep one row for the parameters */
+    int shown = 0;
+    bool done[TM_COUNT] = {false};
+    for (const NumRow *n = num_rows; n->col && shown < rows_for_values; n++) {
+        int c = col(n->col);
+        if (c < 0)
+            continue;
+        done[c] = true;
+        num_line(y + shown++, x, w, n->col, s->v[c] * n->scale, n->unit);
+    }
+    for (int c = 0; c < TM_COUNT && shown < rows_for_values; c++) {
+        if (done[c] || num_skip(c))
+            continue;
+        num_line(y + shown++, x, w, telemetry_columns[c].name, s->v[c], telemetry_columns[c].unit);
+    }
+    char buf[96];
+    snprintf(buf, sizeof buf, "zeta %-6g R %-5g mc %g", ui->sim.robot.zeta, ui->sim.robot.R, ui->sim.robot.mc);
+    ink_on(C_DIM, 0);
+    put_clip(last, x, w, buf);
+    ink_off(C_DIM, 0);
+}
+
+/* ---- plots ------------------------------------------------------------------------------ */
+
+static void draw_plot(Ui *ui, const TmSample *now, Rect r)
+{
+    static const int series_color[UI_PLOT_MAX] = {C_S1, C_S2, C_S3};
+    panel(r, NULL);
+    /* title: the series in their colours, and the span */
+    int tx = r.x + 2;
+    mvaddstr(r.y, tx, " plot ");
+    tx += 6;
+    for (int i = 0; i < ui->nplot; i++) {
+        const TmColumn *tc = &telemetry_columns[ui->plot_cols[i]];
+        char t[64];
+        snprintf(t, sizeof t, "%s%s [%s] ", ui->utf8 ? "\u2500\u2500" : "--", tc->name, tc->unit);
+        ink_on(series_color[i], A_BOLD);
+        put_clip(r.y, tx, r.x + r.w - 2 - tx, t);
+        ink_off(series_color[i], A_BOLD);
+        tx += (int)strlen(t) - (ui->utf8 ? 4 : 0);
+    }
+    char span[48];
+    snprintf(span, sizeof span, " last %g s (v: next set) ", ui->plot_span_s);
+    if (tx + (int)strlen(span) < r.x + r.w - 2)
+        put_clip(r.y, r.x + r.w - 2 - (int)strlen(span), (int)strlen(span), span);
+
+    const int label_w = 9;
+    int cw = r.w - 2 - label_w, ch = r.h - 2;
+    if (cw < 4 || ch < 1)
+        return;
+    canvas_reset(&cv_plot, cw, ch);
+    const TmRing *ring = &ui->sim.ring;
+    double t_end = now->v[TM_T], span_s = ui->plot_span_s, t_start = t_end - span_s;
+    /* the window: newest backwards while inside it */
+    size_t first = ring->count;
+    while (first > 0) {
+        const TmSample *sm = tm_ring_get(ring, first - 1);
+        if (sm->v[TM_T] < t_start)
+            break;
+        first--;
+    }
+    double lo = 0.0, hi = 0.0; /* zero always in view: the sign matters */
+    for (int k = 0; k < ui->nplot; k++) {
+        int c = ui->plot_cols[k];
+        for (size_t i = first; i < ring->count; i++) {
+            double v = tm_ring_get(ring, i)->v[c];
+            if (isfinite(v)) {
+                lo = fmin(lo, v);
+                hi = fmax(hi, v);
+            }
+        }
+        double v = now->v[c];
+        if (isfinite(v)) {
+            lo = fmin(lo, v);
+            hi = fmax(hi, v);
+        }
+    }
+    if (hi - lo < 1e-9) {
+        hi += 1.0;
+        lo -= 1.0;
+    }
+    double pad = 0.05 * (hi - lo);
+    hi += pad;
+    lo -= pad;
+    int w = cv_plot.w, h = cv_plot.h;
+    double zero_y = (hi - 0.0) / (hi - lo) * (h - 1);
+    for (int px = 0; px < w; px += 4)
+        canvas_dot(&cv_plot, px, (int)lround(zero_y), C_DIM);
+    for (int k = 0; k < ui->nplot; k++) {
+        int c = ui->plot_cols[k];
+        double px0 = 0, py0 = 0;
+        bool have = false;
+        for (size_t i = first; i <= ring->count; i++) {
+            const TmSample *sm = i < ring->count ? tm_ring_get(ring, i) : now;
+            double px = (sm->v[TM_T] - t_start) / span_s * (w - 1);
+            double py = (hi - sm->v[c]) / (hi - lo) * (h - 1);
+            if (!isfinite(py))
+                continue;
+            if (have)
+                canvas_line(&cv_plot, px0, py0, px, py, series_color[k]);
+            else
+                canvas_dot(&cv_plot, (int)lround(px), (int)lround(py), series_color[k]);
+            px0 = px;
+            py0 = py;
+            have = true;
+        }
+    }
+    canvas_blit(&cv_plot, stdscr, r.y + 1, r.x + 1 + label_w, ui->utf8);
+    char lab[32];
+    ink_on(C_DIM, 0);
+    snprintf(lab, sizeof lab, "%+8.3g", hi);
+    put_clip(r.y + 1, r.x + 1, label_w - 1, lab);
+    snprintf(lab, sizeof lab, "%+8.3g", lo);
+    put_clip(r.y + r.h - 2, r.x + 1, label_w - 1, lab);
+    int zrow = r.y + 1 + (int)(lround(zero_y) / 4);
+    if (zrow > r.y + 1 && zrow < r.y + r.h - 2)
+        put_clip(zrow, r.x + 1, label_w - 1, "       0");
+    ink_off(C_DIM, 0);
+}
+
+/* ---- floor path from above -------------------------------------------------------------- */
+
+static void draw_floor(Ui *ui, const TmSample *now, Rect r)
+{
+    panel(r, "floor, from above");
+    int cX = col("X"), cY = col("Y"), cH = col("heading");
+    bool planar = cX < 0 || cY < 0;
+    int ch = r.h - 3, cw = r.w - 2;
+    if (ch < 2 || cw < 4)
+        return;
+    canvas_reset(&cv_floor, cw, ch);
+    const TmRing *ring = &ui->sim.ring;
+    double minx = 1e300, maxx = -1e300, miny = 1e300, maxy = -1e300;
+    size_t step = ring->count > 4000 ? ring->count / 4000 : 1;
+    for (size_t i = 0; i <= ring->count; i += (i == ring->count ? 1 : step)) {
+        const TmSample *sm = i < ring->count ? tm_ring_get(ring, i) : now;
+        double X = planar ? sm->v[TM_X] : sm->v[cX], Y = planar ? 0.0 : sm->v[cY];
+        if (!isfinite(X) || !isfinite(Y))
+            continue;
+        minx = fmin(minx, X), maxx = fmax(maxx, X), miny = fmin(miny, Y), maxy = fmax(maxy, Y);
+        if (i == ring->count)
+            break;
+    }
+    double X = planar ? now->v[TM_X] : now->v[cX], Y = planar ? 0.0 : now->v[cY];
+    double hd = cH >= 0 ? now->v[cH] : 0.0;
+    double span = fmax(fmax(maxx - minx, maxy - miny) * 1.15, 2.0);
+    int w = cv_floor.w, h = cv_floor.h;
+    double scale = fmin((w - 2) / span, (h - 2) / span); /* dots per metre, same both ways */
+    double midx = 0.5 * (minx + maxx), midy = 0.5 * (miny + maxy);
+    double ox = w / 2.0 - midx * scale, oy = h / 2.0 + midy * scale;
+    /* a 1 m grid (integer-bounded: a wild value must not stall the frame) */
+    if (isfinite(scale) && scale > 1e-6 && isfinite(midx) && isfinite(midy) && fabs(midx) < 1e9 && fabs(midy) < 1e9) {
+        double gx0 = floor(midx - w / scale), gy0 = floor(midy - h / scale);
+        int nx = (int)fmin(2.0 * w / scale + 2.0, 200.0), ny = (int)fmin(2.0 * h / scale + 2.0, 200.0);
+        for (int i = 0; i <= nx; i++)
+            for (int j = 0; j <= ny; j++)
+                canvas_dot(&cv_floor, (int)lround(ox + (gx0 + i) * scale), (int)lround(oy - (gy0 + j) * scale),
+                           C_DIM);
+    }
+    double px0 = 0, py0 = 0;
+    bool have = false;
+    for (size_t i = 0; i < ring->count; i += step) {
+        const TmSample *sm = tm_ring_get(ring, i);
+        double sx = ox + (planar ? sm->v[TM_X] : sm->v[cX]) * scale;
+        double sy = oy - (planar ? 0.0 : sm->v[cY]) * scale;
+        if (have)
+            canvas_line(&cv_floor, px0, py0, sx, sy, C_FLOOR);
+        px0 = sx, py0 = sy, have = true;
+    }
+    double bx = ox + X * scale, by = oy - Y * scale;
+    canvas_circle(&cv_floor, bx, by, fmax(ui->sim.robot.R * scale, 1.5), C_SHELL);
+    double len = 6.0;
+    canvas_line(&cv_floor, bx, by, bx + len * cos(hd), by - len * sin(hd), C_CORE);
+    canvas_blit(&cv_floor, stdscr, r.y + 1, r.x + 1, ui->utf8);
+    char buf[96];
+    snprintf(buf, sizeof buf, "X %+.2f Y %+.2f m  hdg %+.1f deg  grid 1 m%s", X, Y, hd * RAD2DEG,
+             planar ? "  (planar)" : "");
+    ink_on(C_DIM, 0);
+    put_clip(r.y + r.h - 2, r.x + 1, cw, buf);
+    ink_off(C_DIM, 0);
+}
+
+/* ---- gait panel ------------------------------------------------------------------------- */
+
+static void draw_gait(Ui *ui, const TmSample *s, Rect r)
+{
+    (void)ui;
+    panel(r, "gait");
+    int cg = col("gait"), cs = col("gait_step"), cm = col("mode");
+    int y = r.y + 1, x = r.x + 1, w = r.w - 2;
+    char buf[128];
+    snprintf(buf, sizeof buf, "gait %g  step %g", sval(s, cg), sval(s, cs));
+    put_clip(y++, x, w, buf);
+    if (cm >= 0) {
+        int m = (int)lround(s->v[cm]);
+        snprintf(buf, sizeof buf, "Table 2.2 mode %c", m >= 0 && m < 5 ? "abcde"[m] : '?');
+        ink_on(C_HIGHLIGHT, 0);
+        put_clip(y++, x, w, buf);
+        ink_off(C_HIGHLIGHT, 0);
+    }
+}
+
+/* ---- turner tube, seen from behind ------------------------------------------------------ */
+
+/* Shell frame (turning.h): x forward, y along the axle (left), z up at rest; the shell rolls
+ * about y by theta.  Seen from behind, the screen shows world y (left on the left) and z (up),
+ * the whole picture tilted by the lean. */
+static void behind_xy(double theta, double lean, const double b[3], double cx, double cy, double scale, double *sx,
+                      double *sy)
+{
+    double y = b[1], z = -b[0] * sin(theta) + b[2] * cos(theta);
+    double yl = y * cos(lean) - z * sin(lean), zl = y * sin(lean) + z * cos(lean);
+    *sx = cx - yl * scale;
+    *sy = cy - zl * scale;
+}
+
+static void draw_turner(Ui *ui, const TmSample *s, Rect r)
+{
+    panel(r, "turner tube, from behind");
+    int cl = col("lean"), chx = col("ht_x"), chy = col("ht_y"), chz = col("ht_z");
+    int ch = r.h - 3, cw = r.w - 2;
+    if (ch < 2 || cw < 4)
+        return;
+    canvas_reset(&cv_turn, cw, ch);
+    const Robot *rb = &ui->sim.robot;
+    int w = cv_turn.w, h = cv_turn.h;
+    double Rpx = fmin((h - 3) / 2.0, (w - 2) / 2.0), cxp = w / 2.0, cyp = h - 3 - Rpx;
+    double lean = sval(s, cl), theta = s->v[TM_THETA], scale = Rpx / rb->R;
+    canvas_line(&cv_turn, 0, cyp + Rpx + 1, w - 1, cyp + Rpx + 1, C_FLOOR);
+    canvas_circle(&cv_turn, cxp, cyp, Rpx, C_SHELL);
+    /* the axle, and the turner tube as the shell carries it round */
+    double a0[3] = {0, rb->R, 0}, a1[3] = {0, -rb->R, 0}, x0, y0, x1, y1;
+    behind_xy(theta, lean, a0, cxp, cyp, scale, &x0, &y0);
+    behind_xy(theta, lean, a1, cxp, cyp, scale, &x1, &y1);
+    canvas_line(&cv_turn, x0, y0, x1, y1, C_DIM);
+    double prevx = 0, prevy = 0;
+    for (int k = 0; k <= 48; k++) {
+        double p[3], sx, sy;
+        turn_ht_point(rb, 2.0 * M_PI * k / 48, p);
+        behind_xy(theta, lean, p, cxp, cyp, scale, &sx, &sy);
+        if (k)
+            canvas_line(&cv_turn, prevx, prevy, sx, sy, C_TUBE);
+        prevx = sx, prevy = sy;
+    }
+    /* the forwarder core, and the turner core */
+    double fc[3] = {-rb->r * sin(s->v[TM_GAMMA]), 0, -rb->r * cos(s->v[TM_GAMMA])}, sx, sy;
+    behind_xy(theta, lean, fc, cxp, cyp, scale, &sx, &sy);
+    canvas_disc(&cv_turn, sx, sy, 1.2, C_DIM);
+    if (chx >= 0 && chy >= 0 && chz >= 0) {
+        double tc[3] = {s->v[chx], s->v[chy], s->v[chz]};
+        behind_xy(theta, lean, tc, cxp, cyp, scale, &sx, &sy);
+        canvas_disc(&cv_turn, sx, sy, fmax(rb->rc * scale, 2.2), C_CORE);
+    }
+    canvas_blit(&cv_turn, stdscr, r.y + 1, r.x + 1, ui->utf8);
+    char buf[96];
+    int cs = col("ht_s");
+    snprintf(buf, sizeof buf, "lean %+.2f deg  turner s %+.3f m", lean * RAD2DEG, sval(s, cs));
+    put_clip(r.y + r.h - 2, r.x + 1, cw, buf);
+}
+
+/* ---- messages ------------------------------------------------------------------------- */
+
+static void draw_messages(Ui *ui, Rect r)
+{
+    ink_on(C_DIM, 0);
+    mvhline(r.y, 0, ACS_HLINE, r.w);
+    ink_off(C_DIM, 0);
+    char title[64];
+    snprintf(title, sizeof title, " messages%s ", ui->msg_scroll ? " (scrolled back: PgDn)" : "");
+    ink_on(0, A_BOLD);
+    put_clip(r.y, 2, r.w - 4, title);
+    ink_off(0, A_BOLD);
+    int rows = r.h - 1, w = r.w - 1;
+    if (rows < 1 || w < 10)
+        return;
+    /* newest at the bottom; long lines wrap */
+    int y = r.y + r.h - 1;
+    int idx = ui->msg_count - 1 - ui->msg_scroll;
+    while (y > r.y && idx >= 0) {
+        const UiMsg *m = &ui->msgs[(ui->msg_head + idx) % UI_MSG_CAP];
+        int len = (int)strlen(m->text);
+        int pieces = len == 0 ? 1 : (len + w - 1) / w;
+        for (int p = pieces - 1; p >= 0 && y > r.y; p--, y--) {
+            if (m->kind == OUT_ERROR)
+                ink_on(C_ERROR, A_BOLD);
+            put_clip(y, 1, len - p * w < w ? len - p * w : w, m->text + p * w);
+            if (m->kind == OUT_ERROR)
+                ink_off(C_ERROR, A_BOLD);
+        }
+        idx--;
+    }
+}
+
+/* ---- overlays ------------------------------------------------------------------------- */
+
+static void draw_pager(Ui *ui)
+{
+    UiPager *pg = &ui->pager;
+    int maxw = 20;
+    for (int i = 0; i < pg->n; i++)
+        if ((int)strlen(pg->lines[i]) > maxw)
+            maxw = (int)strlen(pg->lines[i]);
+    int w = maxw + 4 < COLS - 2 ? maxw + 4 : COLS - 2;
+    if ((int)strlen(pg->title) + 6 > w)
+        w = (int)strlen(pg->title) + 6 < COLS - 2 ? (int)strlen(pg->title) + 6 : COLS - 2;
+    int h = pg->n + 3 < LINES - 2 ? pg->n + 3 : LINES - 2;
+    Rect r = {(LINES - h) / 2, (COLS - w) / 2, h, w};
+    for (int y = r.y; y < r.y + r.h; y++)
+        mvhline(y, r.x, ' ', r.w);
+    panel(r, pg->title);
+    int rows = r.h - 3;
+    if (pg->top > pg->n - rows)
+        pg->top = pg->n - rows > 0 ? pg->n - rows : 0;
+    for (int i = 0; i < rows && pg->top + i < pg->n; i++)
+        put_clip(r.y + 1 + i, r.x + 2, r.w - 4, pg->lines[pg->top + i]);
+    char foot[96];
+    snprintf(foot, sizeof foot, "%d-%d of %d   Up/Down PgUp/PgDn scroll, any other key closes", pg->n ? pg->top + 1 : 0,
+             pg->top + rows < pg->n ? pg->top + rows : pg->n, pg->n);
+    ink_on(C_DIM, 0);
+    put_clip(r.y + r.h - 2, r.x + 2, r.w - 4, foot);
+    ink_off(C_DIM, 0);
+}
+
+static void draw_too_small(void)
+{
+    char buf[128];
+    snprintf(buf, sizeof buf, "terminal too small: %dx%d; the dashboard needs %dx%d", COLS, LINES, DASH_MIN_COLS,
+             DASH_MIN_ROWS);
+    int y = LINES / 2, x = (COLS - (int)strlen(buf)) / 2;
+    put_clip(y, x > 0 ? x : 0, COLS, buf);
+    put_clip(y + 1 < LINES ? y + 1 : y, 0, COLS, "enlarge it, or press q to quit");
+}
+
+/* ---- the frame -------------------------------------------------------------------------- */
+
+void dash_draw(Ui *ui)
+{
+    erase();
+    if (COLS < DASH_MIN_COLS || LINES < DASH_MIN_ROWS) {
+        curs_set(0);
+        draw_too_small();
+        if (cmdline_is_open()) {
+            int cx = cmdline_draw(stdscr, LINES - 1, COLS);
+            move(LINES - 1, cx);
+            curs_set(1);
+        }
+        return;
+    }
+    TmSample s;
+    sim_sample(&ui->sim, &s);
+    int H = LINES, W = COLS;
+    int extra = H - DASH_MIN_ROWS;
+    int top_h = 11 + extra / 2, plot_h = 7 + extra / 4;
+    int msg_h = H - 2 - top_h - plot_h; /* includes its title rule */
+    msg_rows = msg_h - 1;
+
+    draw_status(ui);
+    int xsec_w = 2 * (top_h - 2) + 2;
+    if (xsec_w > W / 3)
+        xsec_w = W / 3;
+    int num_w = 28;
+    Rect rx = {1, 0, top_h, xsec_w};
+    Rect rn = {1, xsec_w, top_h, num_w};
+    draw_xsec(ui, &s, rx);
+    draw_numbers(ui, &s, rn);
+    /* the right side: as many of gait, floor, turner as fit, at least 30 columns each */
+    int right_x = xsec_w + num_w, right_w = W - right_x;
+    enum { P_GAIT, P_FLOOR, P_TURN };
+    int want[3], nwant = 0;
+    if (col("gait") >= 0)
+        want[nwant++] = P_GAIT;
+    want[nwant++] = P_FLOOR;
+    if (col("lean") >= 0)
+        want[nwant++] = P_TURN;
+    int npan = right_w / 30;
+    if (npan > nwant)
+        npan = nwant;
+    if (npan < 1)
+        npan = 1;
+    for (int i = 0; i < npan; i++) {
+        int x0 = right_x + right_w * i / npan, x1 = right_x + right_w * (i + 1) / npan;
+        Rect rr = {1, x0, top_h, x1 - x0};
+        if (want[i] == P_GAIT)
+            draw_gait(ui, &s, rr);
+        else if (want[i] == P_FLOOR)
+            draw_floor(ui, &s, rr);
+        else
+            draw_turner(ui, &s, rr);
+    }
+    draw_plot(ui, &s, (Rect){1 + top_h, 0, plot_h, W});
+    draw_messages(ui, (Rect){1 + top_h + plot_h, 0, msg_h, W});
+    draw_bottom(ui, H - 1);
+    if (ui->pager.open)
+        draw_pager(ui);
+    if (cmdline_is_open() && !ui->pager.open) {
+        int cx = cmdline_draw(stdscr, H - 1, W);
+        move(H - 1, cx);
+        curs_set(1);
+    } else {
+        curs_set(0);
+    }
+}

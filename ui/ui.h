@@ -1,0 +1,109 @@
+/* The dashboard's shared state: the simulation it drives, the interpreters that run typed lines,
+ * keys and macros, the real-time clock, the message area and the overlays.  The loop (loop.c)
+ * owns it; the panels (dash.c) only read it; the command line (cmdline.c) queues lines into it. */
+#ifndef RR_UI_H
+#define RR_UI_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "cmd.h"
+#include "keys.h"
+#include "script.h"
+#include "sim.h"
+
+#define UI_MSG_CAP 400     ///< lines kept in the message area's history
+#define UI_MSG_LEN 200     ///< bytes per message line
+#define UI_PLOT_MAX 3      ///< series on the plot at once
+#define UI_SPEED_MIN (1.0 / 64.0)
+#define UI_SPEED_MAX 64.0
+#define UI_FRAME_HZ 30.0   ///< drawing rate
+
+typedef struct UiMsg {
+    OutKind kind;
+    char text[UI_MSG_LEN];
+} UiMsg;
+
+/// A scrollable text overlay: the key list (`keys`, `?`) or a long command output (`help`).
+typedef struct UiPager {
+    bool open;
+    char title[80];
+    char **lines;
+    int n, cap;
+    int top; ///< first line shown
+} UiPager;
+
+/// Figures for the status line and `make bench`, refreshed about once a second.
+typedef struct UiStats {
+    double fps;          ///< frames drawn per wall second
+    double rtf;          ///< simulated seconds per wall second
+    double step_us;      ///< wall time per physics step, us
+    double draw_share;   ///< CPU time in drawing / wall time
+    double cpu_share;    ///< process CPU time / wall time
+    long frames;         ///< frames drawn since start
+    double draw_cpu_s;   ///< CPU seconds spent drawing since start
+} UiStats;
+
+typedef struct Ui {
+    Sim sim;
+    CmdCtx ctx;        ///< the main interpreter's context: typed lines, keys, `play`
+    Interp in;
+    /// While the main interpreter is busy (a macro plays, a typed `run` goes on), typed lines and
+    /// keys run in this second interpreter so they cannot cut into the macro's pending wait.
+    CmdCtx side_ctx;
+    Interp side;
+    CmdUiHooks hooks;
+    KeyMap keys;
+
+    /* real-time clock */
+    double speed;      ///< simulated seconds per wall second
+    bool paused;
+    long step_req;     ///< physics steps asked for by `step` (they run even when paused)
+    double owed_s;     ///< simulated seconds real time has made due and not yet stepped
+    long steps_total;  ///< physics steps the dashboard has taken (never reset: for `record`)
+
+    /* macros */
+    bool playing;      ///< a `play FILE` is running in the main interpreter
+    char play_file[256];
+
+    /* recording */
+    FILE *rec;
+    char rec_path[512];
+    long rec_step;     ///< steps_total at the last recorded line
+
+    /* message area */
+    UiMsg msgs[UI_MSG_CAP];
+    int msg_head, msg_count;
+    int msg_scroll;    ///< lines scrolled back (PgUp)
+    int capture_lines; ///< lines printed by the command being run (for the pager)
+    bool capturing;
+    UiPager pager;
+
+    /* plot */
+    int plot_cols[UI_PLOT_MAX];
+    int nplot;
+    double plot_span_s; ///< seconds of history shown
+
+    bool cmdline_open;
+    bool quit;
+    int exit_status;
+    bool redraw_all;   ///< clear and repaint everything at the next frame
+    bool utf8;         ///< braille and box drawing available
+    bool colors;
+    UiStats stats;
+} Ui;
+
+/// Adds a line (or several, split at '\n') to the message area.
+void ui_message(Ui *ui, OutKind kind, const char *text);
+/// printf into the message area.
+void ui_messagef(Ui *ui, OutKind kind, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/// Runs a command line as the user typed or keyed it.  `from_key` skips history and echo.
+void ui_run_line(Ui *ui, const char *line, bool from_key);
+
+/// Opens the pager with the lines given (copied).
+void ui_pager_open(Ui *ui, const char *title);
+void ui_pager_add(Ui *ui, const char *line);
+void ui_pager_close(Ui *ui);
+
+#endif
