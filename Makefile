@@ -87,7 +87,7 @@ $(FUZZ_BIN): tests/fuzz_script.c $(SRC_C) $(SRC_CC)
 	@for f in $(SRC_CC); do clang++ -std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined \
 	    $(CPPFLAGS) $$(pkg-config --cflags box2d) -c $$f -o $(@D)/obj/$$(basename $$f .cc).o || exit 1; done
 	clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -fsanitize-link-c++-runtime -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-	    $(CPPFLAGS) tests/fuzz_script.c $(SRC_C) $(wildcard $(@D)/obj/*.o) $(LDLIBS_CORE) -o $@
+	    $(CPPFLAGS) tests/fuzz_script.c $(SRC_C) $(SRC_CC:src/%.cc=$(@D)/obj/%.o) $(LDLIBS_CORE) -o $@
 
 fuzz: deps $(FUZZ_BIN)
 	@mkdir -p build/fuzz/corpus
