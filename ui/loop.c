@@ -423,20 +423,14 @@ static void keys_overlay(Ui *ui)
 }
 
 /* Telemetry column of a gate's function or a port's mode, if a model exports one. */
+/* The telemetry column that holds gate Gk's function ("gk") or port Pk's mode ("pkm"). */
 static int find_state_col(const char *kind, const char *id)
 {
-    char name[64];
-    const char *fmts[] = {"%s", "%s_%s", "%s%s"};
-    for (int i = 0; i < 3; i++) {
-        if (i == 0)
-            snprintf(name, sizeof name, "%s", id);
-        else
-            snprintf(name, sizeof name, fmts[i], kind, id);
-        for (int c = 0; c < TM_COUNT; c++)
-            if (strcasecmp(telemetry_columns[c].name, name) == 0)
-                return c;
-    }
-    return -1;
+    if ((id[0] != 'G' && id[0] != 'g' && id[0] != 'P' && id[0] != 'p') || id[1] < '1' || id[1] > '9' || id[2])
+        return -1;
+    char name[8];
+    snprintf(name, sizeof name, kind[0] == 'g' ? "g%c" : "p%cm", id[1]);
+    return telemetry_find(name);
 }
 
 static CmdStatus ui_cycle(Ui *ui, CmdCtx *ctx, int argc, char **argv)
