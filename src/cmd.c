@@ -257,7 +257,7 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
     if (argc == 1) {
         cmd_printf(ctx, OUT_INFO, "robot parameters:");
         for (const RobotParam *p = robot_params; p->name; p++)
-            cmd_printf(ctx, OUT_INFO, "  %-5s = %-10.6g %-10s [%g, %g]  %s", p->name, robot_get(&sim->robot, p),
+            cmd_printf(ctx, OUT_INFO, "  %-9s = %-10.6g %-10s [%g, %g]  %s", p->name, robot_get(&sim->robot, p),
                        p->unit, p->min, p->max, p->help);
         cmd_printf(ctx, OUT_INFO, "settings:");
         for (int i = 0; sim_setting_names[i]; i++) {

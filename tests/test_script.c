@@ -259,7 +259,7 @@ static void test_echo_get_set_help(void **state)
     for (const Command *c = cmd_table; c->name; c++)
         assert_non_null(strstr(h->out, c->name));
     assert_int_equal(run(h, "set\n"), 0);
-    assert_non_null(strstr(h->out, "zeta  = 0.25"));
+    assert_non_null(strstr(h->out, "zeta      = 0.25"));
     assert_non_null(strstr(h->out, "[0, 100]"));
     /* prefixes resolve when unambiguous */
     assert_int_equal(run(h, "ech ok\n"), 0);
