@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "b2floor.h"
 #include "b2shim.h"
 
 /* Box2D's angles are counter-clockwise with y up; the thesis's theta grows as the ball rolls to
@@ -21,13 +22,9 @@
 #define ARM_RECENTRE_M 8.0  /* re-centre when the shell is this far from the origin, m */
 #define ARM_FLOOR_HALF 1e3  /* floor half-length, m */
 #define ARM_FRICTION 5.0    /* Coulomb coefficient shell/floor: ample for rolling without slip */
-/* Box2D works at 10 Box2D metres per metre here: its tolerances shrink to 0.5 mm.  An edge has a
- * skin of two slops, a circle rests one slop deep in it, and friction holds the point midway
- * between the circle's surface and the skin's (b2WorldManifold): 0.75 slop below the surface.
- * A circle of radius R + slop/2 on a floor 1.5 slop below y = 0 therefore rides with its centre
- * at height R and rolls on radius R, as the analytic model's shell does. */
+/* Box2D works at 10 Box2D metres per metre here: its tolerances shrink to 0.5 mm; the floor and
+ * the shell are built by b2floor.c so that the shell rolls on radius R. */
 #define ARM_SCALE 10.0
-#define ARM_SLOP_M (0.005 / ARM_SCALE)
 #define ARM_VEL_ITERS 20
 #define ARM_POS_ITERS 10
 
@@ -102,40 +99,20 @@ static int arm_init(Sim *sim, char *err, size_t errsz)
         return -1;
     }
     sim->model_data = m;
-    b2sWorldDef wd = b2s_world_default_def();
-    wd.gravity = (b2sVec2){0.0, -rb->g};
-    wd.allow_sleep = false;
-    wd.length_scale = ARM_SCALE;
-    m->world = b2s_world_create(&wd, err, errsz);
-    if (!m->world.id)
+    B2FloorDef fdef = {.length_scale = ARM_SCALE, .friction = ARM_FRICTION, .floor_half_m = ARM_FLOOR_HALF,
+                       .continuous = true, .floor_category = 1, .floor_mask = 0xFFFF, .shell_category = 1,
+                       .shell_mask = 0xFFFF};
+    if (b2floor_build(rb, &fdef, &m->world, &m->floor, &m->shell, err, errsz) != 0)
         goto fail;
-
     b2sBodyDef bd = b2s_body_default_def();
-    m->floor = b2s_body_create(m->world, &bd, err, errsz);
-    b2sFixtureDef fd = b2s_fixture_default_def();
-    fd.friction = ARM_FRICTION;
-    if (!m->floor.id ||
-        !b2s_fixture_create_edge(m->floor, &fd, (b2sVec2){-ARM_FLOOR_HALF, -1.5 * ARM_SLOP_M},
-                                 (b2sVec2){ARM_FLOOR_HALF, -1.5 * ARM_SLOP_M}, err, errsz).id)
-        goto fail;
-
     bd.type = B2S_BODY_DYNAMIC;
     bd.allow_sleep = false;
     bd.position = (b2sVec2){0.0, rb->R};
-    m->shell = b2s_body_create(m->world, &bd, err, errsz);
-    fd.density = 1.0; /* replaced by the mass data below */
-    if (!m->shell.id || !b2s_fixture_create_circle(m->shell, &fd, (b2sVec2){0, 0}, rb->R + 0.5 * ARM_SLOP_M, err, errsz).id)
-        goto fail;
-    b2sMassData md = {.mass = rb->Ms, .center = {0, 0}, .inertia = rb->Is};
-    if (b2s_body_set_mass_data(m->shell, &md) != B2S_OK) {
-        snprintf(err, errsz, "arm rig: Box2D refused the shell's mass data");
-        goto fail;
-    }
     /* the arm: no fixture, its mass is the core at (0, -r); inertia about the pivot */
     m->arm = b2s_body_create(m->world, &bd, err, errsz);
     if (!m->arm.id)
         goto fail;
-    md = (b2sMassData){.mass = rb->mc, .center = {0, -rb->r}, .inertia = rb->Ic + rb->mc * rb->r * rb->r};
+    b2sMassData md = {.mass = rb->mc, .center = {0, -rb->r}, .inertia = rb->Ic + rb->mc * rb->r * rb->r};
     if (rb->Ic <= 0.0)
         md.inertia *= 1.0 + 1e-9; /* Box2D needs a positive inertia about the centre */
     if (b2s_body_set_mass_data(m->arm, &md) != B2S_OK) {

@@ -8,6 +8,7 @@
 #include <strings.h>
 
 #include "air.h"
+#include "b2floor.h"
 #include "b2shim.h"
 #include "sensors.h"
 
@@ -487,47 +488,21 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
         m->sp_want[j] = 1;
     }
 
-    b2sWorldDef wd = b2s_world_default_def();
-    wd.gravity = (b2sVec2){0.0, -rb->g};
-    wd.allow_sleep = false;
-    wd.length_scale = TUBES_SCALE;
-    wd.continuous = false; /* nothing here moves a skin's width per step against a static body */
-    m->world = b2s_world_create(&wd, err, errsz);
-    if (!m->world.id)
+    /* nothing here moves a skin's width per step against a static body: no continuous collision */
+    B2FloorDef fdef = {.length_scale = TUBES_SCALE, .friction = FLOOR_FRICTION, .floor_half_m = FLOOR_HALF,
+                       .continuous = false, .floor_category = CAT_FLOOR, .floor_mask = CAT_SHELL,
+                       .shell_category = CAT_SHELL, .shell_mask = CAT_FLOOR};
+    if (b2floor_build(rb, &fdef, &m->world, &m->floor, &m->shell, err, errsz) != 0)
+        goto fail;
+    if (build_walls(m, err, errsz) != 0 || b2floor_shell_mass(rb, m->shell, err, errsz) != 0)
         goto fail;
 
     b2sBodyDef bd = b2s_body_default_def();
-    m->floor = b2s_body_create(m->world, &bd, err, errsz);
-    b2sFixtureDef fd = b2s_fixture_default_def();
-    fd.friction = FLOOR_FRICTION;
-    fd.filter.category_bits = CAT_FLOOR;
-    fd.filter.mask_bits = CAT_SHELL;
-    if (!m->floor.id || !b2s_fixture_create_edge(m->floor, &fd, (b2sVec2){-FLOOR_HALF, -1.5 * SLOP_M},
-                                                 (b2sVec2){FLOOR_HALF, -1.5 * SLOP_M}, err, errsz)
-                             .id)
-        goto fail;
-
     bd.type = B2S_BODY_DYNAMIC;
     bd.allow_sleep = false;
-    bd.position = (b2sVec2){0.0, rb->R};
-    m->shell = b2s_body_create(m->world, &bd, err, errsz);
-    fd.density = 1.0; /* replaced by the mass data below */
-    fd.filter.category_bits = CAT_SHELL;
-    fd.filter.mask_bits = CAT_FLOOR;
-    if (!m->shell.id ||
-        !b2s_fixture_create_circle(m->shell, &fd, (b2sVec2){0, 0}, rb->R + 0.5 * SLOP_M, err, errsz).id)
-        goto fail;
-    if (build_walls(m, err, errsz) != 0)
-        goto fail;
-    b2sMassData md = {.mass = rb->Ms, .center = {0, 0}, .inertia = rb->Is};
-    if (b2s_body_set_mass_data(m->shell, &md) != B2S_OK) {
-        snprintf(err, errsz, "tube model: Box2D refused the shell's mass data");
-        goto fail;
-    }
-
     bd.position = (b2sVec2){0.0, rb->R - g->r - g->c};
     m->core = b2s_body_create(m->world, &bd, err, errsz);
-    fd = b2s_fixture_default_def();
+    b2sFixtureDef fd = b2s_fixture_default_def();
     fd.density = 1.0;
     fd.friction = CORE_FRICTION;
     fd.filter.category_bits = CAT_CORE;
@@ -535,7 +510,7 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
     if (!m->core.id || !b2s_fixture_create_circle(m->core, &fd, (b2sVec2){0, 0}, g->rc, err, errsz).id)
         goto fail;
     /* the real ball: a solid sphere, not the thesis's Ic = (2/5) mc r^2 */
-    md = (b2sMassData){.mass = rb->mc, .center = {0, 0}, .inertia = 0.4 * rb->mc * g->rc * g->rc};
+    b2sMassData md = {.mass = rb->mc, .center = {0, 0}, .inertia = 0.4 * rb->mc * g->rc * g->rc};
     if (b2s_body_set_mass_data(m->core, &md) != B2S_OK) {
         snprintf(err, errsz, "tube model: Box2D refused the core's mass data");
         goto fail;
