@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "expr.h"
+#include "gait.h"
 #include "script.h"
 #include "tubes.h"
 
@@ -471,6 +472,48 @@ static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_BAD_INPUT;
 }
 
+/* gait [NAME [cycles N] [speed S] | stop | explain NAME]: the gait engine (src/gait.c, docs/gaits.md). */
+static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
+{
+    char buf[8192];
+    if (argc == 1) {
+        gait_describe(ctx->sim, buf, sizeof buf);
+        cmd_printf(ctx, OUT_INFO, "%s", buf);
+        return CMD_OK;
+    }
+    if (strcmp(argv[1], "explain") == 0) {
+        if (argc != 3)
+            return cmd_fail(ctx, "usage: gait explain NAME");
+        if (gait_explain(argv[2], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
+            return CMD_BAD_INPUT;
+        cmd_printf(ctx, OUT_INFO, "%s", buf);
+        return CMD_OK;
+    }
+    if (strcmp(argv[1], "stop") == 0) {
+        if (argc != 2)
+            return cmd_fail(ctx, "usage: gait stop");
+        return gait_stop(ctx->sim, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
+    }
+    GaitOptions opt = {0};
+    for (int i = 2; i < argc; i += 2) {
+        double v;
+        if (i + 1 >= argc || (strcmp(argv[i], "cycles") != 0 && strcmp(argv[i], "speed") != 0))
+            return cmd_fail(ctx, "usage: gait NAME [cycles N] [speed S]  ('%s' is not an option)", argv[i]);
+        if (cmd_number(ctx, argv[i], argv[i + 1], &v) != 0)
+            return CMD_BAD_INPUT;
+        if (strcmp(argv[i], "cycles") == 0) {
+            if (v < 0.0 || v > 1e6 || v != floor(v))
+                return cmd_fail(ctx, "gait: cycles %s is not a whole number in [0, 1e6]", argv[i + 1]);
+            opt.cycles = (int)v;
+        } else {
+            if (v < 0.0 || v > 100.0)
+                return cmd_fail(ctx, "gait: speed %s is outside [0, 100] rad/s", argv[i + 1]);
+            opt.speed = v;
+        }
+    }
+    return gait_start(ctx->sim, argv[1], &opt, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
+}
+
 static CmdStatus do_run(CmdCtx *ctx, int argc, char **argv)
 {
     (void)argc;
@@ -764,6 +807,14 @@ const Command cmd_table[] = {
      "  O off, S suction, I injection, T injection/suction through the tank; pressures follow with the\n"
      "  time constant t_rise (parameters p_supply, p_suction, t_rise, tank_V)",
      do_gate, 0},
+    {"gait", "[NAME [cycles N] [speed S] | stop | explain NAME]", 0, 5,
+     "run a gait (model tubes); alone: what runs now",
+     "  gaits: forward reverse (closed loop, Table 2.2), forward-timed (open loop, the Adams run),\n"
+     "         circulate (the normal method), jump, stop\n"
+     "  cycles N   stop after N cycles        speed S   ceiling on |theta_dot|, rad/s (ports rest above it)\n"
+     "  gait explain NAME   the algorithm, its states (what each sets, when it ends) and Table 2.2.\n"
+     "  See docs/gaits.md.",
+     do_gait, 0},
     {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
     {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
      "  a wait that times out counts as a failed expect", do_wait, 0},

@@ -1,6 +1,7 @@
 #include "sim.h"
 
 #include "arm.h"
+#include "gait.h"
 #include "tubes.h"
 
 #include <math.h>
@@ -274,6 +275,7 @@ int sim_init(Sim *sim, char *err, size_t errsz)
 void sim_free(Sim *sim)
 {
     sim_log_stop(sim);
+    gait_free(sim);
     if (sim->model && sim->model->destroy)
         sim->model->destroy(sim);
     tm_ring_free(&sim->ring);
@@ -476,11 +478,14 @@ void sim_sample(const Sim *sim, TmSample *s)
     turning_fill(sim, s);
     if (sim->model->fill)
         sim->model->fill(sim, s);
+    gait_fill(sim, s);
 }
 
 SimStatus sim_step(Sim *sim, char *err, size_t errsz)
 {
     double dt = sim->cfg.dt;
+    if (sim->gait)
+        gait_tick(sim); /* the gait reads the sensors of the last step and sets gates and ports */
     /* Held over the step, evaluated at its midpoint: a pulse whose ends fall on step boundaries
      * is met exactly, whatever rounding t carries. */
     sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);

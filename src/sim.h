@@ -74,6 +74,8 @@ struct Sim {
     /// Its inputs: sim fills the forwarder core's part each step; `turner` and gaits set the
     /// turner core's mode (turn_in.turner, hold_s, push_N, catch_s).
     TurnInputs turn_in;
+    /// The gait engine's state (gait.h), owned by it; NULL while no gait has run.
+    void *gait;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };

@@ -70,6 +70,9 @@ const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_FN] = {"fn", "N", "normal force of the floor on the shell"},
     [TM_VY] = {"vy", "m/s", "shell centre vertical velocity"},
     [TM_PY] = {"py", "kg m/s", "shell's translational momentum along the vertical (Ms vy)"},
+    [TM_GAIT] = {"gait", "", "running gait: 1-based index (gait explain), 0 none"},
+    [TM_GAIT_STEP] = {"gait_step", "", "the gait's state, 1-based (gait explain lists them), 0 none"},
+    [TM_MODE] = {"mode", "", "Table 2.2 row of the gait's state: 1..5 for a..e, 0 none"},
 };
 
 int telemetry_find(const char *name)

@@ -75,6 +75,10 @@ typedef enum TmCol {
     TM_FN,        ///< normal force of the floor on the shell, N
     TM_VY,        ///< shell centre vertical velocity, m/s
     TM_PY,        ///< shell's translational momentum along the vertical, Ms vy, kg m/s
+    /* the gait engine (gait.h, docs/gaits.md) */
+    TM_GAIT,      ///< running gait: 1-based index into gait_defs, 0 none
+    TM_GAIT_STEP, ///< its state: 1-based index into the gait's states, 0 none
+    TM_MODE,      ///< Table 2.2 row of that state: 1..5 for a..e, 0 none
     TM_COUNT
 } TmCol;
 

@@ -805,6 +805,11 @@ int tubes_describe(const Sim *sim, const char *what, char *buf, size_t bufsz, ch
     return 0;
 }
 
+const Sensors *tubes_sensors(const Sim *sim)
+{
+    return tubes_active(sim) ? &((const Tubes *)sim->model_data)->sens : NULL;
+}
+
 const TnGeom *tubes_geom(const Sim *sim)
 {
     return tubes_active(sim) ? &((const Tubes *)sim->model_data)->geom : NULL;

@@ -9,6 +9,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "sensors.h"
 #include "sim.h"
 #include "tubenet.h"
 
@@ -28,6 +29,10 @@ int tubes_port_command(Sim *sim, const char *port, const char *mode, char *err, 
 /// One line describing the gates and ports now (for `gate` / `port` without arguments; `what`
 /// names the command in the message).  Returns 0, or -1 with a message when the model has none.
 int tubes_describe(const Sim *sim, const char *what, char *buf, size_t bufsz, char *err, size_t errsz);
+
+/// The sensors (circular sensors, IMU, gravity sensor) after the last step, or NULL when the
+/// tube model does not run: what a closed-loop gait reads (gait.h).
+const Sensors *tubes_sensors(const Sim *sim);
 
 /// The network's geometry, or NULL when the tube model does not run.
 const TnGeom *tubes_geom(const Sim *sim);

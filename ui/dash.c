@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cmdline.h"
+#include "gait.h"
 #include "plot.h"
 #include "tubenet.h"
 #include "turning.h"
@@ -551,17 +552,45 @@ static void draw_gait(Ui *ui, const TmSample *s, Rect r)
 {
     (void)ui;
     panel(r, "gait");
-    int cg = col("gait"), cs = col("gait_step"), cm = col("mode");
-    int y = r.y + 1, x = r.x + 1, w = r.w - 2;
-    char buf[128];
-    snprintf(buf, sizeof buf, "gait %g  step %g", sval(s, cg), sval(s, cs));
+    int gi = (int)lround(s->v[TM_GAIT]), si = (int)lround(s->v[TM_GAIT_STEP]), m = (int)lround(s->v[TM_MODE]);
+    int y = r.y + 1, x = r.x + 1, w = r.w - 2, bottom = r.y + r.h - 1;
+    char buf[160];
+    const GaitDef *d = gi >= 1 && gi <= gait_count() ? &gait_defs[gi - 1] : NULL;
+    snprintf(buf, sizeof buf, "%s", d ? d->name : "no gait (W forward, S reverse, j jump)");
     put_clip(y++, x, w, buf);
-    if (cm >= 0) {
-        int m = (int)lround(s->v[cm]);
-        snprintf(buf, sizeof buf, "Table 2.2 mode %c", m >= 0 && m < 5 ? "abcde"[m] : '?');
-        ink_on(C_HIGHLIGHT, 0);
+    if (!d)
+        return;
+    /* its states, the current one highlighted: as many as fit, the current one always */
+    int rows = bottom - y - (d->shows_table ? 6 : 0);
+    if (rows < 1)
+        rows = 1;
+    int first = si - 1 - rows / 2;
+    if (first > d->nstates - rows)
+        first = d->nstates - rows;
+    if (first < 0)
+        first = 0;
+    for (int k = first; k < d->nstates && k < first + rows && y < bottom; k++) {
+        bool cur = k == si - 1;
+        snprintf(buf, sizeof buf, "%c%s", cur ? '>' : ' ', d->states[k].name);
+        if (cur)
+            ink_on(C_HIGHLIGHT, 0);
         put_clip(y++, x, w, buf);
-        ink_off(C_HIGHLIGHT, 0);
+        if (cur)
+            ink_off(C_HIGHLIGHT, 0);
+    }
+    if (!d->shows_table || y + 6 > bottom)
+        return;
+    put_clip(y++, x, w, "  G1  G2  G3  G4  P1P2P3P4 core");
+    for (int k = 0; k < 5 && y < bottom; k++) {
+        const GaitTableRow *t = &gait_table22[k];
+        snprintf(buf, sizeof buf, "%c %-3s %-3s %-3s %-3s %s %s %s %s %s", t->mode, t->gate[0], t->gate[1], t->gate[2],
+                 t->gate[3], t->port[0], t->port[1], t->port[2], t->port[3], t->core);
+        bool cur = m == k + 1;
+        if (cur)
+            ink_on(C_HIGHLIGHT, 0);
+        put_clip(y++, x, w, buf);
+        if (cur)
+            ink_off(C_HIGHLIGHT, 0);
     }
 }
 
@@ -732,7 +761,7 @@ void dash_draw(Ui *ui)
     int right_x = xsec_w + num_w, right_w = W - right_x;
     enum { P_GAIT, P_FLOOR, P_TURN };
     int want[3], nwant = 0;
-    if (col("gait") >= 0)
+    if (col("gait") >= 0 && s.v[TM_GAIT] > 0) /* while a gait runs: it takes the floor's place first */
         want[nwant++] = P_GAIT;
     want[nwant++] = P_FLOOR;
     if (col("lean") >= 0)

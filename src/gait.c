@@ -1,0 +1,601 @@
+#include "gait.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drive.h"
+#include "tubes.h"
+
+/* Gate functions and port modes in the tables (tubenet.h's TnGate / TnPort values). */
+enum { K = 0, I = 1, II = 2, III = 3 };          /* gates: K keeps what is set */
+enum { KP = -1, PO = 0, PS = 1, PI = 2, PT = 3 }; /* ports: KP keeps */
+
+const char gait_mode_letters[] = "abcde";
+
+/* Table 2.2 of the thesis, as it gives it (docs/geometry.md section 9). */
+const GaitTableRow gait_table22[5] = {
+    {'a', {"I", "II", "II", "I"}, {"I", "S", "O", "O"}, "MM"},
+    {'b', {"I", "I", "II", "II"}, {"O", "I", "S", "O"}, "MM"},
+    {'c', {"II", "I", "I", "II"}, {"S", "O", "I", "O"}, "MM"},
+    {'d', {"II", "II", "I", "I"}, {"S", "O", "I", "O"}, "GB"},
+    {'e', {"II", "I", "I", "II"}, {"I", "T", "S", "T"}, "EP"},
+};
+
+/* ---- the gaits' tables ---------------------------------------------------------------------
+ * Indices are body-fixed: gates G1..G4 and ports P1..P4 as 0..3, junction sensors J1..J4 and port
+ * sensors P1..P4 as 0..3 (docs/geometry.md section 2: J1 at the bottom when theta = 0, the core
+ * moving counter-clockwise in the shell frame, J1 -> P1 -> J2 -> P2 ..., rolls the ball to +x). */
+
+/* forward: the six steps of ch. 2.2.1 on Table 2.2.  X = alpha is the core's pass from P1 over J2
+ * to P3 (modes a and b), X = beta its pass from P3 over J4 and J1 back to P1 (mode c); Step 5
+ * swaps X, Step 6 goes back to Step 2.  A step that times out (friction or a weak push kept the
+ * core from the sensor it waits for) repeats the cycle from Step 1: mode d sends the core through
+ * the GB (the junction below it opens to its spoke, the core settles at the centre side of the
+ * mouth), mode e lets it back to the equilibrium point, and Step 2 starts again. */
+static const GaitState forward_states[] = {
+    {"Step 1: initialize, X = alpha (mode e: core at the EP)", "gates II, ports off: the core hangs at J1", 1, 5,
+     {II, II, II, II}, {PO, PO, PO, PO}, GX_TIME, 0, 0.3, 1, 0, GAIT_NEXT, false, false, false},
+    {"Step 2: move the core to its place (P1)", "suction at P1 draws the core from the EP onto A1", 2, 0,
+     {II, II, II, II}, {PS, PO, PO, PO}, GX_PORT, 0, 0, 2, 4.0, GAIT_RETRY, false, false, true},
+    {"Step 3: MM alpha (mode a): P1 -> P2", "inject P1 behind, suck P2 ahead; J1, J4 closed", 3, 1,
+     {I, II, II, I}, {PI, PS, PO, PO}, GX_PORT, 1, 0, 3, 3.0, GAIT_RETRY, false, true, false},
+    {"Step 3: MM alpha (mode b): P2 -> P3", "inject P2, suck P3; J1, J2 closed", 3, 2,
+     {I, I, II, II}, {PO, PI, PS, PO}, GX_PORT, 2, 0, 4, 3.0, GAIT_RETRY, false, true, false},
+    {"Step 5: X = beta; Step 3: MM beta (mode c): P3 -> P4", "inject P3, suck P4 (the relay); J2, J3 closed",
+     3, 3, {II, I, I, II}, {PO, PO, PI, PS}, GX_PORT, 3, 0, 5, 3.0, GAIT_RETRY, false, true, false},
+    {"Step 3: MM beta (mode c): P4 -> P1", "inject P4, suck P1; J2, J3 closed", 3, 3, {II, I, I, II},
+     {PS, PO, PO, PI}, GX_PORT, 0, 0, 2, 3.0, GAIT_RETRY, true, true, false},
+    /* the repeat (thesis 2.2.1, last paragraph): reached by GAIT_RETRY */
+    {"Step 4: GB (mode d): release the core towards the GB", "ports off, gates as mode d: the core falls back", 4,
+     4, {II, II, I, I}, {PO, PO, PO, PO}, GX_TIME, 0, 0.8, 7, 0, GAIT_NEXT, false, false, false},
+    {"Step 6: back to the EP (mode e), then Step 2", "gates II, ports off until the core is at J1", 6, 5,
+     {II, II, II, II}, {PO, PO, PO, PO}, GX_JUNCTION, 0, 0, 1, 3.0, GAIT_NEXT, false, false, true},
+};
+
+/* circulate: the "normal method" (Fig 4.19): every gate II, the core pushed round the whole MM
+ * ring by the port behind it (injection) and the one ahead (suction), switched as it passes. */
+static const GaitState circulate_states[] = {
+    {"Step 2: move the core to its place (P1)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
+     GX_PORT, 0, 0, 1, 4.0, GAIT_RETRY, false, false, true},
+    {"MM ring: P1 -> P2", "inject P1, suck P2, all gates II", 3, 0, {II, II, II, II}, {PI, PS, PO, PO}, GX_PORT,
+     1, 0, 2, 4.0, GAIT_RETRY, false, true, false},
+    {"MM ring: P2 -> P3", "inject P2, suck P3", 3, 0, {II, II, II, II}, {PO, PI, PS, PO}, GX_PORT, 2, 0, 3, 4.0,
+     GAIT_RETRY, false, true, false},
+    {"MM ring: P3 -> P4", "inject P3, suck P4", 3, 0, {II, II, II, II}, {PO, PO, PI, PS}, GX_PORT, 3, 0, 4, 4.0,
+     GAIT_RETRY, false, true, false},
+    {"MM ring: P4 -> P1", "inject P4, suck P1", 3, 0, {II, II, II, II}, {PS, PO, PO, PI}, GX_PORT, 0, 0, 1, 4.0,
+     GAIT_RETRY, true, true, false},
+};
+
+/* forward-timed: the Adams run (ch. 4.2.2): the same gate and port settings as the closed loop's
+ * modes, switched at fixed times (the durations the closed loop takes with the default robot,
+ * measured; see docs/gaits.md), no sensing.  The times are the Adams STEP sums of eqs 4.3/4.4
+ * in form: each gate's function is a sum of steps at these instants. */
+#define TT_PLACE 0.744
+#define TT_A0 0.755
+#define TT_B0 0.773
+#define TT_C10 0.637
+#define TT_C20 0.600
+#define TT_A 0.618
+#define TT_B 0.615
+#define TT_C1 0.618
+#define TT_C2 0.615
+static const GaitState timed_states[] = {
+    {"Step 1: initialize (mode e)", "gates II, ports off", 1, 5, {II, II, II, II}, {PO, PO, PO, PO}, GX_TIME, 0,
+     0.3, 1, 0, GAIT_NEXT, false, false, false},
+    {"Step 2: move the core to its place (timed)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
+     GX_TIME, 0, TT_PLACE, 2, 0, GAIT_NEXT, false, false, false},
+    {"Step 3: mode a, first cycle (timed)", "as mode a", 3, 1, {I, II, II, I}, {PI, PS, PO, PO}, GX_TIME, 0,
+     TT_A0, 3, 0, GAIT_NEXT, false, false, false},
+    {"Step 3: mode b, first cycle (timed)", "as mode b", 3, 2, {I, I, II, II}, {PO, PI, PS, PO}, GX_TIME, 0,
+     TT_B0, 4, 0, GAIT_NEXT, false, false, false},
+    {"Step 3: mode c P3 -> P4, first cycle (timed)", "as mode c", 3, 3, {II, I, I, II}, {PO, PO, PI, PS}, GX_TIME,
+     0, TT_C10, 5, 0, GAIT_NEXT, false, false, false},
+    {"Step 3: mode c P4 -> P1, first cycle (timed)", "as mode c", 3, 3, {II, I, I, II}, {PS, PO, PO, PI}, GX_TIME,
+     0, TT_C20, 6, 0, GAIT_NEXT, true, false, false},
+    {"Step 3: mode a (timed)", "as mode a", 3, 1, {I, II, II, I}, {PI, PS, PO, PO}, GX_TIME, 0, TT_A, 7, 0,
+     GAIT_NEXT, false, false, false},
+    {"Step 3: mode b (timed)", "as mode b", 3, 2, {I, I, II, II}, {PO, PI, PS, PO}, GX_TIME, 0, TT_B, 8, 0,
+     GAIT_NEXT, false, false, false},
+    {"Step 3: mode c P3 -> P4 (timed)", "as mode c", 3, 3, {II, I, I, II}, {PO, PO, PI, PS}, GX_TIME, 0, TT_C1, 9,
+     0, GAIT_NEXT, false, false, false},
+    {"Step 3: mode c P4 -> P1 (timed)", "as mode c", 3, 3, {II, I, I, II}, {PS, PO, PO, PI}, GX_TIME, 0, TT_C2, 6,
+     0, GAIT_NEXT, true, false, false},
+};
+
+/* stop: ports off, gates II: the core swings back to its equilibrium point and the viscous
+ * friction (zeta) and rolling resistance bring the ball to rest; the pressures fall with t_rise,
+ * so nothing is switched hard. */
+static const GaitState stop_states[] = {
+    {"stop: release (ports off, gates II)", "the pressures fall with t_rise; the core swings to the EP", 0, 5,
+     {II, II, II, II}, {PO, PO, PO, PO}, GX_REST, 0, 0.02, GAIT_DONE, 30.0, GAIT_DONE, false, false, false},
+};
+
+/* jump (ch. 2.2.5): the core sped up on the MM, then thrown against a closed gate.  The run-up is
+ * the forward gait's modes a and b (the core climbs A1 and A2 pushed by injection behind and
+ * suction ahead); when it passes P2 the gates at J2 and J3 close (I) and the core runs into G3's
+ * splitter at speed, giving the shell its momentum.  The IMU sees the free fall and the landing. */
+static const GaitState jump_states[] = {
+    {"Step 1: initialize (mode e: core at the EP)", "gates II, ports off", 1, 5, {II, II, II, II},
+     {PO, PO, PO, PO}, GX_TIME, 0, 0.3, 1, 0, GAIT_NEXT, false, false, false},
+    {"Step 2: move the core to its place (P1)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
+     GX_PORT, 0, 0, 2, 4.0, GAIT_DONE, false, false, true},
+    {"run-up in MM (mode a): P1 -> P2", "inject P1, suck P2", 3, 1, {I, II, II, I}, {PI, PS, PO, PO}, GX_PORT, 1,
+     0, 3, 3.0, GAIT_DONE, false, false, false},
+    {"throw: G3 closed (I), inject P2", "the core runs into G3's splitter", 0, 2, {I, II, I, II},
+     {PO, PI, PO, PO}, GX_AIRBORNE, 0, 0, 4, 1.0, GAIT_DONE, false, false, false},
+    {"flight", "the IMU reads free fall", 0, 0, {I, II, I, II}, {PO, PO, PO, PO}, GX_LANDED, 0, 0, 5, 2.0,
+     5, false, false, false},
+    {"landing: release (ports off, gates II)", "then stop", 0, 5, {II, II, II, II}, {PO, PO, PO, PO}, GX_REST, 0,
+     0.02, GAIT_DONE, 20.0, GAIT_DONE, false, false, false},
+};
+
+#define NS(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+static const char forward_algo[] =
+    "Thesis ch. 2.2.1, the algorithm of forward locomotion:\n"
+    "  Step 1: initialize the location of the core in the forwarder tube (X = alpha)\n"
+    "  Step 2: move the core to the corresponding place\n"
+    "  Step 3: pass the core through momentum maker (MM) X\n"
+    "  Step 4: lead the core to the gravity breaker (GB) X\n"
+    "  Step 5: if X = alpha change it to beta, otherwise to alpha\n"
+    "  Step 6: go back to Step 2\n"
+    "Our reading on the network of docs/geometry.md (docs/gaits.md): MM alpha is the core's pass\n"
+    "P1 -> J2 -> P2 -> J3 -> P3 (modes a, b), MM beta the pass P3 -> J4 -> J1 -> P1 (mode c).  Each\n"
+    "mode closes (I) the two junctions that seal three quarters of the ring, injects behind the core\n"
+    "and sucks ahead, so both ports push it the same way; the next mode starts when the ring at the\n"
+    "port ahead reads 1.  The core stays ahead of the contact point, as high as the push holds it.\n"
+    "Mode d (GB) and e (EP) are the repeat of the last paragraph of 2.2.1: a step that times out\n"
+    "releases the core (d), lets it back to the equilibrium point J1 (e) and starts again at Step 2;\n"
+    "after 3 repeats in a row the gait gives up.  The GB spoke is not in the steady cycle: measured,\n"
+    "sending the core through J4 - C - J1 costs more than it gives (docs/gaits.md).";
+
+const GaitDef gait_defs[] = {
+    {"forward", "forward, closed loop on the circular sensors (Table 2.2)", forward_algo, forward_states,
+     NS(forward_states), 6, 3, false, true, true},
+    {"reverse", "reverse, closed loop: forward mirrored (G2<->G4, P1<->P4, P2<->P3)", forward_algo,
+     forward_states, NS(forward_states), 6, 3, true, true, true},
+    {"forward-timed", "forward, open loop: the modes at fixed times (the Adams run, eqs 4.3/4.4)",
+     "The Adams run of ch. 4.2.2: no sensing; the gate functions are timed Adams STEP sums.\n"
+     "Here each mode of the closed-loop cycle lasts a fixed time, measured on the default robot\n"
+     "(the first cycle longer: spin-up).  Gate Gi's function is the STEP sum over the switch times,\n"
+     "  G(t) = f0 + sum_k STEP(t, t_k, 0, t_k + 1 ms, f_k - f_(k-1)).",
+     timed_states, NS(timed_states), 0, 0, false, false, true},
+    {"circulate", "the normal method: all gates II, the core pushed round the whole MM ring",
+     "The thesis's normal method (Fig 4.19), as air on this network: every gate II (the MM ring runs\n"
+     "through every junction, the GB spokes are closed), the port behind the core injects and the one\n"
+     "ahead sucks, switched as the core passes each port's ring.  Both ports' air also reaches the\n"
+     "core the other way round the open ring, against the push.",
+     circulate_states, NS(circulate_states), 0, 3, false, true, false},
+    {"jump", "jump (ch. 2.2.5): the core sped up in the MM, then thrown against a closed gate",
+     "Thesis ch. 2.2.5: the cores go through the MM to gain speed, then meet closed gates; the\n"
+     "momentum they give the shell throws it into the air.  Here: Step 1, Step 2, the run-up of mode a\n"
+     "(P1 -> P2), then G3 closes (I) and P2 injects behind the core, which runs into G3's splitter;\n"
+     "the IMU's free fall (specific force near 0) times the flight: height = g t^2 / 8.",
+     jump_states, NS(jump_states), 0, 0, false, true, false},
+    {"stop", "bring the ball to rest and the core to its equilibrium point",
+     "Ports off and every gate II: the pressures fall with their time constant t_rise (no jolt), the\n"
+     "core swings back to the equilibrium point J1 and friction brings the ball to rest; the gait ends\n"
+     "when the IMU reads |rate| < 0.02 rad/s for 0.3 s.",
+     stop_states, NS(stop_states), 0, 0, false, true, false},
+    {NULL, NULL, NULL, NULL, 0, 0, 0, false, false, false},
+};
+
+int gait_count(void)
+{
+    int n = 0;
+    while (gait_defs[n].name)
+        n++;
+    return n;
+}
+
+const GaitDef *gait_find(const char *name)
+{
+    for (const GaitDef *d = gait_defs; d->name; d++)
+        if (strcmp(d->name, name) == 0)
+            return d;
+    return NULL;
+}
+
+/* ---- the engine ------------------------------------------------------------------------------ */
+
+typedef struct GaitRun {
+    const GaitDef *def;       ///< NULL: none runs
+    GaitOptions opt;
+    int state;
+    double t_enter;           ///< s, sim time the state began
+    double t_last;            ///< s, sim time of the last tick (a reset goes back)
+    const void *model_data;   ///< the scene the settings went to (a rebuild re-applies them)
+    bool seen_off;            ///< the awaited sensor read 0 since the state began
+    double t_cond;            ///< s, since when a held condition (rest) has held, or -1
+    int cycles, retries;
+    bool coasting;
+    double t_air;             ///< s, when free fall began (jump), or -1
+    double jump_h, jump_t;
+    char last[256];
+} GaitRun;
+
+static const int mirror_gate[GAIT_NJ] = {0, 3, 2, 1};
+static const int mirror_port[GAIT_NJ] = {3, 2, 1, 0};
+
+static GaitRun *run_of(Sim *sim)
+{
+    if (!sim->gait)
+        sim->gait = calloc(1, sizeof(GaitRun));
+    return sim->gait;
+}
+
+void gait_free(Sim *sim)
+{
+    free(sim->gait);
+    sim->gait = NULL;
+}
+
+bool gait_sensor_view(const Sim *sim, SensorView *v)
+{
+    memset(v, 0, sizeof *v);
+    const Sensors *s = tubes_sensors(sim);
+    if (!s)
+        return false;
+    for (int j = 0; j < GAIT_NJ; j++) {
+        v->junction[j] = s->junction[j];
+        v->port[j] = s->port[j];
+    }
+    v->att = s->att;
+    v->rate = s->rate;
+    v->acc[0] = s->acc[0];
+    v->acc[1] = s->acc[1];
+    v->grav[0] = s->grav[0];
+    v->grav[1] = s->grav[1];
+    return true;
+}
+
+static const char *const gate_text[] = {"", "I", "II", "III"};
+static const char *const port_text[] = {"O", "S", "I", "T"};
+static const char *const gate_name[] = {"G1", "G2", "G3", "G4"};
+static const char *const port_name[] = {"P1", "P2", "P3", "P4"};
+
+/* Sets a state's gates and ports (ports off instead when `coast`) through the commands' functions. */
+static void apply_state(Sim *sim, GaitRun *r, bool coast)
+{
+    const GaitState *st = &r->def->states[r->state];
+    char err[256];
+    for (int j = 0; j < GAIT_NJ; j++) {
+        int gj = r->def->mirror ? mirror_gate[j] : j, pj = r->def->mirror ? mirror_port[j] : j;
+        if (st->gate[j] != K)
+            tubes_gate_command(sim, gate_name[gj], gate_text[st->gate[j]], err, sizeof err);
+        if (st->port[j] != KP)
+            tubes_port_command(sim, port_name[pj], port_text[coast ? PO : st->port[j]], err, sizeof err);
+    }
+    r->model_data = sim->model_data;
+}
+
+static void enter(Sim *sim, GaitRun *r, int state)
+{
+    r->state = state;
+    r->t_enter = sim->t;
+    r->seen_off = false;
+    r->t_cond = -1.0;
+    r->coasting = false;
+    apply_state(sim, r, false);
+}
+
+static void finish(Sim *sim, GaitRun *r, const char *why)
+{
+    snprintf(r->last, sizeof r->last, "%s", why);
+    (void)sim;
+    r->def = NULL;
+}
+
+static bool sensor(const GaitRun *r, const SensorView *v, GaitExit x, int arg)
+{
+    if (x == GX_PORT)
+        return v->port[r->def->mirror ? mirror_port[arg] : arg];
+    return v->junction[r->def->mirror ? mirror_gate[arg] : arg];
+}
+
+/* Does the state's exit condition hold now?  Reads only the sensors (and the clock). */
+static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
+{
+    const GaitState *st = &r->def->states[r->state];
+    double dt_state = sim->t - r->t_enter;
+    double a = hypot(v->acc[0], v->acc[1]), g = sim->robot.g;
+    switch (st->exit) {
+    case GX_NEVER:
+        return false;
+    case GX_PORT:
+    case GX_JUNCTION: {
+        bool on = sensor(r, v, st->exit, st->arg);
+        if (!on)
+            r->seen_off = true;
+        return on && (st->level || r->seen_off);
+    }
+    case GX_TIME:
+        return dt_state >= st->val - 1e-9;
+    case GX_REST: {
+        bool ok = fabs(v->rate) < st->val; /* the core then hangs at the EP: it cannot rest elsewhere */
+        if (!ok)
+            r->t_cond = -1.0;
+        else if (r->t_cond < 0.0)
+            r->t_cond = sim->t;
+        return ok && sim->t - r->t_cond >= 0.3 - 1e-9;
+    }
+    case GX_AIRBORNE:
+        if (a < 0.3 * g) {
+            r->t_air = sim->t;
+            return true;
+        }
+        return false;
+    case GX_LANDED:
+        if (a > 0.5 * g) {
+            if (r->t_air >= 0.0) {
+                double tf = sim->t - r->t_air;
+                r->jump_t = tf;
+                r->jump_h = 0.125 * g * tf * tf;
+                snprintf(r->last, sizeof r->last, "gait jump: %.3f s in the air (IMU), height %.1f mm", tf,
+                         1e3 * r->jump_h);
+            }
+            return true;
+        }
+        return false;
+    }
+    return false;
+}
+
+void gait_tick(Sim *sim)
+{
+    GaitRun *r = sim->gait;
+    if (!r || !r->def)
+        return;
+    if (!tubes_active(sim) || sim->t < r->t_last - 1e-12) {
+        finish(sim, r, "gait: stopped (the model was switched or reset)");
+        return;
+    }
+    r->t_last = sim->t;
+    if (sim->model_data != r->model_data) /* the scene was rebuilt: gates II, ports O again */
+        apply_state(sim, r, r->coasting);
+    SensorView v;
+    gait_sensor_view(sim, &v);
+    const GaitState *st = &r->def->states[r->state];
+    /* the speed governor: above the ceiling the pushing ports rest */
+    if (r->opt.speed > 0.0 && st->coast) {
+        double s = fabs(v.rate);
+        if (!r->coasting && s > r->opt.speed) {
+            r->coasting = true;
+            apply_state(sim, r, true);
+        } else if (r->coasting && s < 0.98 * r->opt.speed) {
+            r->coasting = false;
+            apply_state(sim, r, false);
+        }
+    }
+    if (exit_holds(sim, r, &v)) {
+        if (st->cycle_end) {
+            r->cycles++;
+            r->retries = 0;
+            if (r->opt.cycles > 0 && r->cycles >= r->opt.cycles) {
+                char why[128];
+                snprintf(why, sizeof why, "gait %s: %d cycle%s done; stopping", r->def->name, r->cycles,
+                         r->cycles == 1 ? "" : "s");
+                const GaitDef *stop = gait_find("stop");
+                r->def = stop;
+                r->opt = (GaitOptions){0};
+                enter(sim, r, 0);
+                snprintf(r->last, sizeof r->last, "%s", why);
+                return;
+            }
+        }
+        if (st->next == GAIT_DONE) {
+            char why[160];
+            snprintf(why, sizeof why, "gait %s: done", r->def->name);
+            finish(sim, r, why);
+            return;
+        }
+        enter(sim, r, st->next);
+        return;
+    }
+    if (st->timeout > 0.0 && sim->t - r->t_enter >= st->timeout - 1e-9) {
+        if (st->on_timeout == GAIT_DONE) {
+            char why[256];
+            snprintf(why, sizeof why, "gait %s: %s did not end within %g s; gait ended", r->def->name, st->name,
+                     st->timeout);
+            finish(sim, r, why);
+        } else if (st->on_timeout == GAIT_RETRY) {
+            r->retries++;
+            if (r->retries > r->def->max_retries) {
+                char why[256];
+                snprintf(why, sizeof why,
+                         "gait %s: gave up: %s did not reach its sensor within %g s, %d times in a row (weak push "
+                         "or too much friction); ports off",
+                         r->def->name, st->name, st->timeout, r->retries);
+                const GaitDef *stop = gait_find("stop");
+                r->def = stop;
+                r->opt = (GaitOptions){0};
+                enter(sim, r, 0);
+                snprintf(r->last, sizeof r->last, "%s", why);
+                return;
+            }
+            snprintf(r->last, sizeof r->last, "gait %s: %s timed out: repeating the cycle (%d of %d)", r->def->name,
+                     st->name, r->retries, r->def->max_retries);
+            enter(sim, r, r->def->retry_state);
+        } else {
+            enter(sim, r, st->on_timeout == GAIT_NEXT ? st->next : st->on_timeout);
+        }
+    }
+}
+
+int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz)
+{
+    const GaitDef *d = gait_find(name);
+    if (!d) {
+        size_t n = (size_t)snprintf(err, errsz, "gait: unknown gait '%s' (gaits:", name);
+        for (const GaitDef *e = gait_defs; e->name && n < errsz; e++)
+            n += (size_t)snprintf(err + n, errsz - n, " %s", e->name);
+        if (n < errsz)
+            snprintf(err + n, errsz - n, ")");
+        return -1;
+    }
+    if (!tubes_active(sim)) {
+        snprintf(err, errsz, "gait %s: the %s model has no gates or ports: gaits need `model tubes`", name,
+                 sim->model->name);
+        return -1;
+    }
+    if (opt && (opt->cycles < 0 || !(opt->speed >= 0.0) || opt->speed > 100.0)) {
+        snprintf(err, errsz, "gait %s: cycles must be >= 0 and speed in [0, 100] rad/s", name);
+        return -1;
+    }
+    GaitRun *r = run_of(sim);
+    if (!r) {
+        snprintf(err, errsz, "gait: out of memory");
+        return -1;
+    }
+    r->def = d;
+    r->opt = opt ? *opt : (GaitOptions){0};
+    r->cycles = r->retries = 0;
+    r->t_last = sim->t;
+    r->t_air = -1.0;
+    r->jump_h = r->jump_t = 0.0;
+    r->last[0] = '\0';
+    enter(sim, r, 0);
+    return 0;
+}
+
+int gait_stop(Sim *sim, char *err, size_t errsz)
+{
+    return gait_start(sim, "stop", NULL, err, errsz);
+}
+
+void gait_cancel(Sim *sim)
+{
+    GaitRun *r = sim->gait;
+    if (r)
+        r->def = NULL;
+}
+
+void gait_status(const Sim *sim, GaitStatus *st)
+{
+    memset(st, 0, sizeof *st);
+    st->last = "";
+    const GaitRun *r = sim->gait;
+    if (!r)
+        return;
+    st->last = r->last;
+    st->jump_h = r->jump_h;
+    st->jump_t = r->jump_t;
+    if (!r->def)
+        return;
+    st->def = r->def;
+    st->index = (int)(r->def - gait_defs) + 1;
+    st->state = r->state;
+    st->mode = r->def->states[r->state].mode;
+    st->cycles = r->cycles;
+    st->retries = r->retries;
+    st->t_state = sim->t - r->t_enter;
+    st->coasting = r->coasting;
+}
+
+void gait_describe(const Sim *sim, char *buf, size_t bufsz)
+{
+    GaitStatus st;
+    gait_status(sim, &st);
+    if (!st.def) {
+        snprintf(buf, bufsz, "no gait runs%s%s", st.last[0] ? "; last: " : "", st.last);
+        return;
+    }
+    const GaitState *s = &st.def->states[st.state];
+    char mode[32] = "";
+    if (st.mode)
+        snprintf(mode, sizeof mode, ", Table 2.2 mode %c", gait_mode_letters[st.mode - 1]);
+    snprintf(buf, bufsz, "gait %s: %s (%.2f s in it%s), %d cycle%s done%s%s%s%s", st.def->name, s->name, st.t_state,
+             mode, st.cycles, st.cycles == 1 ? "" : "s", st.retries ? ", repeating" : "",
+             st.coasting ? ", coasting (speed ceiling)" : "", st.last[0] ? "; last: " : "", st.last);
+}
+
+void gait_fill(const Sim *sim, TmSample *s)
+{
+    GaitStatus st;
+    gait_status(sim, &st);
+    s->v[TM_GAIT] = st.index;
+    s->v[TM_GAIT_STEP] = st.def ? st.state + 1 : 0;
+    s->v[TM_MODE] = st.mode;
+}
+
+static const char *exit_text(const GaitState *st, bool mirror, char *buf, size_t bufsz)
+{
+    int a = st->arg;
+    switch (st->exit) {
+    case GX_NEVER:
+        return "holds";
+    case GX_PORT:
+        snprintf(buf, bufsz, "until the ring at P%d reads 1", (mirror ? mirror_port[a] : a) + 1);
+        return buf;
+    case GX_JUNCTION:
+        snprintf(buf, bufsz, "until the ring at J%d reads 1", (mirror ? mirror_gate[a] : a) + 1);
+        return buf;
+    case GX_TIME:
+        snprintf(buf, bufsz, "for %g s", st->val);
+        return buf;
+    case GX_REST:
+        snprintf(buf, bufsz, "until |IMU rate| < %g rad/s for 0.3 s", st->val);
+        return buf;
+    case GX_AIRBORNE:
+        return "until the IMU reads free fall (|specific force| < 0.3 g)";
+    case GX_LANDED:
+        return "until the IMU reads the floor again (|specific force| > 0.5 g)";
+    }
+    return "?";
+}
+
+int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz)
+{
+    const GaitDef *d = gait_find(name);
+    if (!d) {
+        snprintf(err, errsz, "gait explain: unknown gait '%s'", name);
+        return -1;
+    }
+    size_t n = 0;
+#define ADD(...)                                                                                                    \
+    do {                                                                                                            \
+        if (n < bufsz)                                                                                              \
+            n += (size_t)snprintf(buf + n, bufsz - n, __VA_ARGS__);                                                 \
+    } while (0)
+    ADD("gait %s (%d): %s\n%s\nStates (%s):\n", d->name, (int)(d - gait_defs) + 1, d->help, d->algorithm,
+        d->closed_loop ? "closed loop: the exits read only the sensors" : "open loop: the exits read only the clock");
+    for (int i = 0; i < d->nstates; i++) {
+        const GaitState *st = &d->states[i];
+        char g[64] = "", p[64] = "", ex[128];
+        size_t gn = 0, pn = 0;
+        /* print in G1..G4 / P1..P4 order, after mirroring */
+        for (int k = 0; k < GAIT_NJ; k++) {
+            int j = k, pjx = k;
+            if (d->mirror) {
+                j = mirror_gate[k]; /* its own inverse */
+                pjx = mirror_port[k];
+            }
+            gn += (size_t)snprintf(g + gn, sizeof g - gn, "%s%s", k ? " " : "", st->gate[j] ? gate_text[st->gate[j]] : "-");
+            pn += (size_t)snprintf(p + pn, sizeof p - pn, "%s%s", k ? " " : "",
+                                   st->port[pjx] >= 0 ? port_text[st->port[pjx]] : "-");
+        }
+        ADD("  %d. %s%s%c%s\n       gates %s  ports %s  %s; %s", i + 1, st->name, st->mode ? "  [mode " : "",
+            st->mode ? gait_mode_letters[st->mode - 1] : ' ', st->mode ? "]" : "", g, p, exit_text(st, d->mirror, ex, sizeof ex),
+            st->does);
+        if (st->timeout > 0.0)
+            ADD("; after %g s: %s", st->timeout,
+                st->on_timeout == GAIT_RETRY ? "repeat the cycle" : st->on_timeout == GAIT_DONE ? "end" : "go on");
+        ADD("\n");
+    }
+    if (d->shows_table) {
+        ADD("Table 2.2 (thesis), gates G1-G4, ports P1-P4, core:\n");
+        for (int m = 0; m < 5; m++) {
+            const GaitTableRow *t = &gait_table22[m];
+            ADD("  %c  %-3s %-3s %-3s %-3s  %s %s %s %s  %s\n", t->mode, t->gate[0], t->gate[1], t->gate[2], t->gate[3],
+                t->port[0], t->port[1], t->port[2], t->port[3], t->core);
+        }
+        ADD("Our reading: a, b, c as given (the core driven P1 -> P2 -> P3 -> P1); d (GB) and e (EP) as the repeat\n"
+            "of a delayed step: d releases the core with J3, J4 closed, e lets it back to J1 (docs/gaits.md).%s\n",
+            d->mirror ? "\nMirrored for reverse: G2 <-> G4, P1 <-> P4, P2 <-> P3." : "");
+    }
+#undef ADD
+    return 0;
+}

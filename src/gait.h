@@ -1,0 +1,143 @@
+/* Gaits (thesis ch. 2.2, SPEC 4, docs/gaits.md): table-driven state machines on the tube model.
+ *
+ * A gait is a table of states named as the thesis names them (Step 1..Step 6 of the forward
+ * algorithm of ch. 2.2.1, cycle modes a-e of Table 2.2).  Each state sets the four gates and the
+ * four ports through tubes_gate_command / tubes_port_command (the functions behind the `gate` and
+ * `port` commands, so nothing bypasses their validation) and names its exit condition.  Exit
+ * conditions read ONLY a SensorView: the circular sensor bits, the IMU and the gravity sensor,
+ * never the true state.  The open-loop gait (`forward-timed`) reads only the clock.
+ *
+ * The engine is stepped once per physics step from sim_step (gait_tick), before the model. */
+#ifndef RR_GAIT_H
+#define RR_GAIT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "sim.h"
+
+#define GAIT_NJ 4 ///< gates, ports, junction and port sensors
+
+/// What a closed-loop controller may read: filled from the tube model's sensors, never the state.
+typedef struct SensorView {
+    bool junction[GAIT_NJ]; ///< circular sensors at J1..J4
+    bool port[GAIT_NJ];     ///< circular sensors at P1..P4
+    double att;             ///< rad, IMU attitude (thesis sense)
+    double rate;            ///< rad/s, IMU rolling rate
+    double acc[2];          ///< m/s^2, IMU specific force in the shell frame
+    double grav[2];         ///< gravity sensor: unit vector of gravity in the shell frame
+} SensorView;
+
+/// How a state ends.
+typedef enum GaitExit {
+    GX_NEVER = 0, ///< holds until another gait command
+    GX_PORT,      ///< the ring at port `arg` reads 1 (rising: it must read 0 first in the state)
+    GX_JUNCTION,  ///< the ring at junction `arg` reads 1 (rising)
+    GX_TIME,      ///< `val` seconds in the state (the open-loop gait; and settling waits)
+    GX_REST,      ///< ball at rest (|IMU rate| < val for 0.3 s): the core hangs at its EP
+    GX_AIRBORNE,  ///< the IMU reads free fall (|specific force| < 0.3 g): the shell has left the floor
+    GX_LANDED,    ///< the IMU reads the floor again (|specific force| > 0.5 g) after free fall
+} GaitExit;
+
+/// Where a state goes when its timeout runs out.
+enum { GAIT_NEXT = -1, GAIT_RETRY = -2, GAIT_DONE = -3 };
+
+/// One state of a gait.  Gate functions 1..3 (I, II, III), 0: leave as it is; port modes 0..3
+/// (O, S, I, T), -1: leave.  Indices are body-fixed (G1..G4, P1..P4); the reverse gait mirrors them.
+typedef struct GaitState {
+    const char *name;       ///< as the thesis names it, e.g. "Step 3: MM alpha (mode a)"
+    const char *does;       ///< one line for `gait explain`
+    int step;               ///< the thesis's step number, 1..6 (0: not one of its steps)
+    int mode;               ///< Table 2.2 row: 1..5 for a..e, 0 none
+    signed char gate[GAIT_NJ];
+    signed char port[GAIT_NJ];
+    GaitExit exit;
+    int arg;                ///< sensor index for GX_PORT / GX_JUNCTION
+    double val;             ///< s for GX_TIME, rad/s for GX_REST
+    int next;               ///< the state after this one (index); GAIT_DONE: the gait ends
+    double timeout;         ///< s in the state before `on_timeout` (0: none)
+    int on_timeout;         ///< GAIT_NEXT, GAIT_RETRY (back to the retry state) or a state index
+    bool cycle_end;         ///< leaving it completes a cycle (counted for `cycles N`)
+    bool coast;             ///< the speed governor may switch this state's ports off
+    bool level;             ///< GX_PORT / GX_JUNCTION: the sensor reading 1 suffices (no rising edge)
+} GaitState;
+
+/// A gait: its states and what `gait explain` prints.
+typedef struct GaitDef {
+    const char *name;
+    const char *help;        ///< one line
+    const char *algorithm;   ///< the thesis's steps and our reading, several lines
+    const GaitState *states;
+    int nstates;
+    int retry_state;         ///< where a timed-out step repeats the cycle from
+    int max_retries;         ///< consecutive retries before the gait gives up
+    bool mirror;             ///< reverse: G2 <-> G4, P1 <-> P4, P2 <-> P3 (and their sensors)
+    bool closed_loop;        ///< reads sensors (false: the timed gait)
+    bool shows_table;        ///< follows Table 2.2 (the panel shows it)
+} GaitDef;
+
+/// The gaits, ended by a row with name == NULL.  Index + 1 is the telemetry column `gait`.
+extern const GaitDef gait_defs[];
+/// Number of rows of gait_defs.
+int gait_count(void);
+const GaitDef *gait_find(const char *name);
+
+/// Table 2.2 as the thesis gives it (rows a..e): gate functions as text, port modes as text and
+/// the core's location, for `gait explain` and the dashboard.
+typedef struct GaitTableRow {
+    char mode;
+    const char *gate[GAIT_NJ];
+    const char *port[GAIT_NJ];
+    const char *core;
+} GaitTableRow;
+extern const GaitTableRow gait_table22[5];
+/// "abcde": mode letters (mode m, 1..5, is gait_mode_letters[m - 1]).
+extern const char gait_mode_letters[];
+
+/// Options of `gait NAME [cycles N] [speed S]`.
+typedef struct GaitOptions {
+    int cycles;     ///< 0: run until stopped
+    double speed;   ///< rad/s, the speed governor's ceiling (0: none)
+} GaitOptions;
+
+/// Starts gait NAME now (replacing any that runs).  Needs `model tubes`.  Returns 0, or -1 with a
+/// message and nothing changed.
+int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
+/// `gait stop`: starts the stop gait (ball to rest, core to its equilibrium point).
+int gait_stop(Sim *sim, char *err, size_t errsz);
+/// Ends any gait at once, leaving gates and ports as they are (model rebuilt, tests).
+void gait_cancel(Sim *sim);
+/// One physics step of the engine: reads the sensors, advances the state, sets gates and ports.
+void gait_tick(Sim *sim);
+/// Frees the engine's state (sim_free).
+void gait_free(Sim *sim);
+
+/// What runs now, for telemetry and the dashboard.
+typedef struct GaitStatus {
+    const GaitDef *def; ///< NULL: none
+    int index;          ///< 1-based gait number (0 none)
+    int state;          ///< state index in def->states
+    int mode;           ///< Table 2.2 row 1..5, 0 none
+    int cycles;         ///< cycles completed
+    int retries;        ///< consecutive retries now
+    double t_state;     ///< s in the current state
+    bool coasting;      ///< the speed governor holds the ports off
+    /// jump: the highest the shell's lowest point rose above the floor (from the IMU's free fall:
+    /// g t^2 / 8 over the flight time t), m; and the flight time, s
+    double jump_h, jump_t;
+    const char *last;   ///< the last message (gave up, finished), or ""
+} GaitStatus;
+
+void gait_status(const Sim *sim, GaitStatus *st);
+/// A status line for `gait` alone.
+void gait_describe(const Sim *sim, char *buf, size_t bufsz);
+/// `gait explain NAME` text.  Returns 0, or -1 with a message.
+int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz);
+
+/// Fills the telemetry columns gait, gait_step, mode.
+void gait_fill(const Sim *sim, TmSample *s);
+
+/// The sensors as a controller sees them (false when the tube model does not run).
+bool gait_sensor_view(const Sim *sim, SensorView *v);
+
+#endif

@@ -1,0 +1,206 @@
+/* The gait engine (src/gait.c, docs/gaits.md) on the tube model: every gait survives being
+ * interrupted at any of its states; reverse mirrors forward; the closed loop keeps working where
+ * the timed gait stalls or reverses when the robot's parameters change by 30 %; a push too weak
+ * for the gait makes it repeat its cycle and then give up with a message. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gait.h"
+#include "sim.h"
+#include "tubes.h"
+
+static void must(int rc, const char *what, const char *err)
+{
+    if (rc != 0)
+        fail_msg("%s: %s", what, err);
+}
+
+static void start(Sim *sim, const char *param, const char *value)
+{
+    char err[256];
+    must(sim_init(sim, err, sizeof err), "sim_init", err);
+    if (param)
+        must(sim_set(sim, param, value, err, sizeof err), "set", err);
+    must(sim_set_model(sim, "tubes", err, sizeof err), "model tubes", err);
+}
+
+static void gait(Sim *sim, const char *name)
+{
+    char err[256];
+    GaitOptions opt = {0};
+    must(gait_start(sim, name, &opt, err, sizeof err), "gait", err);
+}
+
+static void run(Sim *sim, double seconds)
+{
+    char err[256];
+    if (sim_run(sim, seconds, err, sizeof err) != SIM_OK)
+        fail_msg("run: %s", err);
+}
+
+static void sample(const Sim *sim, TmSample *s)
+{
+    sim_sample(sim, s);
+}
+
+/* Mean theta_dot over `seconds` after `spinup` seconds of gait NAME. */
+static double mean_rate(const char *param, const char *value, const char *name, double spinup, double seconds,
+                        double *min_rate)
+{
+    Sim sim;
+    start(&sim, param, value);
+    gait(&sim, name);
+    run(&sim, spinup);
+    char err[256];
+    double sum = 0.0, mn = INFINITY;
+    long n = lround(seconds / sim.cfg.dt);
+    for (long i = 0; i < n; i++) {
+        if (sim_step(&sim, err, sizeof err) != SIM_OK)
+            fail_msg("step: %s", err);
+        sum += sim.q[PL_THETA_DOT];
+        mn = fmin(mn, sim.q[PL_THETA_DOT]);
+    }
+    sim_free(&sim);
+    if (min_rate)
+        *min_rate = mn;
+    return sum / (double)n;
+}
+
+static void test_every_gait_survives_interruption_at_every_state(void **state)
+{
+    (void)state;
+    static const char *const gaits[] = {"forward", "reverse", "forward-timed", "circulate", "jump", NULL};
+    static const char *const by[] = {"stop", "reverse", "forward", "circulate"};
+    int interrupted = 0;
+    for (int g = 0; gaits[g]; g++) {
+        const GaitDef *d = gait_find(gaits[g]);
+        assert_non_null(d);
+        for (int k = 0; k < d->nstates; k++) {
+            Sim sim;
+            start(&sim, NULL, NULL);
+            gait(&sim, gaits[g]);
+            TmSample s;
+            bool reached = false;
+            for (int i = 0; i < 800 && !reached; i++) { /* up to 8 s */
+                run(&sim, 0.01);
+                sample(&sim, &s);
+                reached = lround(s.v[TM_GAIT_STEP]) == k + 1 && lround(s.v[TM_GAIT]) == (int)(d - gait_defs) + 1;
+            }
+            if (!reached) { /* a state only a delayed step reaches (the repeat) */
+                sim_free(&sim);
+                continue;
+            }
+            run(&sim, 0.013 * (k % 3)); /* somewhere inside the state */
+            const char *next = by[(g + k) % 4];
+            gait(&sim, next);
+            run(&sim, 2.0);
+            sample(&sim, &s);
+            double gap = tubes_wall_gap(&sim);
+            if (!(gap > -2.5e-3))
+                fail_msg("%s interrupted at state %d by %s: the core is %g m into a wall", gaits[g], k + 1, next, -gap);
+            assert_true(isfinite(s.v[TM_THETA_DOT]) && fabs(s.v[TM_THETA_DOT]) < 10.0);
+            assert_true(s.v[TM_Y] < sim.robot.R + 0.01);
+            gait(&sim, "stop");
+            run(&sim, 1.0);
+            assert_true(tubes_wall_gap(&sim) > -2.5e-3);
+            sim_free(&sim);
+            interrupted++;
+        }
+    }
+    assert_true(interrupted >= 20);
+}
+
+static void test_reverse_mirrors_forward(void **state)
+{
+    (void)state;
+    double f = mean_rate(NULL, NULL, "forward", 6.0, 3.0, NULL);
+    double r = mean_rate(NULL, NULL, "reverse", 6.0, 3.0, NULL);
+    assert_true(f > 2.3);
+    if (fabs(f + r) > 0.01 * f)
+        fail_msg("forward %g rad/s, reverse %g rad/s: not mirrored", f, r);
+}
+
+/* Closed loop against open loop when the robot is not the one the timed gait was tuned on. */
+static void test_closed_loop_robust_where_timed_fails(void **state)
+{
+    (void)state;
+    static const char *const cases[][2] = {{"p_supply", "4200"}, {"p_supply", "7800"}, {"zeta", "0.56"},
+                                           {"zeta", "1.04"},     {"mc", "1.3"}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double fmin_ = 0, tmin = 0;
+        double f = mean_rate(cases[i][0], cases[i][1], "forward", 6.0, 4.0, &fmin_);
+        double t = mean_rate(cases[i][0], cases[i][1], "forward-timed", 6.0, 4.0, &tmin);
+        /* closed loop: rolls on steadily; timed: stalls (mean < 1 rad/s) or rolls backwards at times */
+        if (!(f > 1.9 && fmin_ > 1.8))
+            fail_msg("%s = %s: closed loop mean %g, min %g rad/s", cases[i][0], cases[i][1], f, fmin_);
+        if (!(t < 1.0 || tmin < 0.0))
+            fail_msg("%s = %s: the timed gait still works (mean %g, min %g)", cases[i][0], cases[i][1], t, tmin);
+    }
+    /* and on the robot it was tuned on, the timed gait works as well as the closed loop */
+    double t0 = mean_rate(NULL, NULL, "forward-timed", 6.0, 4.0, NULL);
+    assert_true(t0 > 2.4);
+}
+
+static void test_weak_push_repeats_then_gives_up(void **state)
+{
+    (void)state;
+    Sim sim;
+    start(&sim, "p_supply", "1500");
+    must(sim_set(&sim, "p_suction", "1500", (char[256]){0}, 256), "set", "");
+    gait(&sim, "forward");
+    bool repeated = false;
+    GaitStatus st;
+    for (int i = 0; i < 400; i++) {
+        run(&sim, 0.1);
+        gait_status(&sim, &st);
+        if (st.retries > 0)
+            repeated = true;
+        if (strstr(st.last, "gave up"))
+            break;
+    }
+    assert_true(repeated);
+    assert_non_null(strstr(st.last, "gave up"));
+    sim_free(&sim);
+}
+
+static void test_bad_gait_commands_change_nothing(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256];
+    must(sim_init(&sim, err, sizeof err), "sim_init", err);
+    GaitOptions opt = {0};
+    assert_int_equal(gait_start(&sim, "forward", &opt, err, sizeof err), -1); /* analytic model */
+    assert_non_null(strstr(err, "model tubes"));
+    must(sim_set_model(&sim, "tubes", err, sizeof err), "model", err);
+    assert_int_equal(gait_start(&sim, "sideways", &opt, err, sizeof err), -1);
+    assert_non_null(strstr(err, "forward"));
+    GaitStatus st;
+    gait_status(&sim, &st);
+    assert_null(st.def);
+    char buf[8192];
+    must(gait_explain("forward", buf, sizeof buf, err, sizeof err), "explain", err);
+    assert_non_null(strstr(buf, "Step 5"));
+    assert_non_null(strstr(buf, "Table 2.2"));
+    sim_free(&sim);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_gait_commands_change_nothing),
+        cmocka_unit_test(test_reverse_mirrors_forward),
+        cmocka_unit_test(test_closed_loop_robust_where_timed_fails),
+        cmocka_unit_test(test_weak_push_repeats_then_gives_up),
+        cmocka_unit_test(test_every_gait_survives_interruption_at_every_state),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
