@@ -23,6 +23,15 @@
 #   fig4_12.png  (a) displacement, (b) velocity of sphere and core, preset adams, -25 N m for 10 s;
 #                analytic solid, arm dashed, tubes dotted
 #   fig4_13.png  (a) height y and (b) vertical momentum Ms vy of the sphere in that run (arm, tubes)
+# The ch. 4.2.2 gait scenarios get a `log` line after the first top-level `gait NAME` line of each
+# gait, so each gait goes to OUTDIR/FIG_NAME.csv, and a `log off` before each top-level `reset`:
+#   fig4_18.png  (a) locomotion, (b) speed of core and sphere with the algorithm (gait forward)
+#   fig4_19.png  (a) core, (b) sphere displacement, rectified (forward) against normal (circulate)
+#   fig4_20.png  (a) Y displacement, (b) Y momentum of the sphere in the runs of Fig 4.19
+# The Adams turn (ch. 4.2.3) runs twice in the tube model with the 3D turning model, closed loop and
+# open loop: its macro gets a `log` line after each `# figure-log RUN` line, OUTDIR/fig4_21_RUN.csv:
+#   fig4_21.png  the floor path X vs Y, and heading and turner core offset against time
+#   fig4_22.png  a 3D view of the path: X, Y and t, coloured by the lean
 set -eu
 
 die() { echo "figures.sh: $*" >&2; exit 1; }
@@ -116,3 +125,43 @@ done
 gp "$here/fig4_12.gp" "$term" "$out/fig4_12.png" "$out/fig4_12_analytic.csv" "$out/fig4_12_arm.csv" \
     "$out/fig4_12_tubes.csv"
 gp "$here/fig4_13.gp" "$term" "$out/fig4_13.png" "$out/fig4_13_arm.csv" "$out/fig4_13_tubes.csv"
+
+# Thesis Figs 4.21 and 4.22 (ch. 4.2.3): the turn, closed loop (gait heading 90) and open loop.
+macro=$here/fig4_21.rr
+[ -r "$macro" ] || die "missing $macro"
+rm -f "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
+awk -v out="$out" '
+    { print }
+    $1 == "#" && $2 == "figure-log" { print "log " out "/fig4_21_" $3 ".csv every 0.02" }
+' "$macro" | "$bin" --headless - >"$out/fig4_21.txt" ||
+    { cat "$out/fig4_21.txt"; die "the scenario $macro failed (its messages are above); not drawing fig4_21"; }
+for run in closed open; do
+    [ -s "$out/fig4_21_$run.csv" ] || die "$macro wrote no $out/fig4_21_$run.csv"
+    echo "$out/fig4_21_$run.csv"
+done
+echo "$out/fig4_21.txt"
+gp "$here/fig4_21.gp" "$term" "$out/fig4_21.png" "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
+gp "$here/fig4_22.gp" "$term" "$out/fig4_22.png" "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
+
+# Thesis Figs 4.18-4.20 (ch. 4.2.2): the gaits.
+for fig in fig4_18 fig4_19 fig4_20; do
+    macro=$here/$fig.rr
+    [ -r "$macro" ] || die "missing $macro"
+    rm -f "$out/${fig}_forward.csv" "$out/${fig}_circulate.csv"
+    awk -v out="$out" -v fig="$fig" '
+        $1 == "reset" && /^reset/ { print "log off" }
+        { print }
+        $1 == "gait" && /^gait/ && $2 != "stop" && !seen[$2]++ { print "log " out "/" fig "_" $2 ".csv every 0.005" }
+    ' "$macro" | "$bin" --headless - >"$out/$fig.txt" ||
+        { cat "$out/$fig.txt"; die "the scenario $macro failed (its messages are above); not drawing $fig"; }
+    gaits=forward
+    [ "$fig" = fig4_18 ] || gaits="forward circulate"
+    for g in $gaits; do
+        [ -s "$out/${fig}_$g.csv" ] || die "$macro wrote no $out/${fig}_$g.csv"
+        echo "$out/${fig}_$g.csv"
+    done
+    echo "$out/$fig.txt"
+done
+gp "$here/fig4_18.gp" "$term" "$out/fig4_18.png" "$out/fig4_18_forward.csv"
+gp "$here/fig4_19.gp" "$term" "$out/fig4_19.png" "$out/fig4_19_forward.csv" "$out/fig4_19_circulate.csv"
+gp "$here/fig4_20.gp" "$term" "$out/fig4_20.png" "$out/fig4_20_forward.csv" "$out/fig4_20_circulate.csv"

@@ -9,6 +9,7 @@
 
 #include "expr.h"
 #include "gait.h"
+#include "gait_turn.h"
 #include "script.h"
 #include "tubes.h"
 
@@ -472,18 +473,28 @@ static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_BAD_INPUT;
 }
 
-/* gait [NAME [cycles N] [speed S] | stop | explain NAME]: the gait engine (src/gait.c, docs/gaits.md). */
+/* gait [NAME [cycles N] [speed S] [push P] | stop | explain NAME]: the gait engine (src/gait.c, docs/gaits.md). */
 static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
 {
     char buf[8192];
     if (argc == 1) {
+        if (gait_turn_describe(ctx->sim, buf, sizeof buf)) /* the turning gaits (gait_turn.c) */
+            cmd_printf(ctx, OUT_INFO, "%s", buf);
         gait_describe(ctx->sim, buf, sizeof buf);
         cmd_printf(ctx, OUT_INFO, "%s", buf);
         return CMD_OK;
     }
+    if (gait_turn_is(argv[1]))
+        return gait_turn_start(ctx->sim, argc - 1, argv + 1, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
     if (strcmp(argv[1], "explain") == 0) {
         if (argc != 3)
             return cmd_fail(ctx, "usage: gait explain NAME");
+        if (gait_turn_is(argv[2])) {
+            if (gait_turn_explain(argv[2], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
+                return CMD_BAD_INPUT;
+            cmd_printf(ctx, OUT_INFO, "%s", buf);
+            return CMD_OK;
+        }
         if (gait_explain(argv[2], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
         cmd_printf(ctx, OUT_INFO, "%s", buf);
@@ -492,19 +503,26 @@ static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
     if (strcmp(argv[1], "stop") == 0) {
         if (argc != 2)
             return cmd_fail(ctx, "usage: gait stop");
+        gait_turn_cancel(ctx->sim);
         return gait_stop(ctx->sim, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
     }
+    gait_turn_cancel(ctx->sim); /* a planar gait or stop ends a turning gait */
     GaitOptions opt = {0};
     for (int i = 2; i < argc; i += 2) {
         double v;
-        if (i + 1 >= argc || (strcmp(argv[i], "cycles") != 0 && strcmp(argv[i], "speed") != 0))
-            return cmd_fail(ctx, "usage: gait NAME [cycles N] [speed S]  ('%s' is not an option)", argv[i]);
+        if (i + 1 >= argc ||
+            (strcmp(argv[i], "cycles") != 0 && strcmp(argv[i], "speed") != 0 && strcmp(argv[i], "push") != 0))
+            return cmd_fail(ctx, "usage: gait NAME [cycles N] [speed S] [push P]  ('%s' is not an option)", argv[i]);
         if (cmd_number(ctx, argv[i], argv[i + 1], &v) != 0)
             return CMD_BAD_INPUT;
         if (strcmp(argv[i], "cycles") == 0) {
             if (v < 0.0 || v > 1e6 || v != floor(v))
                 return cmd_fail(ctx, "gait: cycles %s is not a whole number in [0, 1e6]", argv[i + 1]);
             opt.cycles = (int)v;
+        } else if (strcmp(argv[i], "push") == 0) {
+            if (!(v > 0.0 && v <= 1.0))
+                return cmd_fail(ctx, "gait: push %s is outside (0, 1] (a fraction of the supply)", argv[i + 1]);
+            opt.push = v;
         } else {
             if (v < 0.0 || v > 100.0)
                 return cmd_fail(ctx, "gait: speed %s is outside [0, 100] rad/s", argv[i + 1]);
@@ -807,11 +825,14 @@ const Command cmd_table[] = {
      "  O off, S suction, I injection, T injection/suction through the tank; pressures follow with the\n"
      "  time constant t_rise (parameters p_supply, p_suction, t_rise, tank_V)",
      do_gate, 0},
-    {"gait", "[NAME [cycles N] [speed S] | stop | explain NAME]", 0, 5,
+    {"gait", "[NAME [cycles N] [speed S] [push P] | stop | explain NAME]", 0, 7,
      "run a gait (model tubes); alone: what runs now",
      "  gaits: forward reverse (closed loop, Table 2.2), forward-timed (open loop, the Adams run),\n"
      "         circulate (the normal method), jump, stop\n"
-     "  cycles N   stop after N cycles        speed S   ceiling on |theta_dot|, rad/s (ports rest above it)\n"
+     "  turning (the 3D model, docs/gaits.md \"Turning gaits\"): turn-left|turn-right [radius R],\n"
+     "         heading DEG (closed loop on the IMU), angular DEG, slide-left|slide-right\n"
+     "  cycles N   stop after N cycles        speed S   trim the push to hold |theta_dot| at S, rad/s\n"
+     "  push P     the pushing ports' level, a valve duty in (0, 1] of p_supply / p_suction (default 1)\n"
      "  gait explain NAME   the algorithm, its states (what each sets, when it ends) and Table 2.2.\n"
      "  See docs/gaits.md.",
      do_gait, 0},

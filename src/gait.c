@@ -6,11 +6,21 @@
 #include <string.h>
 
 #include "drive.h"
+#include "gait_turn.h"
 #include "tubes.h"
 
 /* Gate functions and port modes in the tables (tubenet.h's TnGate / TnPort values). */
 enum { K = 0, I = 1, II = 2, III = 3 };          /* gates: K keeps what is set */
 enum { KP = -1, PO = 0, PS = 1, PI = 2, PT = 3 }; /* ports: KP keeps */
+
+/* The lead governor of forward and reverse: the push is cut back when the core reaches a ring more
+ * than GAIT_LEAD rad ahead of the downward vertical (a light core would be carried over the top) */
+#define GAIT_LEAD 1.1
+#define GAIT_LEAD_K 0.5
+
+/* `speed S`: the push trim's gains (duty per rad/s of error; per rad/s s) */
+#define GAIT_TRIM_KP 0.4
+#define GAIT_TRIM_KI 0.4
 
 const char gait_mode_letters[] = "abcde";
 
@@ -55,17 +65,19 @@ static const GaitState forward_states[] = {
 };
 
 /* circulate: the "normal method" (Fig 4.19): every gate II, the core pushed round the whole MM
- * ring by the port behind it (injection) and the one ahead (suction), switched as it passes. */
+ * ring by the two ports behind it (injection) and the two ahead (suction), switched as it passes
+ * each port ring, so the push follows it all the way round.  From p_supply = p_suction = 8 kPa the
+ * core circles the ring over the top in the world frame; below, it hangs ahead (docs/gaits.md). */
 static const GaitState circulate_states[] = {
     {"Step 2: move the core to its place (P1)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
      GX_PORT, 0, 0, 1, 4.0, GAIT_RETRY, false, false, true},
-    {"MM ring: P1 -> P2", "inject P1, suck P2, all gates II", 3, 0, {II, II, II, II}, {PI, PS, PO, PO}, GX_PORT,
+    {"MM ring: P1 -> P2", "inject P1, P4, suck P2, P3; all gates II", 3, 0, {II, II, II, II}, {PI, PS, PS, PI}, GX_PORT,
      1, 0, 2, 4.0, GAIT_RETRY, false, true, false},
-    {"MM ring: P2 -> P3", "inject P2, suck P3", 3, 0, {II, II, II, II}, {PO, PI, PS, PO}, GX_PORT, 2, 0, 3, 4.0,
+    {"MM ring: P2 -> P3", "inject P2, P1, suck P3, P4", 3, 0, {II, II, II, II}, {PI, PI, PS, PS}, GX_PORT, 2, 0, 3, 4.0,
      GAIT_RETRY, false, true, false},
-    {"MM ring: P3 -> P4", "inject P3, suck P4", 3, 0, {II, II, II, II}, {PO, PO, PI, PS}, GX_PORT, 3, 0, 4, 4.0,
+    {"MM ring: P3 -> P4", "inject P3, P2, suck P4, P1", 3, 0, {II, II, II, II}, {PS, PI, PI, PS}, GX_PORT, 3, 0, 4, 4.0,
      GAIT_RETRY, false, true, false},
-    {"MM ring: P4 -> P1", "inject P4, suck P1", 3, 0, {II, II, II, II}, {PS, PO, PO, PI}, GX_PORT, 0, 0, 1, 4.0,
+    {"MM ring: P4 -> P1", "inject P4, P3, suck P1, P2", 3, 0, {II, II, II, II}, {PS, PS, PI, PI}, GX_PORT, 0, 0, 1, 4.0,
      GAIT_RETRY, true, true, false},
 };
 
@@ -113,21 +125,42 @@ static const GaitState stop_states[] = {
      {II, II, II, II}, {PO, PO, PO, PO}, GX_REST, 0, 0.02, GAIT_DONE, 30.0, GAIT_DONE, false, false, false},
 };
 
-/* jump (ch. 2.2.5): the core sped up on the MM, then thrown against a closed gate.  The run-up is
- * the forward gait's modes a and b (the core climbs A1 and A2 pushed by injection behind and
- * suction ahead); when it passes P2 the gates at J2 and J3 close (I) and the core runs into G3's
- * splitter at speed, giving the shell its momentum.  The IMU sees the free fall and the landing. */
+/* jump (ch. 2.2.5): "moving cores in momentum maker paths for increasing the speed of them and then
+ * let the event take place".  Spin-up: every gate II and all four ports pushing (the two behind the
+ * core inject, the two ahead suck, as `circulate`), so the core circles the MM ring and builds up
+ * speed over several turns.  Throw: after JUMP_SPIN_S, as soon as the junction ahead of the core
+ * stands in the throw window (its world angle read from the gravity sensor; the core then meets
+ * it moving upwards), that gate closes (I) and the core runs into its splitter: the impact's
+ * impulse is mostly upwards and the shell leaves the floor.  The IMU sees the free fall and the
+ * landing. */
+#define JUMP_SPIN_S 4.0    /* s of spin-up before the throw may come */
+#define JUMP_WIN_HI 0.0    /* rad: the throw window for the junction ahead's world angle (ccw */
+#define JUMP_WIN_LO -0.5   /* from +x, the side the core climbs on): [LO, HI]; swept in 0.3 rad */
+                           /* steps, this one threw highest (docs/gaits.md) */
+#define JUMP_THROW 6       /* index of the first throw state (one per junction) */
 static const GaitState jump_states[] = {
     {"Step 1: initialize (mode e: core at the EP)", "gates II, ports off", 1, 5, {II, II, II, II},
      {PO, PO, PO, PO}, GX_TIME, 0, 0.3, 1, 0, GAIT_NEXT, false, false, false},
     {"Step 2: move the core to its place (P1)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
      GX_PORT, 0, 0, 2, 4.0, GAIT_DONE, false, false, true},
-    {"run-up in MM (mode a): P1 -> P2", "inject P1, suck P2", 3, 1, {I, II, II, I}, {PI, PS, PO, PO}, GX_PORT, 1,
-     0, 3, 3.0, GAIT_DONE, false, false, false},
-    {"throw: G3 closed (I), inject P2", "the core runs into G3's splitter", 0, 2, {I, II, I, II},
-     {PO, PI, PO, PO}, GX_AIRBORNE, 0, 0, 4, 1.0, GAIT_DONE, false, false, false},
-    {"flight", "the IMU reads free fall", 0, 0, {I, II, I, II}, {PO, PO, PO, PO}, GX_LANDED, 0, 0, 5, 2.0,
-     5, false, false, false},
+    {"spin-up in the MM: P1 -> P2", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
+     {II, II, II, II}, {PI, PS, PS, PI}, GX_PORT, 1, 0, 3, 4.0, GAIT_DONE, false, true, false},
+    {"spin-up in the MM: P2 -> P3", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
+     {II, II, II, II}, {PI, PI, PS, PS}, GX_PORT, 2, 0, 4, 4.0, GAIT_DONE, false, true, false},
+    {"spin-up in the MM: P3 -> P4", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
+     {II, II, II, II}, {PS, PI, PI, PS}, GX_PORT, 3, 0, 5, 4.0, GAIT_DONE, false, true, false},
+    {"spin-up in the MM: P4 -> P1", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
+     {II, II, II, II}, {PS, PS, PI, PI}, GX_PORT, 0, 0, 2, 4.0, GAIT_DONE, true, true, false},
+    {"throw: G1 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
+     {I, II, II, II}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
+    {"throw: G2 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
+     {II, I, II, II}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
+    {"throw: G3 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
+     {II, II, I, II}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
+    {"throw: G4 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
+     {II, II, II, I}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
+    {"flight", "ports off, gates kept; the IMU's dead reckoning follows the rise", 0, 0, {K, K, K, K}, {PO, PO, PO, PO}, GX_LANDED, 0, 0, 11, 2.0,
+     11, false, false, false},
     {"landing: release (ports off, gates II)", "then stop", 0, 5, {II, II, II, II}, {PO, PO, PO, PO}, GX_REST, 0,
      0.02, GAIT_DONE, 20.0, GAIT_DONE, false, false, false},
 };
@@ -165,15 +198,21 @@ const GaitDef gait_defs[] = {
      timed_states, NS(timed_states), 0, 0, false, false, true},
     {"circulate", "the normal method: all gates II, the core pushed round the whole MM ring",
      "The thesis's normal method (Fig 4.19), as air on this network: every gate II (the MM ring runs\n"
-     "through every junction, the GB spokes are closed), the port behind the core injects and the one\n"
-     "ahead sucks, switched as the core passes each port's ring.  Both ports' air also reaches the\n"
-     "core the other way round the open ring, against the push.",
+     "through every junction, the GB spokes are closed), the two ports behind the core inject and the\n"
+     "two ahead suck, switched as the core passes each port's ring, so the push follows the core all\n"
+     "the way round and it circles the ring, over the top in the world frame, as the Adams run's\n"
+     "pendulum drove it.  That needs p_supply = p_suction >= 8 kPa; below, the core hangs at a\n"
+     "steady place ahead of the contact point.  `push P` sets the level (docs/gaits.md).",
      circulate_states, NS(circulate_states), 0, 3, false, true, false},
     {"jump", "jump (ch. 2.2.5): the core sped up in the MM, then thrown against a closed gate",
      "Thesis ch. 2.2.5: the cores go through the MM to gain speed, then meet closed gates; the\n"
-     "momentum they give the shell throws it into the air.  Here: Step 1, Step 2, the run-up of mode a\n"
-     "(P1 -> P2), then G3 closes (I) and P2 injects behind the core, which runs into G3's splitter;\n"
-     "the IMU's free fall (specific force near 0) times the flight: height = g t^2 / 8.",
+     "momentum they give the shell throws it into the air.  Here: Step 1, Step 2, then the spin-up:\n"
+     "gates II and all four ports pushing (two behind inject, two ahead suck) so the core circles the\n"
+     "ring for 4 s; then, when the junction ahead of the core stands 0 to 0.5 rad below the\n"
+     "horizontal on the side the core climbs (gravity sensor), its gate closes (I) and the core runs\n"
+     "into the splitter moving upwards.  The height is the IMU's dead reckoning (the vertical specific\n"
+     "force less g, integrated twice).  It lifts the shell from p_supply = p_suction = 7 kPa (4.8 mm\n"
+     "at 10 kPa; docs/gaits.md).",
      jump_states, NS(jump_states), 0, 0, false, true, false},
     {"stop", "bring the ball to rest and the core to its equilibrium point",
      "Ports off and every gate II: the pressures fall with their time constant t_rise (no jolt), the\n"
@@ -212,7 +251,18 @@ typedef struct GaitRun {
     double t_cond;            ///< s, since when a held condition (rest) has held, or -1
     int cycles, retries;
     bool coasting;
-    double t_air;             ///< s, when free fall began (jump), or -1
+    double duty;              ///< the pushing states' valve duty now (opt.push, or the trim's output)
+    double trim_i;            ///< the trim's integral part (duty)
+    double rate_f;            ///< rad/s, the IMU rate low-passed for the trim
+    double pwm_acc;           ///< the sigma-delta modulator's accumulator
+    bool pwm_on;              ///< the pushing ports are on this step
+    double lead_cap;          ///< forward/reverse: the duty the lead governor allows (0..1)
+    double lead;              ///< rad, the core's lead ahead of the downward vertical at the last ring
+    unsigned rings;           ///< the ring bits at the last tick (J1..J4, then P1..P4)
+    double t_start;           ///< s, sim time the gait began
+    bool passed;              ///< jump spin-up: the junction ahead's ring has read 1 in this state
+    double t_air;             ///< s, when the shell left the floor (jump), or -1
+    double vz, hz, hz_max;    ///< jump: the IMU's dead reckoning of the shell's rise: m/s, m, m
     double jump_h, jump_t;
     char last[256];
 } GaitRun;
@@ -229,6 +279,7 @@ static GaitRun *run_of(Sim *sim)
 
 void gait_free(Sim *sim)
 {
+    gait_turn_free(sim);
     free(sim->gait);
     sim->gait = NULL;
 }
@@ -249,6 +300,7 @@ bool gait_sensor_view(const Sim *sim, SensorView *v)
     v->acc[1] = s->acc[1];
     v->grav[0] = s->grav[0];
     v->grav[1] = s->grav[1];
+    v->yaw_rate = gait_turn_gyro(sim);
     return true;
 }
 
@@ -272,11 +324,24 @@ static void apply_state(Sim *sim, GaitRun *r, bool coast)
     r->model_data = sim->model_data;
 }
 
+/* Only the ports of the state (off when `off`): the valve pulses of the push level. */
+static void apply_ports(Sim *sim, GaitRun *r, bool off)
+{
+    const GaitState *st = &r->def->states[r->state];
+    char err[256];
+    for (int j = 0; j < GAIT_NJ; j++) {
+        int pj = r->def->mirror ? mirror_port[j] : j;
+        if (st->port[j] != KP && st->port[j] != PO)
+            tubes_port_command(sim, port_name[pj], port_text[off ? PO : st->port[j]], err, sizeof err);
+    }
+}
+
 static void enter(Sim *sim, GaitRun *r, int state)
 {
     r->state = state;
     r->t_enter = sim->t;
     r->seen_off = false;
+    r->passed = false;
     r->t_cond = -1.0;
     r->coasting = false;
     apply_state(sim, r, false);
@@ -301,7 +366,6 @@ static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
 {
     const GaitState *st = &r->def->states[r->state];
     double dt_state = sim->t - r->t_enter;
-    double a = hypot(v->acc[0], v->acc[1]), g = sim->robot.g;
     switch (st->exit) {
     case GX_NEVER:
         return false;
@@ -322,20 +386,20 @@ static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
             r->t_cond = sim->t;
         return ok && sim->t - r->t_cond >= 0.3 - 1e-9;
     }
-    case GX_AIRBORNE:
-        if (a < 0.3 * g) {
+    case GX_AIRBORNE: /* the IMU's dead reckoning (gait_tick) has the shell 0.1 mm up */
+        if (r->hz > 1e-4) {
             r->t_air = sim->t;
             return true;
         }
         return false;
     case GX_LANDED:
-        if (a > 0.5 * g) {
+        if (r->hz <= 0.0) {
             if (r->t_air >= 0.0) {
                 double tf = sim->t - r->t_air;
                 r->jump_t = tf;
-                r->jump_h = 0.125 * g * tf * tf;
-                snprintf(r->last, sizeof r->last, "gait jump: %.3f s in the air (IMU), height %.1f mm", tf,
-                         1e3 * r->jump_h);
+                r->jump_h = r->hz_max;
+                snprintf(r->last, sizeof r->last,
+                         "gait jump: the shell rose %.1f mm and was %.3f s off the floor (IMU)", 1e3 * r->hz_max, tf);
             }
             return true;
         }
@@ -344,8 +408,62 @@ static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
     return false;
 }
 
+/* The lead governor (forward, reverse): each time the core reaches a circular sensor ring, the
+ * ring's body angle and the gravity sensor give the core's angle ahead of the downward vertical
+ * (in its direction of travel, in (-pi/2, 3 pi/2]: a core carried over the top reads as far
+ * ahead).  The allowed duty moves by GAIT_LEAD_K per rad towards holding it at GAIT_LEAD.  Sensors
+ * only: the rings and the gravity sensor. */
+static void lead_governor(GaitRun *r, const SensorView *v)
+{
+    unsigned bits = 0;
+    for (int j = 0; j < GAIT_NJ; j++)
+        bits |= (v->junction[j] ? 1u : 0u) << j | (v->port[j] ? 1u : 0u) << (j + GAIT_NJ);
+    unsigned rising = bits & ~r->rings;
+    r->rings = bits;
+    if (!rising)
+        return;
+    double down = atan2(v->grav[1], v->grav[0]);
+    for (int k = 0; k < 2 * GAIT_NJ; k++) {
+        if (!(rising >> k & 1u))
+            continue;
+        /* J1 at 270 deg, P1 at 315 deg, J2 at 0 deg ... (docs/geometry.md section 2) */
+        double beta = 1.5 * M_PI + (k < GAIT_NJ ? k : k - GAIT_NJ + 0.5) * 0.5 * M_PI;
+        double lead = (r->def->mirror ? -1.0 : 1.0) * (beta - down);
+        lead = fmod(lead + 0.5 * M_PI, 2.0 * M_PI);
+        if (lead < 0.0)
+            lead += 2.0 * M_PI;
+        lead -= 0.5 * M_PI;
+        r->lead = lead;
+        r->lead_cap = fmin(1.0, fmax(0.1, r->lead_cap + GAIT_LEAD_K * (GAIT_LEAD - lead)));
+    }
+}
+
+/* The jump's throw (sensors only): in spin-up state k (the core between P(k+1) and P(k+2)) the
+ * junction ahead is J(k+2) until its ring reads 1; its world angle, counter-clockwise from +x, is
+ * its body angle turned by the shell's angle, which the gravity sensor gives.  True: the throw
+ * state for that junction was entered. */
+static bool jump_throw(Sim *sim, GaitRun *r, const SensorView *v)
+{
+    int k = r->state - 2;
+    if (k < 0 || k > 3 || sim->t - r->t_start < JUMP_SPIN_S)
+        return false;
+    int j = (k + 1) % GAIT_NJ;
+    if (v->junction[j])
+        r->passed = true;
+    if (r->passed)
+        return false;
+    double down = atan2(v->grav[1], v->grav[0]);  /* -pi/2 + (the shell's angle) ... */
+    double a = (1.5 * M_PI + 0.5 * M_PI * j) - 0.5 * M_PI - down; /* ... so this is J's world angle */
+    a = remainder(a, 2.0 * M_PI);
+    if (a < JUMP_WIN_LO || a > JUMP_WIN_HI)
+        return false;
+    enter(sim, r, JUMP_THROW + j);
+    return true;
+}
+
 void gait_tick(Sim *sim)
 {
+    gait_turn_tick(sim); /* the turning gaits (gait_turn.c): the turner core, then the forwarder below */
     GaitRun *r = sim->gait;
     if (!r || !r->def)
         return;
@@ -355,20 +473,57 @@ void gait_tick(Sim *sim)
     }
     r->t_last = sim->t;
     if (sim->model_data != r->model_data) /* the scene was rebuilt: gates II, ports O again */
-        apply_state(sim, r, r->coasting);
+    {
+        apply_state(sim, r, false);
+        r->coasting = false; /* the push level re-pulses from here */
+    }
     SensorView v;
     gait_sensor_view(sim, &v);
     const GaitState *st = &r->def->states[r->state];
-    /* the speed governor: above the ceiling the pushing ports rest */
-    if (r->opt.speed > 0.0 && st->coast) {
-        double s = fabs(v.rate);
-        if (!r->coasting && s > r->opt.speed) {
-            r->coasting = true;
-            apply_state(sim, r, true);
-        } else if (r->coasting && s < 0.98 * r->opt.speed) {
-            r->coasting = false;
-            apply_state(sim, r, false);
+    if (r->def->states == forward_states)
+        lead_governor(r, &v);
+    if (r->def->states == jump_states && jump_throw(sim, r, &v))
+        return;
+    if (st->exit == GX_AIRBORNE || st->exit == GX_LANDED) {
+        /* dead reckoning on the IMU: the vertical acceleration is the specific force against
+         * gravity's direction (the gravity sensor) less g, integrated twice from the throw; the
+         * floor stops it at 0 */
+        double dt = sim->cfg.dt, g = sim->robot.g;
+        double az = -(v.acc[0] * v.grav[0] + v.acc[1] * v.grav[1]) - g;
+        r->vz += az * dt;
+        r->hz += r->vz * dt;
+        if (r->hz <= 0.0 && st->exit == GX_AIRBORNE) {
+            r->hz = 0.0;
+            r->vz = fmax(r->vz, 0.0);
         }
+        r->hz_max = fmax(r->hz_max, r->hz);
+    }
+    /* the push level: the pushing states' valves are pulsed with duty r->duty by a sigma-delta
+     * modulator at the physics step; the ports' pressures follow with t_rise (30 ms), so the core
+     * feels duty * p_supply (and duty * p_suction) with a ripple of about dt / t_rise.  With
+     * `speed S` a PI trim on the IMU rate (low-passed over 0.5 s) sets the duty. */
+    if (r->opt.speed > 0.0) {
+        double dt = sim->cfg.dt, e;
+        r->rate_f += (fabs(v.rate) - r->rate_f) * fmin(1.0, dt / 0.5);
+        e = r->opt.speed - r->rate_f;
+        r->trim_i = fmin(1.0, fmax(0.0, r->trim_i + GAIT_TRIM_KI * e * dt));
+        r->duty = fmin(1.0, fmax(0.0, r->trim_i + GAIT_TRIM_KP * e));
+    }
+    double duty = fmin(r->duty, r->lead_cap);
+    if (st->coast && duty < 1.0) {
+        r->pwm_acc += duty;
+        bool on = r->pwm_acc >= 1.0;
+        if (on)
+            r->pwm_acc -= 1.0;
+        if (on != r->pwm_on || !r->coasting) {
+            r->pwm_on = on;
+            r->coasting = true;
+            apply_ports(sim, r, !on);
+        }
+    } else if (r->coasting) {
+        r->coasting = false;
+        r->pwm_on = true;
+        apply_ports(sim, r, false);
     }
     if (exit_holds(sim, r, &v)) {
         if (st->cycle_end) {
@@ -387,8 +542,11 @@ void gait_tick(Sim *sim)
             }
         }
         if (st->next == GAIT_DONE) {
-            char why[160];
-            snprintf(why, sizeof why, "gait %s: done", r->def->name);
+            char why[sizeof r->last];
+            if (r->jump_t > 0.0) /* keep what the jump measured */
+                snprintf(why, sizeof why, "%.240s; done", r->last);
+            else
+                snprintf(why, sizeof why, "gait %s: done", r->def->name);
             finish(sim, r, why);
             return;
         }
@@ -441,8 +599,9 @@ int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, si
                  sim->model->name);
         return -1;
     }
-    if (opt && (opt->cycles < 0 || !(opt->speed >= 0.0) || opt->speed > 100.0)) {
-        snprintf(err, errsz, "gait %s: cycles must be >= 0 and speed in [0, 100] rad/s", name);
+    if (opt && (opt->cycles < 0 || !(opt->speed >= 0.0) || opt->speed > 100.0 || !(opt->push >= 0.0) ||
+                opt->push > 1.0)) {
+        snprintf(err, errsz, "gait %s: cycles must be >= 0, speed in [0, 100] rad/s and push in (0, 1]", name);
         return -1;
     }
     GaitRun *r = run_of(sim);
@@ -453,8 +612,18 @@ int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, si
     r->def = d;
     r->opt = opt ? *opt : (GaitOptions){0};
     r->cycles = r->retries = 0;
+    r->duty = r->opt.push > 0.0 ? r->opt.push : 1.0;
+    r->trim_i = r->duty;
+    r->rate_f = 0.0;
+    r->pwm_acc = 0.0;
+    r->pwm_on = true;
+    r->lead_cap = 1.0;
+    r->lead = 0.0;
+    r->rings = 0;
+    r->t_start = sim->t;
     r->t_last = sim->t;
     r->t_air = -1.0;
+    r->vz = r->hz = r->hz_max = 0.0;
     r->jump_h = r->jump_t = 0.0;
     r->last[0] = '\0';
     enter(sim, r, 0);
@@ -493,6 +662,7 @@ void gait_status(const Sim *sim, GaitStatus *st)
     st->retries = r->retries;
     st->t_state = sim->t - r->t_enter;
     st->coasting = r->coasting;
+    st->push = fmin(r->duty, r->lead_cap);
 }
 
 void gait_describe(const Sim *sim, char *buf, size_t bufsz)
@@ -507,9 +677,12 @@ void gait_describe(const Sim *sim, char *buf, size_t bufsz)
     char mode[32] = "";
     if (st.mode)
         snprintf(mode, sizeof mode, ", Table 2.2 mode %c", gait_mode_letters[st.mode - 1]);
+    char push[48] = "";
+    if (st.push < 1.0)
+        snprintf(push, sizeof push, ", push %.0f %%", 100.0 * st.push);
     snprintf(buf, bufsz, "gait %s: %s (%.2f s in it%s), %d cycle%s done%s%s%s%s", st.def->name, s->name, st.t_state,
-             mode, st.cycles, st.cycles == 1 ? "" : "s", st.retries ? ", repeating" : "",
-             st.coasting ? ", coasting (speed ceiling)" : "", st.last[0] ? "; last: " : "", st.last);
+             mode, st.cycles, st.cycles == 1 ? "" : "s", st.retries ? ", repeating" : "", push,
+             st.last[0] ? "; last: " : "", st.last);
 }
 
 void gait_fill(const Sim *sim, TmSample *s)
@@ -540,9 +713,9 @@ static const char *exit_text(const GaitState *st, bool mirror, char *buf, size_t
         snprintf(buf, bufsz, "until |IMU rate| < %g rad/s for 0.3 s", st->val);
         return buf;
     case GX_AIRBORNE:
-        return "until the IMU reads free fall (|specific force| < 0.3 g)";
+        return "until the IMU's dead reckoning has the shell 0.1 mm off the floor";
     case GX_LANDED:
-        return "until the IMU reads the floor again (|specific force| > 0.5 g)";
+        return "until the IMU's dead reckoning has the shell back on the floor";
     }
     return "?";
 }

@@ -26,6 +26,7 @@ typedef struct SensorView {
     double rate;            ///< rad/s, IMU rolling rate
     double acc[2];          ///< m/s^2, IMU specific force in the shell frame
     double grav[2];         ///< gravity sensor: unit vector of gravity in the shell frame
+    double yaw_rate;        ///< rad/s, IMU yaw-rate gyro: the heading's rate (0 without the 3D model)
 } SensorView;
 
 /// How a state ends.
@@ -35,8 +36,9 @@ typedef enum GaitExit {
     GX_JUNCTION,  ///< the ring at junction `arg` reads 1 (rising)
     GX_TIME,      ///< `val` seconds in the state (the open-loop gait; and settling waits)
     GX_REST,      ///< ball at rest (|IMU rate| < val for 0.3 s): the core hangs at its EP
-    GX_AIRBORNE,  ///< the IMU reads free fall (|specific force| < 0.3 g): the shell has left the floor
-    GX_LANDED,    ///< the IMU reads the floor again (|specific force| > 0.5 g) after free fall
+    GX_AIRBORNE,  ///< the IMU's dead reckoning (vertical specific force less g, integrated twice from
+                  ///< the state's start) has the shell 0.1 mm off the floor
+    GX_LANDED,    ///< that dead reckoning has the shell back on the floor
 } GaitExit;
 
 /// Where a state goes when its timeout runs out.
@@ -94,10 +96,11 @@ extern const GaitTableRow gait_table22[5];
 /// "abcde": mode letters (mode m, 1..5, is gait_mode_letters[m - 1]).
 extern const char gait_mode_letters[];
 
-/// Options of `gait NAME [cycles N] [speed S]`.
+/// Options of `gait NAME [cycles N] [speed S] [push P]`.
 typedef struct GaitOptions {
     int cycles;     ///< 0: run until stopped
-    double speed;   ///< rad/s, the speed governor's ceiling (0: none)
+    double speed;   ///< rad/s, target of the push trim on the IMU rate (0: none, the push stays at `push`)
+    double push;    ///< push level of the pushing states' ports, a duty in (0, 1] of the valves (0: 1)
 } GaitOptions;
 
 /// Starts gait NAME now (replacing any that runs).  Needs `model tubes`.  Returns 0, or -1 with a
@@ -121,9 +124,10 @@ typedef struct GaitStatus {
     int cycles;         ///< cycles completed
     int retries;        ///< consecutive retries now
     double t_state;     ///< s in the current state
-    bool coasting;      ///< the speed governor holds the ports off
-    /// jump: the highest the shell's lowest point rose above the floor (from the IMU's free fall:
-    /// g t^2 / 8 over the flight time t), m; and the flight time, s
+    bool coasting;      ///< the push is below full (push < 1: the valves are pulsed)
+    double push;        ///< the pushing states' duty now, 0..1 (the trim's output when `speed` is set)
+    /// jump: the highest the shell's lowest point rose above the floor (the IMU's dead reckoning),
+    /// m; and the time it was off the floor, s
     double jump_h, jump_t;
     const char *last;   ///< the last message (gave up, finished), or ""
 } GaitStatus;

@@ -484,7 +484,7 @@ void sim_sample(const Sim *sim, TmSample *s)
 SimStatus sim_step(Sim *sim, char *err, size_t errsz)
 {
     double dt = sim->cfg.dt;
-    if (sim->gait)
+    if (sim->gait || sim->gait_turn)
         gait_tick(sim); /* the gait reads the sensors of the last step and sets gates and ports */
     /* Held over the step, evaluated at its midpoint: a pulse whose ends fall on step boundaries
      * is met exactly, whatever rounding t carries. */

@@ -76,6 +76,8 @@ struct Sim {
     TurnInputs turn_in;
     /// The gait engine's state (gait.h), owned by it; NULL while no gait has run.
     void *gait;
+    /// The turning gaits' state (gait_turn.h), owned by them; NULL until the first tick.
+    void *gait_turn;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };

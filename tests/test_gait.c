@@ -133,7 +133,7 @@ static void test_closed_loop_robust_where_timed_fails(void **state)
 {
     (void)state;
     static const char *const cases[][2] = {{"p_supply", "4200"}, {"p_supply", "7800"}, {"zeta", "0.56"},
-                                           {"zeta", "1.04"},     {"mc", "1.3"}};
+                                           {"zeta", "1.04"},     {"mc", "1.3"},        {"mc", "0.7"}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         double fmin_ = 0, tmin = 0;
         double f = mean_rate(cases[i][0], cases[i][1], "forward", 6.0, 4.0, &fmin_);
@@ -171,6 +171,37 @@ static void test_weak_push_repeats_then_gives_up(void **state)
     sim_free(&sim);
 }
 
+/* Jump with the default robot and a stated push (10 kPa): the shell's lowest point leaves the floor
+ * by millimetres, the IMU's estimate agrees with the true height, and the core stays in its tube
+ * through the throw and the landing. */
+static void test_jump_lifts_the_shell(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256];
+    start(&sim, "p_supply", "10000");
+    must(sim_set(&sim, "p_suction", "10000", err, sizeof err), "set", err);
+    gait(&sim, "jump");
+    double hmax = 0.0, gap = INFINITY;
+    for (int i = 0; i < 12000; i++) {
+        if (sim_step(&sim, err, sizeof err) != SIM_OK)
+            fail_msg("step: %s", err);
+        TmSample smp;
+        sample(&sim, &smp);
+        hmax = fmax(hmax, smp.v[TM_Y] - sim.robot.R);
+        gap = fmin(gap, tubes_wall_gap(&sim));
+    }
+    GaitStatus st;
+    gait_status(&sim, &st);
+    if (!(hmax > 4e-3 && hmax < 5.6e-3)) /* measured 4.8 mm */
+        fail_msg("jump at 10 kPa: the shell rose %g m (%s)", hmax, st.last);
+    if (!(fabs(st.jump_h - hmax) < 0.25 * hmax))
+        fail_msg("the IMU's estimate %g m against the true %g m", st.jump_h, hmax);
+    assert_true(gap > -2.5e-3);
+    assert_null(st.def); /* landed and at rest */
+    sim_free(&sim);
+}
+
 static void test_bad_gait_commands_change_nothing(void **state)
 {
     (void)state;
@@ -200,6 +231,7 @@ int main(void)
         cmocka_unit_test(test_reverse_mirrors_forward),
         cmocka_unit_test(test_closed_loop_robust_where_timed_fails),
         cmocka_unit_test(test_weak_push_repeats_then_gives_up),
+        cmocka_unit_test(test_jump_lifts_the_shell),
         cmocka_unit_test(test_every_gait_survives_interruption_at_every_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

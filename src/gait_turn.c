@@ -1,0 +1,537 @@
+/* The turning gaits: see gait_turn.h and docs/gaits.md, "Turning gaits". */
+#include "gait_turn.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gait.h"
+#include "tubes.h"
+#include "turning.h"
+
+/* The HT ports' push on the turner core, per kg of core: above the gravity along the GB at the
+ * leans the gaits reach (g sin 60 deg = 8.5 N/kg). */
+#define TG_PUSH_PER_KG 14.0
+/* The heading loop's gains (tuned on the default robot, docs/gaits.md): d = Kp e + Ki int e - Kd gyro,
+ * m per rad, m per rad s, m per rad/s; |d| <= TG_DMAX.  A derivative term on the raw gyro only
+ * excites the lean's nutation (measured), so Kd is 0. */
+#ifndef TG_KP
+#define TG_KP 0.15
+#endif
+#ifndef TG_KI
+#define TG_KI 0.05
+#endif
+#ifndef TG_KD
+#define TG_KD 0.0
+#endif
+#ifndef TG_DMAX
+#define TG_DMAX 0.25
+#endif
+#define TG_CTL_DT 0.05   /* s between the heading controller's dam moves */
+#define TG_DAM_GRID 0.002 /* m: the dams' spacing along the GB */
+
+typedef enum { TG_TURN_L, TG_TURN_R, TG_HEADING, TG_ANGULAR, TG_SLIDE_L, TG_SLIDE_R } TgKind;
+
+typedef struct TgStep {
+    const char *name;
+    const char *does;
+} TgStep;
+
+typedef struct TgDef {
+    const char *name;
+    const char *help;
+    const char *algorithm;
+    const TgStep *steps;
+    int nsteps;
+    TgKind kind;
+} TgDef;
+
+static const TgStep turn_steps[] = {
+    {"Step 1: forward locomotion (the forward gait; turner core parked at C)",
+     "starts the forward gait unless it runs; until the IMU reads a rolling rate above 1 rad/s"},
+    {"Step 2: turner core to the axle end (or to the GB offset of radius R)",
+     "TP1/TP2 push the core along the GB; the GB end (TJL/TJR) or a blocker dam stops it"},
+    {"Step 3: circular turning: the forward gait continues",
+     "holds; the ball turns towards the core's side (the radius grows with the speed)"},
+};
+static const TgStep heading_steps[] = {
+    {"Step 1: forward locomotion (the forward gait; turner core parked at C)",
+     "starts the forward gait unless it runs; until the IMU reads a rolling rate above 1 rad/s"},
+    {"Step 2: turn: the turner core to the offset the heading error asks",
+     "every 50 ms a dam on the GB is set at d = Kp e + Ki int e (e from the integrated gyro), |d| <= 0.25 m; the ports push the core to it"},
+    {"Step 3: on course: the same loop holds the heading",
+     "reached when |e| < 1 deg for 2 s; the loop keeps running (back to Step 2 if |e| > 3 deg)"},
+};
+static const TgStep angular_steps[] = {
+    {"case a: initial gesture (at rest)", "until the IMU reads |rate| and |gyro| below 0.05 rad/s"},
+    {"case b: turner core to the axle end along the GB",
+     "TP1 or TP2 pushes it; the GB end stops it (the ball leans to that side)"},
+    {"case b: the core round MM-front to the other axle end",
+     "the junction gate turns it into the MM, TP3 pushes it round: the shell turns the other way (H_z = 0)"},
+    {"case c: the core back to C along the GB", "the gate turns it into the GB; a dam at C stops it"},
+    {"settle: wait for rest, then the next 45-degree move",
+     "until |gyro| < 0.02 rad/s and |rate| < 0.05 rad/s for 0.3 s, or 4 s"},
+};
+static const TgStep slide_steps[] = {
+    {"Step 1: initialize (at rest, turner core at C)", "until the IMU reads rest"},
+    {"Step 2: turner core through the GB towards the side", "TP1 or TP2 pushes it along the GB"},
+    {"Step 3: the core at the end of the TT", "the GB end holds it; the ball rolls sideways about its travel axis until its centre of mass is over the contact (the offset O)"},
+};
+
+#define NS(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+static const char turn_algo[] =
+    "Thesis ch. 2.2.2, circular turning: the forwarder core runs the forward gait while the turner\n"
+    "core moves to the boundary region at the axle end (its junction, TJL or TJR, held by its\n"
+    "blocker dams).  `radius R`: the core goes to the GB offset d that the small-lean closed form\n"
+    "(SPEC 3.4, docs/turning.md section 4) gives for R at the rolling rate the IMU reads.";
+static const char heading_algo[] =
+    "Closed-loop turn to an absolute heading on the IMU.  The gait integrates the IMU's yaw-rate\n"
+    "gyro into a heading (0 at the simulation's reset).  The forward gait runs; a PD loop on the\n"
+    "heading error e sets the turner core's offset d on the GB through a blocker dam, and the ports\n"
+    "push the core to it.  The integral is needed: on this robot the heading a fixed offset gives\n"
+    "levels off (a centred core lets the ball drift back), so holding a heading keeps an offset.";
+static const char angular_algo[] =
+    "Thesis ch. 2.2.3, angular locomotion (Fig 2.6), our reading: the shell on its own, no forward\n"
+    "gait.  Per 45-degree move: the turner core goes along the GB to an axle end (b), through the\n"
+    "junction round MM-front to the other axle end (b), and back along the GB to C (c).  With no\n"
+    "drilling friction the vertical angular momentum stays 0, so the shell turns against the\n"
+    "core's sweep round the vertical; the GB legs are radial and sweep nothing.  Moves repeat\n"
+    "until the gyro's heading change is within half a move of the asked one.";
+static const char slide_algo[] =
+    "Thesis ch. 2.2.4, slide locomotion (Fig 2.7): Step 1 initialize; Step 2 the turner core\n"
+    "passes through the GB to that side; Step 3 it reaches the end of the TT and is held there.\n"
+    "The ball rolls sideways, about its direction of travel, until its centre of mass is over the\n"
+    "contact: a sideways displacement (the offset O) with no change of heading.";
+
+static const TgDef tg_defs[] = {
+    {"turn-left", "circular turn to the left (turner core at TJL; forward gait)", turn_algo, turn_steps,
+     NS(turn_steps), TG_TURN_L},
+    {"turn-right", "circular turn to the right (turner core at TJR; forward gait)", turn_algo, turn_steps,
+     NS(turn_steps), TG_TURN_R},
+    {"heading", "closed-loop turn to an absolute heading on the IMU (deg, + left)", heading_algo, heading_steps,
+     NS(heading_steps), TG_HEADING},
+    {"angular", "angular locomotion: heading change by DEG (+ left) with no forward travel", angular_algo,
+     angular_steps, NS(angular_steps), TG_ANGULAR},
+    {"slide-left", "slide to the left, no turning (Fig 2.7)", slide_algo, slide_steps, NS(slide_steps), TG_SLIDE_L},
+    {"slide-right", "slide to the right, no turning (Fig 2.7)", slide_algo, slide_steps, NS(slide_steps),
+     TG_SLIDE_R},
+};
+
+typedef struct TgRun {
+    const TgDef *def; /* NULL: none runs */
+    int step;
+    double t_enter;
+    /* the IMU heading: the yaw-rate gyro integrated (trapezoid) every physics step */
+    double psi, gyro_prev, t_last;
+    bool have_gyro;
+    double target;  /* rad: heading (heading), heading change (angular) */
+    double psi0;    /* rad: IMU heading at the start (angular) */
+    double radius;  /* m, 0: axle end */
+    double offset;  /* m: the core's GB offset asked now */
+    double core_y;  /* m: where the gait last sent the core on the GB (its memory, not a sensor) */
+    double t_ctl, t_ok;
+    double integ; /* rad s: the heading loop's integral */
+    int moves, nmoves, dir;
+    bool done;
+    char last[256];
+} TgRun;
+
+static TgRun *tg_of(Sim *sim)
+{
+    if (!sim->gait_turn)
+        sim->gait_turn = calloc(1, sizeof(TgRun));
+    return sim->gait_turn;
+}
+
+void gait_turn_free(Sim *sim)
+{
+    free(sim->gait_turn);
+    sim->gait_turn = NULL;
+}
+
+static const TgDef *tg_find(const char *name)
+{
+    for (int i = 0; i < NS(tg_defs); i++)
+        if (strcmp(tg_defs[i].name, name) == 0)
+            return &tg_defs[i];
+    return NULL;
+}
+
+bool gait_turn_is(const char *name)
+{
+    return tg_find(name) != NULL;
+}
+
+double gait_turn_gyro(const Sim *sim)
+{
+    if (!sim->cfg.turning)
+        return 0.0;
+    TurnOutputs o;
+    turn_outputs(&sim->turn, &sim->robot, &o);
+    return o.yaw_rate;
+}
+
+/* ---- actuators: the HT's ports push the core along a path, a dam (or a GB end) stops it ---- */
+
+static void push_gb(Sim *sim, double sign, double dam)
+{
+    char err[160];
+    sim_turner(sim, TURNER_PUSH, TURN_PATH_GB, sign * TG_PUSH_PER_KG * sim->robot.mt, dam, err, sizeof err);
+}
+
+/* Send the core to y on the GB (|y| >= ht_a: the end).  A dam stops it there. */
+static void core_to(Sim *sim, TgRun *r, double y)
+{
+    double a = sim->robot.ht_a;
+    y = fmax(-a, fmin(a, y));
+    if (y == r->core_y) /* already sent there (or resting there at the start) */
+        return;
+    double sign = y > r->core_y ? 1.0 : -1.0;
+    push_gb(sim, sign, fabs(y) >= a - 1e-9 ? NAN : y);
+    r->core_y = y;
+}
+
+/* The dam's (or the GB end's) contact switch: the core rests against it. */
+static bool core_stopped(const Sim *sim)
+{
+    return sim->turn.caught;
+}
+
+static void enter(Sim *sim, TgRun *r, int step)
+{
+    r->step = step;
+    r->t_enter = sim->t;
+    r->t_ok = -1.0;
+}
+
+static bool forward_runs(const Sim *sim)
+{
+    GaitStatus st;
+    gait_status(sim, &st);
+    return st.def && strcmp(st.def->name, "forward") == 0;
+}
+
+int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
+{
+    const TgDef *d = tg_find(argv[0]);
+    if (!d) {
+        snprintf(err, errsz, "gait: '%s' is not a turning gait", argv[0]);
+        return -1;
+    }
+    if (!sim->cfg.turning) {
+        snprintf(err, errsz, "gait %s: needs the 3D turning model (`set turning on`)", d->name);
+        return -1;
+    }
+    double radius = 0.0, deg = NAN;
+    if (d->kind == TG_TURN_L || d->kind == TG_TURN_R) {
+        if (argc == 3 && strcmp(argv[1], "radius") == 0) {
+            char *end;
+            radius = strtod(argv[2], &end);
+            if (*end || !(radius > 0.05 && radius <= 1e4)) {
+                snprintf(err, errsz, "gait %s: radius %s is not a number in (0.05, 1e4] m", d->name, argv[2]);
+                return -1;
+            }
+        } else if (argc != 1) {
+            snprintf(err, errsz, "usage: gait %s [radius R]", d->name);
+            return -1;
+        }
+    } else if (d->kind == TG_HEADING || d->kind == TG_ANGULAR) {
+        char *end = NULL;
+        if (argc == 2)
+            deg = strtod(argv[1], &end);
+        if (argc != 2 || *end || !isfinite(deg) || fabs(deg) > (d->kind == TG_ANGULAR ? 360.0 : 1e5)) {
+            snprintf(err, errsz, "usage: gait %s DEG  (%s)", d->name,
+                     d->kind == TG_ANGULAR ? "a heading change, |DEG| <= 360, + to the left"
+                                           : "an absolute heading on the IMU, deg, + to the left");
+            return -1;
+        }
+    } else if (argc != 1) {
+        snprintf(err, errsz, "usage: gait %s", d->name);
+        return -1;
+    }
+    /* the forwarder: the forward gait for turn and heading (kept if it runs), nothing otherwise */
+    bool fwd = d->kind == TG_TURN_L || d->kind == TG_TURN_R || d->kind == TG_HEADING;
+    SensorView sv;
+    bool rolling = gait_sensor_view(sim, &sv) && fabs(sv.rate) > 1.0; /* (a reset leaves a stale gait) */
+    if (fwd && !(forward_runs(sim) && rolling)) {
+        GaitOptions opt = {0};
+        if (gait_start(sim, "forward", &opt, err, errsz) != 0)
+            return -1;
+    } else if (!fwd) {
+        if (!tubes_active(sim)) {
+            snprintf(err, errsz, "gait %s: needs `model tubes`", d->name);
+            return -1;
+        }
+        gait_cancel(sim);
+    }
+    TgRun *r = tg_of(sim);
+    if (!r) {
+        snprintf(err, errsz, "gait: out of memory");
+        return -1;
+    }
+    /* a reset since the last tick zeroes the IMU heading now (the tick would take the new gait for
+     * the victim of that reset) */
+    double gyro = gait_turn_gyro(sim);
+    if (!r->have_gyro || sim->t < r->t_last - 1e-12)
+        r->psi = 0.0;
+    r->have_gyro = true;
+    r->gyro_prev = gyro;
+    r->t_last = sim->t;
+    r->def = d;
+    r->radius = radius;
+    r->target = isfinite(deg) ? deg * M_PI / 180.0 : 0.0;
+    r->psi0 = r->psi;
+    r->offset = 0.0;
+    r->core_y = sim->turn.path == TURN_PATH_GB ? sim->turn.x[TS_U] : 0.0;
+    r->t_ctl = -1.0;
+    r->integ = 0.0;
+    r->moves = 0;
+    r->nmoves = d->kind == TG_ANGULAR ? (int)fmax(1.0, (double)lround(fabs(deg) / 45.0)) : 0;
+    r->dir = d->kind == TG_ANGULAR ? (deg >= 0.0 ? 1 : -1) : 0;
+    r->done = false;
+    r->last[0] = '\0';
+    enter(sim, r, 0);
+    return 0;
+}
+
+void gait_turn_cancel(Sim *sim)
+{
+    TgRun *r = sim->gait_turn;
+    if (r && r->def) {
+        snprintf(r->last, sizeof r->last, "gait %s: ended", r->def->name);
+        r->def = NULL;
+    }
+}
+
+static double wrap(double a)
+{
+    return remainder(a, 2.0 * M_PI);
+}
+
+/* The GB offset that gives a steady turn of radius R at rolling rate omega (closed form). */
+static double offset_for_radius(const Sim *sim, double R, double omega)
+{
+    double lo = 1e-4, hi = sim->robot.ht_a;
+    TurnClosedForm c = turn_closed_form_robot(&sim->robot, hi, omega, sim->robot.zeta_d > 0.0);
+    if (fabs(c.rho) >= R)
+        return hi;
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi);
+        c = turn_closed_form_robot(&sim->robot, mid, omega, sim->robot.zeta_d > 0.0);
+        if (fabs(c.rho) > R)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* The heading loop: a dam at d = Kp e + Ki int e - Kd gyro on the GB, every TG_CTL_DT. */
+static void heading_loop(Sim *sim, TgRun *r, double err, double gyro)
+{
+    const double kp = TG_KP, ki = TG_KI, kd = TG_KD, dmax = TG_DMAX;
+    if (r->t_ctl >= 0.0 && sim->t - r->t_ctl < TG_CTL_DT - 1e-9)
+        return;
+    double h = r->t_ctl >= 0.0 ? sim->t - r->t_ctl : 0.0;
+    r->t_ctl = sim->t;
+    double u = kp * err + ki * r->integ - kd * gyro;
+    if (fabs(u) < dmax || u * err < 0.0) /* anti-windup: integrate only while not saturated */
+        r->integ += err * h;
+    u = kp * err + ki * r->integ - kd * gyro;
+    double d = fmax(-dmax, fmin(dmax, u));
+    d = TG_DAM_GRID * round(d / TG_DAM_GRID);
+    r->offset = d;
+    core_to(sim, r, d);
+}
+
+void gait_turn_tick(Sim *sim)
+{
+    TgRun *r = sim->gait_turn;
+    if (!r) {
+        if (!sim->cfg.turning)
+            return;
+        r = tg_of(sim);
+        if (!r)
+            return;
+    }
+    /* the IMU heading: the gyro integrated; a reset (time going back) zeroes it */
+    double gyro = gait_turn_gyro(sim);
+    if (!r->have_gyro || sim->t < r->t_last - 1e-12) {
+        r->psi = 0.0;
+        r->have_gyro = true;
+        if (r->def && sim->t < r->t_last - 1e-12) {
+            snprintf(r->last, sizeof r->last, "gait %s: stopped (reset)", r->def->name);
+            r->def = NULL;
+        }
+    } else {
+        r->psi += 0.5 * (gyro + r->gyro_prev) * (sim->t - r->t_last);
+    }
+    r->gyro_prev = gyro;
+    r->t_last = sim->t;
+    if (!r->def)
+        return;
+    SensorView v;
+    if (!sim->cfg.turning || !gait_sensor_view(sim, &v)) {
+        snprintf(r->last, sizeof r->last, "gait %s: stopped (needs model tubes and the 3D model)", r->def->name);
+        r->def = NULL;
+        return;
+    }
+    double ts = sim->t - r->t_enter, a = sim->robot.ht_a;
+    TgKind k = r->def->kind;
+    if ((k == TG_TURN_L || k == TG_TURN_R || k == TG_HEADING) && !forward_runs(sim)) {
+        snprintf(r->last, sizeof r->last, "gait %s: stopped (the forward gait ended)", r->def->name);
+        r->def = NULL;
+        return;
+    }
+    switch (k) {
+    case TG_TURN_L:
+    case TG_TURN_R: {
+        double side = k == TG_TURN_L ? 1.0 : -1.0;
+        if (r->step == 0) {
+            core_to(sim, r, 0.0);
+            if (fabs(v.rate) > 1.0)
+                enter(sim, r, 1);
+        } else if (r->radius == 0.0 || r->t_ctl < 0.0 || sim->t - r->t_ctl >= TG_CTL_DT - 1e-9) {
+            /* the offset of radius R follows the IMU's rolling rate (a dam every 2 mm) */
+            r->t_ctl = sim->t;
+            double d = r->radius > 0.0 ? TG_DAM_GRID * round(offset_for_radius(sim, r->radius, fabs(v.rate)) /
+                                                             TG_DAM_GRID)
+                                       : a;
+            r->offset = side * d;
+            core_to(sim, r, side * d);
+            if (r->step == 1 && core_stopped(sim))
+                enter(sim, r, 2);
+        }
+        break;
+    }
+    case TG_HEADING: {
+        double err = wrap(r->target - r->psi);
+        if (r->step == 0) {
+            if (fabs(v.rate) > 1.0)
+                enter(sim, r, 1);
+            break;
+        }
+        heading_loop(sim, r, err, v.yaw_rate);
+        bool ok = fabs(err) < 1.0 * M_PI / 180.0;
+        if (!ok)
+            r->t_ok = -1.0;
+        else if (r->t_ok < 0.0)
+            r->t_ok = sim->t;
+        if (r->step == 1 && ok && sim->t - r->t_ok >= 2.0 - 1e-9) {
+            r->done = true;
+            snprintf(r->last, sizeof r->last, "gait heading: on course %.2f deg (IMU), error %.2f deg",
+                     r->psi * 180.0 / M_PI, err * 180.0 / M_PI);
+            enter(sim, r, 2);
+        } else if (r->step == 2 && fabs(err) > 3.0 * M_PI / 180.0) {
+            enter(sim, r, 1);
+        }
+        break;
+    }
+    case TG_ANGULAR: {
+        double side = -(double)r->dir; /* the core starts at the end opposite the turn's side */
+        bool rest = fabs(v.rate) < 0.05 && fabs(v.yaw_rate) < 0.02;
+        if (r->step == 0 || r->step == 4) {
+            if (!rest)
+                r->t_ok = -1.0;
+            else if (r->t_ok < 0.0)
+                r->t_ok = sim->t;
+            if ((rest && sim->t - r->t_ok >= 0.3 - 1e-9) || ts >= 4.0) {
+                double changed = r->psi - r->psi0;
+                if (r->moves >= r->nmoves || fabs(wrap(r->target - changed)) < M_PI / 8.0) {
+                    r->done = true;
+                    snprintf(r->last, sizeof r->last,
+                             "gait angular: %d move%s, heading change %.2f deg (IMU) of %.2f asked", r->moves,
+                             r->moves == 1 ? "" : "s", changed * 180.0 / M_PI, r->target * 180.0 / M_PI);
+                    r->def = NULL;
+                    return;
+                }
+                enter(sim, r, 1);
+            }
+        } else if (r->step == 1) {
+            core_to(sim, r, side * a);
+            if (core_stopped(sim))
+                enter(sim, r, 2);
+        } else if (r->step == 2) {
+            /* into the MM at this end, round MM-front to the other end (a junction stops it) */
+            char err[160];
+            double s_to = -side * 0.25 * turn_ht_length(&sim->robot);
+            sim_turner(sim, TURNER_PUSH, TURN_PATH_MM, -side * TG_PUSH_PER_KG * sim->robot.mt, s_to, err, sizeof err);
+            if (ts > 0.01 && core_stopped(sim))
+                enter(sim, r, 3);
+        } else if (r->step == 3) {
+            r->core_y = -side * a;
+            if (sim->turn_in.path != TURN_PATH_GB)
+                push_gb(sim, side, 0.0), r->core_y = 0.0;
+            if (ts > 0.01 && core_stopped(sim)) {
+                r->moves++;
+                enter(sim, r, 4);
+            }
+        }
+        break;
+    }
+    case TG_SLIDE_L:
+    case TG_SLIDE_R: {
+        double side = k == TG_SLIDE_L ? 1.0 : -1.0;
+        if (r->step == 0) {
+            if (fabs(v.rate) < 0.05 && fabs(v.yaw_rate) < 0.02)
+                enter(sim, r, 1);
+        } else if (r->step == 1) {
+            r->offset = side * a;
+            core_to(sim, r, side * a);
+            if (core_stopped(sim))
+                enter(sim, r, 2);
+        }
+        break;
+    }
+    }
+}
+
+void gait_turn_status(const Sim *sim, GaitTurnStatus *st)
+{
+    memset(st, 0, sizeof *st);
+    st->last = "";
+    const TgRun *r = sim->gait_turn;
+    if (!r)
+        return;
+    st->heading_imu = r->psi;
+    st->last = r->last;
+    st->done = r->done;
+    st->moves = r->moves;
+    st->target = r->target;
+    st->offset = r->offset;
+    if (!r->def)
+        return;
+    st->name = r->def->name;
+    st->step_index = r->step;
+    st->step = r->def->steps[r->step].name;
+}
+
+bool gait_turn_describe(const Sim *sim, char *buf, size_t bufsz)
+{
+    GaitTurnStatus st;
+    gait_turn_status(sim, &st);
+    if (!st.name && !st.last[0])
+        return false;
+    if (!st.name)
+        snprintf(buf, bufsz, "no turning gait runs; last: %s", st.last);
+    else
+        snprintf(buf, bufsz, "gait %s: %s; IMU heading %.2f deg, turner offset %.3f m%s%s", st.name, st.step,
+                 st.heading_imu * 180.0 / M_PI, st.offset, st.last[0] ? "; last: " : "", st.last);
+    return true;
+}
+
+int gait_turn_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz)
+{
+    const TgDef *d = tg_find(name);
+    if (!d) {
+        snprintf(err, errsz, "gait explain: unknown gait '%s'", name);
+        return -1;
+    }
+    size_t n = (size_t)snprintf(buf, bufsz, "gait %s: %s\n%s\nSteps (closed loop: the exits read only the IMU, "
+                                            "the HT's dams and sensors):\n", d->name, d->help, d->algorithm);
+    for (int i = 0; i < d->nsteps && n < bufsz; i++)
+        n += (size_t)snprintf(buf + n, bufsz - n, "  %d. %s\n       %s\n", i + 1, d->steps[i].name, d->steps[i].does);
+    return 0;
+}
