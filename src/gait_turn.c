@@ -97,7 +97,8 @@ static const char angular_algo[] =
     "gait.  Per 45-degree move: the turner core goes along the GB to an axle end (b), through the\n"
     "junction round MM-front to the other axle end (b), and back along the GB to C (c).  With no\n"
     "drilling friction the vertical angular momentum stays 0, so the shell turns against the\n"
-    "core's sweep round the vertical; the GB legs are radial and sweep nothing.  Moves repeat\n"
+    "core's sweep round the vertical (it starts at the axle end on the turn's side); the GB legs\n"
+    "are radial and sweep nothing.  Moves repeat\n"
     "until the gyro's heading change is within half a move of the asked one.";
 static const char slide_algo[] =
     "Thesis ch. 2.2.4, slide locomotion (Fig 2.7): Step 1 initialize; Step 2 the turner core\n"
@@ -394,7 +395,8 @@ void gait_turn_tick(Sim *sim)
             if (fabs(v.rate) > 1.0)
                 enter(sim, r, 1);
         } else if (r->radius == 0.0 || r->t_ctl < 0.0 || sim->t - r->t_ctl >= TG_CTL_DT - 1e-9) {
-            /* the offset of radius R follows the IMU's rolling rate (a dam every 2 mm) */
+            /* the offset of radius R follows the IMU's rolling rate (a dam every 2 mm); open loop:
+             * a loop on the gyro's turn rate does not hold R on this model (docs/gaits.md) */
             r->t_ctl = sim->t;
             double d = r->radius > 0.0 ? TG_DAM_GRID * round(offset_for_radius(sim, r->radius, fabs(v.rate)) /
                                                              TG_DAM_GRID)
@@ -430,7 +432,7 @@ void gait_turn_tick(Sim *sim)
         break;
     }
     case TG_ANGULAR: {
-        double side = -(double)r->dir; /* the core starts at the end opposite the turn's side */
+        double side = (double)r->dir; /* the core starts at the turn's side: its sweep through MM-front is then clockwise for a left turn, and the shell turns against it */
         bool rest = fabs(v.rate) < 0.05 && fabs(v.yaw_rate) < 0.02;
         if (r->step == 0 || r->step == 4) {
             if (!rest)

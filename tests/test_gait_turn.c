@@ -172,18 +172,29 @@ static void test_turn_radius_offset(void **state)
     assert_int_equal(st.step_index, 2);
     SensorView v;
     assert_true(gait_sensor_view(&sim, &v));
+    double d6 = st.offset;
     TurnClosedForm c = turn_closed_form_robot(&sim.robot, st.offset, fabs(v.rate), false);
     assert_true(st.offset > 0.0 && st.offset < sim.robot.ht_a);
     assert_true(fabs(c.rho - 5.0) < 0.5); /* the 2 mm dam grid and the rate's ripple */
-    /* what the model makes of it: the radius from the IMU over the next 2 s (reported, docs/gaits.md) */
-    double h0 = out(&sim).heading, s0 = out(&sim).X, y0 = out(&sim).Y, len = 0.0;
-    for (int i = 0; i < 40; i++) {
-        run(&sim, 0.05);
-        len += hypot(out(&sim).X - s0, out(&sim).Y - y0);
-        s0 = out(&sim).X, y0 = out(&sim).Y;
+    /* what the model makes of it: the path's radius (length / heading change) over t = 6-8 s, and
+     * over t = 14-24 s once the turn-rate loop has settled */
+    double rad[2];
+    for (int w = 0; w < 2; w++) {
+        if (w == 1)
+            run(&sim, 6.0);
+        double h0 = out(&sim).heading, s0 = out(&sim).X, y0 = out(&sim).Y, len = 0.0;
+        for (int i = 0; i < (w == 0 ? 40 : 200); i++) {
+            run(&sim, 0.05);
+            len += hypot(out(&sim).X - s0, out(&sim).Y - y0);
+            s0 = out(&sim).X, y0 = out(&sim).Y;
+        }
+        rad[w] = len / fabs(out(&sim).heading - h0);
     }
-    print_message("radius 5: offset %.4f m (closed form %.3f m at %.3f rad/s); the model's radius over 2 s %.2f m\n",
-                  st.offset, c.rho, v.rate, len / fabs(out(&sim).heading - h0));
+    gait_turn_status(&sim, &st);
+    print_message("radius 5: offset %.4f m at 6 s (the closed form gives %.3f m for it at %.3f rad/s), %.4f m at 24 s; the model's "
+                  "radius over 6-8 s %.2f m, over 14-24 s %.3f m\n",
+                  d6, c.rho, v.rate, st.offset, rad[0], rad[1]);
+    /* not asserted: the model turns wider than R (docs/gaits.md, "Why a turn needs a held offset") */
     sim_free(&sim);
 }
 
@@ -207,8 +218,9 @@ static void test_slide(void **state)
 }
 
 /* Angular locomotion (Fig 2.6).  The claim: within 1 degree of the asked heading change and 5 cm
- * of the start.  NOT met on this model (docs/gaits.md): the sweeps leave the shell spinning about
- * the vertical (no drilling friction) and its leans roll it 20-25 cm.  The test measures and
+ * of the start.  NOT met on this model (docs/gaits.md): the turn now has the asked sign, but the
+ * move leaves the shell spinning about the vertical at 0.76 rad/s (no drilling friction: nothing
+ * internal can take that spin off and hold still) and its leans roll it 20-40 cm.  The test measures and
  * reports, and is skipped (not passed) while the claim fails. */
 static void test_angular_claim(void **state)
 {
