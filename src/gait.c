@@ -590,6 +590,8 @@ int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, si
         size_t n = (size_t)snprintf(err, errsz, "gait: unknown gait '%s' (gaits:", name);
         for (const GaitDef *e = gait_defs; e->name && n < errsz; e++)
             n += (size_t)snprintf(err + n, errsz - n, " %s", e->name);
+        for (int i = 0; gait_turn_name(i) && n < errsz; i++)
+            n += (size_t)snprintf(err + n, errsz - n, " %s", gait_turn_name(i));
         if (n < errsz)
             snprintf(err + n, errsz - n, ")");
         return -1;

@@ -165,6 +165,11 @@ bool gait_turn_is(const char *name)
     return tg_find(name) != NULL;
 }
 
+const char *gait_turn_name(int i)
+{
+    return i >= 0 && i < NS(tg_defs) ? tg_defs[i].name : NULL;
+}
+
 double gait_turn_gyro(const Sim *sim)
 {
     if (!sim->cfg.turning)

@@ -18,6 +18,8 @@
 
 /// Is NAME one of the turning gaits (turn-left turn-right heading angular slide-left slide-right)?
 bool gait_turn_is(const char *name);
+/// The i-th turning gait's name, or NULL past the last (for lists in messages and completion).
+const char *gait_turn_name(int i);
 /// Starts a turning gait: argv[0] its name, then its arguments (`radius R`, DEG).  Replaces any
 /// gait that runs, but keeps a running forward gait going.  Returns 0, or -1 with a message.
 int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz);

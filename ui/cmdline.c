@@ -14,6 +14,8 @@
 #include <readline/history.h>
 #include <readline/readline.h>
 
+#include "gait.h"
+#include "gait_turn.h"
 #include "keys.h"
 
 #define INQ_CAP 64
@@ -232,6 +234,24 @@ static bool arg_candidates(char **words, int nwords, int argpos)
     if (strcmp(name, "preset") == 0) {
         for (int i = 0; robot_preset_names[i]; i++)
             cand_add(robot_preset_names[i]);
+        return false;
+    }
+    if (strcmp(name, "gait") == 0) {
+        if (argpos == 1 || (argpos == 2 && strcmp(prev, "explain") == 0)) {
+            for (const GaitDef *d = gait_defs; d->name; d++)
+                cand_add(d->name);
+            for (int i = 0; gait_turn_name(i); i++)
+                cand_add(gait_turn_name(i));
+            if (argpos == 1) {
+                cand_add("explain");
+                cand_add("stop");
+            }
+        } else {
+            cand_add("cycles");
+            cand_add("speed");
+            cand_add("push");
+            cand_add("radius");
+        }
         return false;
     }
     if (strcmp(name, "state") == 0) {
