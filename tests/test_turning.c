@@ -645,6 +645,108 @@ static void test_sim_hook(void **state)
     sim_free(&sim);
 }
 
+/* The GB offset the closed form gives for radius R at rolling rate omega (bisection, as the gait). */
+static double offset_for_radius(const Robot *rb, double R, double omega)
+{
+    double lo = 1e-4, hi = rb->ht_a;
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (fabs(turn_closed_form_robot(rb, mid, omega, false).rho) > R)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+typedef struct RadiusWin {
+    double rho, lean; ///< path length / heading change, m; mean lean, rad
+} RadiusWin;
+
+/* Steps the coupled simulation (own == NULL) or a standalone model driven by *in, from t0 to t1
+ * (s after the start), and measures over (t0, t1]. */
+static RadiusWin radius_window(Sim *sim, TurnModel *own, const TurnInputs *in, double *t, double t0, double t1)
+{
+    char err[256];
+    TurnModel *m = own ? own : &sim->turn;
+    TurnOutputs o;
+    while (*t < t0 - 1e-9) {
+        if (own)
+            step_ok(own, &sim->robot, sim->cfg.dt, in);
+        else if (sim_step(sim, err, sizeof err) != SIM_OK)
+            fail_msg("sim_step: %s", err);
+        *t += sim->cfg.dt;
+    }
+    turn_outputs(m, &sim->robot, &o);
+    double h0 = o.heading, px = o.X, py = o.Y, len = 0.0, lean = 0.0;
+    long n = 0;
+    while (*t < t1 - 1e-9) {
+        if (own)
+            step_ok(own, &sim->robot, sim->cfg.dt, in);
+        else if (sim_step(sim, err, sizeof err) != SIM_OK)
+            fail_msg("sim_step: %s", err);
+        *t += sim->cfg.dt;
+        turn_outputs(m, &sim->robot, &o);
+        len += hypot(o.X - px, o.Y - py);
+        px = o.X, py = o.Y;
+        lean += o.lean;
+        n++;
+    }
+    return (RadiusWin){.rho = len / fabs(o.heading - h0), .lean = lean / (double)n};
+}
+
+/* Why `gait turn-left radius 5` turns wider and wider (docs/gaits.md, "Why a turn needs a held
+ * offset"): not the one-way coupling.  The analytic planar model, a constant drive, the turner
+ * core held at the closed form's offset for 5 m: the coupled run (the planar model prescribes
+ * gamma) and a standalone 3D model that integrates the forwarder core under the same torque
+ * (TURN_FWD_TORQUE, it feels the lean) give the same radius, and both unwind towards a straight
+ * roll at the lean that puts the centre of mass over the contact.  With no friction and no drive
+ * the coupled run holds the closed form's radius. */
+static void test_driven_turn_unwinds_either_coupling(void **state)
+{
+    (void)state;
+    const double tau = 2.0, Rwant = 5.0;
+    char err[256];
+    Sim sim;
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    sim.drive = (Drive){.kind = DRIVE_CONST, .value = tau};
+    assert_int_equal(sim_run(&sim, 15.0, err, sizeof err), SIM_OK); /* straight, steady */
+    const Robot *rb = &sim.robot;
+    double w = fabs(sim.turn.x[TS_WY]), phi = remainder(sim.q[PL_THETA] + sim.q[PL_GAMMA], 2.0 * M_PI);
+    double d = offset_for_radius(rb, Rwant, w);
+    TurnModel own = sim.turn;
+    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
+    in.tau = tau;
+    turn_place_turner(&own, rb, TURN_PATH_GB, d, true, TURN_FWD_TORQUE);
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
+    double tp = 0.0, to = 0.0;
+    RadiusWin p0 = radius_window(&sim, NULL, NULL, &tp, 0.0, 2.0), p1 = radius_window(&sim, NULL, NULL, &tp, 18.0, 38.0);
+    RadiusWin o0 = radius_window(&sim, &own, &in, &to, 0.0, 2.0), o1 = radius_window(&sim, &own, &in, &to, 18.0, 38.0);
+    /* the centre of mass over the contact: mt d cos a = mc r cos(phi) sin a */
+    double lean_com = -atan(rb->mt * d / (rb->mc * rb->r * cos(phi)));
+    print_message("drive %g N m, zeta %g, rolling at %.3f rad/s, core lifted %.1f deg; turner core at %.4f m (closed form "
+                  "%.1f m): radius over 0-2 s / 18-38 s: prescribed gamma %.2f / %.1f m, own forwarder core %.2f / %.1f m; "
+                  "lean over 18-38 s %.2f / %.2f deg, centre of mass over the contact at %.2f deg\n",
+                  tau, rb->zeta, w, phi * DEG, d, Rwant, p0.rho, p1.rho, o0.rho, o1.rho, p1.lean * DEG, o1.lean * DEG,
+                  lean_com * DEG);
+    assert_true(fabs(o0.rho / p0.rho - 1.0) < 0.05 && fabs(o1.rho / p1.rho - 1.0) < 0.05);
+    assert_true(p0.rho < 1.3 * Rwant && p1.rho > 5.0 * Rwant); /* starts near R, unwinds */
+    assert_true(fabs(p1.lean - lean_com) < 0.5 / DEG && fabs(o1.lean - lean_com) < 0.5 / DEG);
+    /* no friction, no drive: the coupled run holds the closed form */
+    assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, 0.0, NAN, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "theta_dot", -w, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "gamma_dot", w, err, sizeof err), 0);
+    d = offset_for_radius(rb, Rwant, w);
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
+    tp = 0.0;
+    RadiusWin f = radius_window(&sim, NULL, NULL, &tp, 8.0, 38.0);
+    print_message("no friction, no drive, coupled: radius over 8-38 s %.2f m (closed form %.1f m)\n", f.rho, Rwant);
+    assert_true(fabs(f.rho / Rwant - 1.0) < 0.05);
+    sim_free(&sim);
+}
+
 /* The adaptive integrator and RK4 agree on a turning run. */
 static void test_dopri5_matches_rk4(void **state)
 {
@@ -680,6 +782,7 @@ int main(void)
         cmocka_unit_test(test_turn_from_straight_start),
         cmocka_unit_test(test_axle_end_turn),
         cmocka_unit_test(test_prescribed_matches_torque),
+        cmocka_unit_test(test_driven_turn_unwinds_either_coupling),
         cmocka_unit_test(test_ht_geometry),
         cmocka_unit_test(test_dams_ends_junctions),
         cmocka_unit_test(test_sim_hook),
