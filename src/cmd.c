@@ -48,6 +48,20 @@ int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out)
 }
 
 /* Optimal string alignment distance: Levenshtein plus adjacent transpositions ("rnu" -> "run"). */
+size_t cmd_join(char *buf, size_t bufsz, char *const *words, int n)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n && len + 1 < bufsz; i++)
+        len += (size_t)snprintf(buf + len, bufsz - len, "%s%s", i ? " " : "", words[i]);
+    return len < bufsz ? len : bufsz - 1;
+}
+
+int cmd_wait_expr_end(int argc, char *const *argv)
+{
+    return argc >= 4 && strcmp(argv[argc - 2], "timeout") == 0 ? argc - 2 : argc;
+}
+
 int cmd_edit_distance(const char *a, const char *b)
 {
     size_t la = strlen(a), lb = strlen(b);
@@ -204,12 +218,8 @@ static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
 /* Replaces each {EXPR} in the words by its value. */
 static CmdStatus do_echo(CmdCtx *ctx, int argc, char **argv)
 {
-    char text[2048] = "", out[4096] = "";
-    for (int i = 1; i < argc; i++) {
-        strncat(text, argv[i], sizeof text - strlen(text) - 2);
-        if (i + 1 < argc)
-            strcat(text, " ");
-    }
+    char text[2048], out[4096] = "";
+    cmd_join(text, sizeof text, argv + 1, argc - 1);
     size_t o = 0;
     for (const char *p = text; *p && o + 1 < sizeof out;) {
         if (*p == '{') {
@@ -552,18 +562,14 @@ static CmdStatus do_wait(CmdCtx *ctx, int argc, char **argv)
         return do_run(ctx, argc, argv);
     }
     CmdAdvance adv = {.seconds = 60.0, .until = true};
-    int last = argc;
-    if (argc >= 4 && strcmp(argv[argc - 2], "timeout") == 0) {
+    int last = cmd_wait_expr_end(argc, argv);
+    if (last < argc) {
         if (cmd_number(ctx, "wait ... timeout", argv[argc - 1], &adv.seconds) != 0)
             return CMD_BAD_INPUT;
         if (adv.seconds < 0.0 || adv.seconds > ctx->max_run_s)
             return cmd_fail(ctx, "wait: timeout must be in [0, %g] s", ctx->max_run_s);
-        last = argc - 2;
     }
-    for (int i = 2; i < last; i++) {
-        strncat(adv.cond, argv[i], sizeof adv.cond - strlen(adv.cond) - 2);
-        strcat(adv.cond, " ");
-    }
+    cmd_join(adv.cond, sizeof adv.cond, argv + 2, last - 2);
     char why[512];
     if (expr_check(adv.cond, why, sizeof why) != 0)
         return cmd_fail(ctx, "wait until: %s", why);
@@ -594,18 +600,14 @@ static CmdStatus do_log(CmdCtx *ctx, int argc, char **argv)
 
 static CmdStatus do_expect(CmdCtx *ctx, int argc, char **argv)
 {
-    char text[2048] = "";
-    for (int i = 1; i < argc; i++) {
-        strncat(text, argv[i], sizeof text - strlen(text) - 2);
-        strcat(text, " ");
-    }
+    char text[2048];
+    cmd_join(text, sizeof text, argv + 1, argc - 1);
     ExprResult r;
     char why[512];
     if (expr_eval(text, ctx->sim, &r, why, sizeof why) != 0)
         return cmd_fail(ctx, "expect: %s", why);
     if (r.value != 0.0)
         return CMD_OK;
-    text[strlen(text) - 1] = '\0';
     snprintf(ctx->err, sizeof ctx->err, "expect failed: %.600s  [t = %.6g; %.300s]", text, ctx->sim->t, r.trace);
     return CMD_EXPECT_FAILED;
 }

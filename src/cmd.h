@@ -92,6 +92,12 @@ void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...) __attribute__((
 /// Sets ctx->err (printf style) and returns CMD_BAD_INPUT.
 CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/// Joins N words with single blanks into buf (truncated to fit).  Returns the length.
+size_t cmd_join(char *buf, size_t bufsz, char *const *words, int n);
+
+/// `wait until EXPR [timeout S]`: the index one past EXPR's last word.
+int cmd_wait_expr_end(int argc, char *const *argv);
+
 /// Levenshtein distance, for suggestions.
 int cmd_edit_distance(const char *a, const char *b);
 

@@ -199,14 +199,10 @@ static int parse_command(Parser *ps, int line, int argc, char **argv, Block *int
             return perr(ps, line, "%s", why);
         if (strcmp(c->name, "expect") == 0 ||
             (strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0)) {
-            /* Rebuild the expression text to check its syntax now. */
-            char text[1024] = "";
-            for (int i = strcmp(c->name, "expect") == 0 ? 1 : 2; i < argc; i++) {
-                if (strcmp(argv[i], "timeout") == 0 && c->name[0] == 'w')
-                    break;
-                strncat(text, argv[i], sizeof text - strlen(text) - 2);
-                strcat(text, " ");
-            }
+            /* Rebuild the expression text to check its syntax now, as the command will. */
+            char text[1024];
+            int first = c->name[0] == 'e' ? 1 : 2, last = c->name[0] == 'e' ? argc : cmd_wait_expr_end(argc, argv);
+            cmd_join(text, sizeof text, argv + first, last - first);
             if (expr_check(text, why, sizeof why) != 0)
                 return perr(ps, line, "%s", why);
         }
@@ -570,7 +566,7 @@ AdvanceStatus interp_advance(Interp *in, double budget_s)
             char where[600];
             interp_where(in, where, sizeof where);
             in->expect_failures++;
-            cmd_printf(ctx, OUT_ERROR, "%s: wait until %s: timed out after %g s  [t = %.6g; %s]", where,
+            cmd_printf(ctx, OUT_ERROR, "%s: wait until %s : timed out after %g s  [t = %.6g; %s]", where,
                        ctx->advance.cond, ctx->advance.seconds, sim->t, r.trace);
         }
     }
