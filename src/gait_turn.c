@@ -320,12 +320,13 @@ static double wrap(double a)
 static double offset_for_radius(const Sim *sim, double R, double omega)
 {
     double lo = 1e-4, hi = sim->robot.ht_a;
-    TurnClosedForm c = turn_closed_form_robot(&sim->robot, hi, omega, sim->robot.zeta_d > 0.0);
+    bool drilling = sim->robot.zeta_d > 0.0 || sim->robot.mu_drill > 0.0; /* the shell cannot spin: k = 0 */
+    TurnClosedForm c = turn_closed_form_robot(&sim->robot, hi, omega, drilling);
     if (fabs(c.rho) >= R)
         return hi;
     for (int i = 0; i < 60; i++) {
         double mid = 0.5 * (lo + hi);
-        c = turn_closed_form_robot(&sim->robot, mid, omega, sim->robot.zeta_d > 0.0);
+        c = turn_closed_form_robot(&sim->robot, mid, omega, drilling);
         if (fabs(c.rho) > R)
             lo = mid;
         else

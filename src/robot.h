@@ -21,6 +21,9 @@ typedef struct Robot {
     double ht_a; ///< turner tube (HT) semi-axis along the axle, m (derived: r unless set)
     double ht_b; ///< HT semi-axis across, along the travel, m (derived: (0.26/0.317) r unless set)
     double zeta_d; ///< drilling friction at the contact (spin about the vertical), N m s/rad
+    /// Coulomb drilling friction as a lever arm: the contact resists spin about the vertical with up
+    /// to mu_drill times the weight, m ((3 pi/16) mu a for a Hertz contact of radius a)
+    double mu_drill;
     double clearance; ///< tube model: gap between the core and each tube wall, m
     double p_supply;  ///< tube model: supply (injection) gauge pressure, Pa
     double p_suction; ///< tube model: suction depth below atmospheric, Pa

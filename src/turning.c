@@ -110,6 +110,12 @@ typedef struct TurnCtx {
     /* RK4 evaluates twice at mid-step and a held core never moves: reuse their sines */
     double g_val, g_s, g_c;      /* last prescribed gamma, its sine and cosine */
     double u_s, u_c;             /* held turner on the MM: sin, cos of u */
+    /* Coulomb drilling friction over the step: stuck (omega_z held at 0 by a torque the solve
+     * finds), or slipping with the torque drill_tau */
+    bool stuck;
+    double drill_tau;
+    int evals;
+    double stuck_tau0; /* stuck: the torque the first evaluation needed (the step's start) */
 } TurnCtx;
 
 /* Everything an evaluation needs, computed from the state. */
@@ -336,7 +342,21 @@ static void turn_deriv(double t, const double *x, double *dx, void *vctx)
     kinematics(c, t, x, &k);
     double M[NU * NU], f[NU];
     mass_and_forces(c, &k, M, f);
-    solve_unknowns(c, M, f, k.gdd);
+    if (c->stuck) {
+        /* omega_z' = 0: the drilling torque lam on the shell is the unknown of the z row */
+        double e[NU] = {0, 0, 1.0, 0, 0};
+        solve_unknowns(c, M, f, k.gdd); /* reads M only */
+        solve_unknowns(c, M, e, 0.0);
+        double lam = -f[2] / e[2];
+        for (int i = 0; i < NU; i++)
+            f[i] += lam * e[i];
+        f[2] = 0.0;
+        if (c->evals++ == 0)
+            c->stuck_tau0 = lam;
+    } else {
+        f[2] += c->drill_tau;
+        solve_unknowns(c, M, f, k.gdd);
+    }
 
     const double *q = x + TS_QW, *w = k.w;
     /* q' = 1/2 (0, w) q for the world-frame angular velocity w. */
@@ -578,6 +598,12 @@ void turn_init(TurnModel *m, const Robot *rb)
     arc_refresh(m, rb);
 }
 
+/* The Coulomb drilling friction's torque limit, N m: mu_drill times the weight. */
+static double drill_limit(const Robot *rb)
+{
+    return rb->mu_drill * (rb->Ms + rb->mc + rb->mt) * rb->g;
+}
+
 /* Plastic impact that stops the turner core relative to its tube: the impulse acts along the
  * tube only, so angular momentum about the contact point is kept (the contact's impulse passes
  * through it) and a prescribed forwarder core keeps its speed. */
@@ -809,12 +835,34 @@ int turn_step(TurnModel *m, const Robot *rb, double dt, const TurnInputs *in, ch
         c.u_s = sin(m->x[TS_U]), c.u_c = cos(m->x[TS_U]);
     }
     double xi_before = m->x[TS_U];
-    if (m->integrator == TURN_RK4) {
-        ode_rk4_step(turn_deriv, &c, TS_N, 0.0, m->x, dt);
-    } else if (ode_dopri5(turn_deriv, &c, TS_N, 0.0, dt, m->x, &m->adaptive) != 0) {
-        snprintf(err, errsz, "turning model: the adaptive step fell below %g s", m->adaptive.h_min);
-        return -1;
+    /* Coulomb drilling friction: a shell not spinning about the vertical tries to stay so; if
+     * the torque that needs is beyond the limit, the step is taken again slipping. */
+    double limit = drill_limit(rb), wz0 = m->x[TS_WZ], x0[TS_N];
+    c.stuck = limit > 0.0 && wz0 == 0.0;
+    c.drill_tau = -copysign(limit, wz0);
+    if (c.stuck)
+        memcpy(x0, m->x, sizeof x0);
+    OdeAdaptive adaptive0 = m->adaptive;
+    for (int attempt = 0;; attempt++) {
+        c.evals = 0;
+        if (m->integrator == TURN_RK4) {
+            ode_rk4_step(turn_deriv, &c, TS_N, 0.0, m->x, dt);
+        } else if (ode_dopri5(turn_deriv, &c, TS_N, 0.0, dt, m->x, &m->adaptive) != 0) {
+            snprintf(err, errsz, "turning model: the adaptive step fell below %g s", m->adaptive.h_min);
+            return -1;
+        }
+        if (!c.stuck || fabs(c.stuck_tau0) <= limit || attempt > 0)
+            break;
+        memcpy(m->x, x0, sizeof x0); /* breaks loose: the friction gives what it can */
+        m->adaptive = adaptive0;
+        c.stuck = false;
+        c.drill_tau = copysign(limit, c.stuck_tau0);
+        c.g_val = NAN;
     }
+    /* slipping until the spin would reverse: it stops there and sticks from the next step */
+    if (!c.stuck && limit > 0.0 && m->x[TS_WZ] * c.drill_tau >= 0.0)
+        m->x[TS_WZ] = 0.0;
+    m->drill_torque = c.stuck ? c.stuck_tau0 : c.drill_tau;
     for (int i = 0; i < TS_N; i++) {
         if (!isfinite(m->x[i])) {
             snprintf(err, errsz, "the turning model diverged (try a smaller dt)");
@@ -884,7 +932,8 @@ double turn_power(const TurnModel *m, const Robot *rb, const TurnInputs *in)
     TurnKin k;
     kinematics(&c, 0.0, m->x, &k);
     double sdot2 = dot(k.tt, k.tt) * k.ud * k.ud;
-    double P = -rb->zeta * (k.w[0] * k.w[0] + k.w[1] * k.w[1]) - rb->zeta_d * k.w[2] * k.w[2];
+    double P = -rb->zeta * (k.w[0] * k.w[0] + k.w[1] * k.w[1]) - rb->zeta_d * k.w[2] * k.w[2] -
+               drill_limit(rb) * fabs(k.w[2]); /* stuck, w_z = 0: no power */
     P += in->tau * k.gd - rb->zeta * k.gd * k.gd;
     P -= turner_friction(rb) * sdot2;
     if (in->turner == TURNER_PUSH && !c.turner_fixed)

@@ -95,6 +95,7 @@ typedef struct TurnModel {
     TurnIntegrator integrator;
     OdeAdaptive adaptive; ///< for TURN_DOPRI5
     long steps;           ///< steps taken since turn_init
+    double drill_torque;  ///< the Coulomb drilling friction's torque on the shell in the last step, N m
     double cache_s, cache_u, cache_a, cache_b; ///< last path coordinate -> parameter conversion
     double g_val, g_s, g_c; ///< last prescribed gamma and its sine, cosine (reused by the next step)
     /// Arc length as a Fourier series, s(u) = arc[0] u + sum arc[k] sin(2 k u), for (arc_a, arc_b)

@@ -102,6 +102,7 @@ static void test_energy_conserved(void **state)
     (void)state;
     Robot rb = robot_default();
     rb.zeta = 0.0;
+    rb.mu_drill = 0.0;
     struct {
         const char *what;
         TurnerMode mode;
@@ -162,6 +163,7 @@ static void test_power_balance(void **state)
     Robot rb = robot_default();
     rb.zeta = 0.3;
     rb.zeta_d = 0.1;
+    rb.mu_drill = 0.0; /* Coulomb's stick and slip: test_coulomb_drilling */
     TurnModel m;
     turn_init(&m, &rb);
     free_turner(&m, TURN_PATH_MM, 0.5, 0.0);
@@ -186,6 +188,61 @@ static void test_power_balance(void **state)
                   "work %.6f J, max |E - E0 - W| = %.2e J\n", W, worst);
     assert_true(fabs(W) > 0.1);
     assert_true(worst < 1e-7);
+}
+
+/* Coulomb drilling friction (mu_drill): a free spin about the vertical stops at a constant rate
+ * tau / J_zz and stays stopped; the energy lost is tau times the angle turned; a slow internal
+ * motion leaves the shell stuck (the torque the contact gives stays below the limit); a fast one
+ * breaks it loose and the contact gives exactly the limit. */
+static void test_coulomb_drilling(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    rb.zeta = 0.0;
+    const double tau = rb.mu_drill * (rb.Ms + rb.mc + rb.mt) * rb.g, J = rb.Is + rb.Ic, w0 = 1.0;
+    TurnModel m;
+    turn_init(&m, &rb);
+    m.x[TS_WZ] = w0;
+    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.0);
+    double E0 = turn_energy(&m, &rb), t_stop = J * w0 / tau, worst_rate = 0.0, t = 0.0, t_seen = -1.0;
+    const double h = 1e-3;
+    while (t < t_stop + 1.0) {
+        double w_before = m.x[TS_WZ];
+        step_ok(&m, &rb, h, &in);
+        t += h;
+        if (m.x[TS_WZ] > 0.0)
+            worst_rate = fmax(worst_rate, fabs((w_before - m.x[TS_WZ]) / h - tau / J));
+        else if (t_seen < 0.0)
+            t_seen = t;
+    }
+    double psi = m.heading, dE = turn_energy(&m, &rb) - E0;
+    print_message("Coulomb drilling, limit %.4f N m: spin-down at %.6f rad/s^2 (tau/J %.6f, worst step %.1e), stopped "
+                  "at %.3f s (J w0 / tau %.3f), turned %.6f rad (J w0^2 / 2 tau %.6f), energy %.3e J (-tau psi %.3e)\n",
+                  tau, tau / J, tau / J, worst_rate, t_seen, t_stop, psi, J * w0 * w0 / (2.0 * tau), dE, -tau * psi);
+    assert_true(tau > 0.04 && tau < 0.06);
+    assert_true(worst_rate < 1e-9 * tau / J);
+    assert_true(fabs(t_seen - t_stop) <= h + 1e-12 && m.x[TS_WZ] == 0.0);
+    assert_true(fabs(psi / (J * w0 * w0 / (2.0 * tau)) - 1.0) < 1e-3);
+    assert_true(fabs(dE + tau * psi) < 1e-6 * fabs(dE));
+    /* a slow push along the MM: stuck; the torque it needs is below the limit */
+    turn_init(&m, &rb);
+    turn_place_turner(&m, &rb, TURN_PATH_MM, 0.0, false, TURN_FWD_TORQUE);
+    TurnInputs push = torque_inputs(TURNER_PUSH, TURN_PATH_MM, 0.0);
+    push.push_N = 0.1;
+    double most = 0.0;
+    for (int i = 0; i < 500; i++) {
+        step_ok(&m, &rb, h, &push);
+        assert_true(m.x[TS_WZ] == 0.0);
+        most = fmax(most, fabs(m.drill_torque));
+    }
+    print_message("  0.1 N push along the MM for 0.5 s: stuck, the contact gives up to %.4f N m\n", most);
+    assert_true(most > 0.1 * tau && most <= tau);
+    /* a hard one: it breaks loose at once, the contact gives exactly the limit */
+    push.push_N = 20.0;
+    step_ok(&m, &rb, h, &push);
+    print_message("  20 N push: slips, spin %.4f rad/s, contact torque %.6f N m\n", m.x[TS_WZ], m.drill_torque);
+    assert_true(m.x[TS_WZ] != 0.0 && fabs(fabs(m.drill_torque) - tau) < 1e-15);
+    assert_true(m.x[TS_WZ] * m.drill_torque < 0.0);
 }
 
 /* ---- symmetry ---------------------------------------------------------------------------- */
@@ -286,15 +343,17 @@ typedef struct TurnMeasure {
     double rho, lean, omega, lean_lo, lean_hi;
 } TurnMeasure;
 
-/* Turner core held on the GB at y = d, forwarder core free in its tube, no friction, rolling at
- * omega.  steady: start in the closed form's turn (lean, heading rate, shell spin with H_z = 0);
- * else upright and straight.  Means over the last 80 % of T: rho = path / heading change. */
-static TurnMeasure steady_turn(double d, double omega, double zeta_d, bool steady, double T)
+/* Turner core held on the GB at y = d, forwarder core free in its tube, no rolling resistance,
+ * rolling at omega; drilling friction viscous (zeta_d), Coulomb (mu_drill) or none.  steady:
+ * start in the closed form's turn (lean, heading rate, shell spin with H_z = 0); else upright
+ * and straight.  Means over the last 80 % of T: rho = path / heading change. */
+static TurnMeasure steady_turn(double d, double omega, double zeta_d, double mu_drill, bool steady, double T)
 {
     Robot rb = robot_default();
     rb.zeta = 0.0;
     rb.zeta_d = zeta_d;
-    TurnClosedForm cf = turn_closed_form_robot(&rb, d, omega, zeta_d > 0.0);
+    rb.mu_drill = mu_drill;
+    TurnClosedForm cf = turn_closed_form_robot(&rb, d, omega, zeta_d > 0.0 || mu_drill > 0.0);
     double a = steady ? cf.lean : 0.0, Om = steady ? cf.Omega : 0.0;
     TurnModel m;
     turn_init(&m, &rb);
@@ -337,7 +396,7 @@ static void test_steady_turns_match_closed_form(void **state)
     double worst = 0.0;
     for (int i = 0; i < 4; i++) {
         for (int j = 0; j < 5; j++) {
-            TurnMeasure t = steady_turn(ds[i], ws[j], 0.0, true, 40.0);
+            TurnMeasure t = steady_turn(ds[i], ws[j], 0.0, 0.0, true, 40.0);
             TurnClosedForm cf = turn_closed_form_robot(&rb, ds[i], t.omega, false);
             double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
             print_message("  %6.3f  %5.2f  %10.4f  %11.4f  %+6.2f%%  %9.4f deg %9.4f deg %+6.2f%%\n", ds[i], t.omega,
@@ -350,13 +409,25 @@ static void test_steady_turns_match_closed_form(void **state)
     }
     /* drilling friction at the contact: k = 0 */
     for (int j = 0; j < 5; j++) {
-        TurnMeasure t = steady_turn(0.02, ws[j], 0.05, true, 40.0);
+        TurnMeasure t = steady_turn(0.02, ws[j], 0.05, 0.0, true, 40.0);
         TurnClosedForm cf = turn_closed_form_robot(&rb, 0.02, t.omega, true);
         double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
         print_message("  %6.3f  %5.2f  %10.4f  %11.4f  %+6.2f%%  %9.4f deg %9.4f deg %+6.2f%%  (drilling friction, k = 0)\n",
                       0.02, t.omega, t.rho, cf.rho, 100.0 * er, t.lean * DEG, cf.lean * DEG, 100.0 * el);
         assert_true(fabs(er) < 0.02 && fabs(el) < 0.02);
         worst = fmax(worst, fmax(fabs(er), fabs(el)));
+    }
+    /* Coulomb drilling friction, the default: it holds the spin (no-spin rolling), k = 0 again */
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 5; j++) {
+            TurnMeasure t = steady_turn(ds[i], ws[j], 0.0, rb.mu_drill, true, 40.0);
+            TurnClosedForm cf = turn_closed_form_robot(&rb, ds[i], t.omega, true);
+            double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
+            print_message("  %6.3f  %5.2f  %10.4f  %11.4f  %+6.2f%%  %9.4f deg %9.4f deg %+6.2f%%  (Coulomb drilling, "
+                          "k = 0)\n", ds[i], t.omega, t.rho, cf.rho, 100.0 * er, t.lean * DEG, cf.lean * DEG, 100.0 * el);
+            assert_true(fabs(er) < 0.02 && fabs(el) < 0.02);
+            worst = fmax(worst, fmax(fabs(er), fabs(el)));
+        }
     }
     print_message("  worst difference over the grid: %.2f %%\n", 100.0 * worst);
     /* the two regimes: at low speed the lean sets the radius (rho -> R (1 + k) S / (m_t d), no
@@ -380,7 +451,7 @@ static void test_turn_from_straight_start(void **state)
     const double ws[] = {1.0, 2.0, 4.0, 8.0};
     print_message("from a straight start, d = 0.01 m, 40 s:\n");
     for (int j = 0; j < 4; j++) {
-        TurnMeasure t = steady_turn(0.01, ws[j], 0.0, false, 40.0);
+        TurnMeasure t = steady_turn(0.01, ws[j], 0.0, 0.0, false, 40.0);
         TurnClosedForm cf = turn_closed_form_robot(&rb, 0.01, t.omega, false);
         double er = t.rho / cf.rho - 1.0, el = t.lean / cf.lean - 1.0;
         print_message("  omega %.2f: rho %.4f m (closed form %.4f, %+.2f%%), mean lean %.4f deg (%.4f, %+.2f%%), lean "
@@ -400,7 +471,7 @@ static void test_axle_end_turn(void **state)
     const double ws[] = {1.0, 2.0, 4.0, 8.0, 12.0};
     print_message("turner core at the left axle end (d = %.3f m), from a straight start, 30 s, no friction:\n", rb.ht_a);
     for (int j = 0; j < 5; j++) {
-        TurnMeasure t = steady_turn(rb.ht_a, ws[j], 0.0, false, 30.0);
+        TurnMeasure t = steady_turn(rb.ht_a, ws[j], 0.0, 0.0, false, 30.0);
         TurnClosedForm cf = turn_closed_form_robot(&rb, rb.ht_a, t.omega, false);
         print_message("  omega %5.2f rad/s (mean; started at %.0f): radius %.3f m, mean lean %.2f deg (swings "
                       "%.2f..%.2f); closed form %.3f m (%+.0f%%), %.2f deg (%+.0f%%)\n",
@@ -616,12 +687,18 @@ static void test_sim_hook(void **state)
     assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, -sim.robot.ht_a, NAN, err, sizeof err), 0);
     assert_int_equal(sim_set_state(&sim, "theta_dot", 4.0, err, sizeof err), 0);
     assert_int_equal(sim_set_state(&sim, "gamma_dot", -4.0, err, sizeof err), 0);
-    assert_int_equal(sim_run(&sim, 3.0, err, sizeof err), SIM_OK);
+    double lean_mean = 0.0;
+    for (int i = 0; i < 300; i++) { /* the lean nutates: its mean over the run */
+        assert_int_equal(sim_run(&sim, 0.01, err, sizeof err), SIM_OK);
+        TurnOutputs to;
+        turn_outputs(&sim.turn, &sim.robot, &to);
+        lean_mean += to.lean / 300.0;
+    }
     sim_sample(&sim, &s);
-    print_message("coupled, turner core at the right axle end, theta_dot 4: X %.3f Y %.3f m, heading %.1f deg, lean "
-                  "%.1f deg after 3 s\n",
-                  s.v[TM_XF], s.v[TM_YF], s.v[TM_HEADING] * DEG, s.v[TM_LEAN] * DEG);
-    assert_true(s.v[TM_HEADING] < -0.3 && s.v[TM_YF] < 0.0 && s.v[TM_LEAN] > 0.0);
+    print_message("coupled, turner core at the right axle end, theta_dot 4: X %.3f Y %.3f m, heading %.1f deg, mean "
+                  "lean %.1f deg over 3 s\n",
+                  s.v[TM_XF], s.v[TM_YF], s.v[TM_HEADING] * DEG, lean_mean * DEG);
+    assert_true(s.v[TM_HEADING] < -0.3 && s.v[TM_YF] < 0.0 && lean_mean > 0.0);
     assert_true(fabs(s.v[TM_HT_Y] + sim.robot.ht_a) < 1e-12);
     char line[128];
     assert_int_equal(sim_turner_command(&sim, line, sizeof line), 1);
@@ -646,12 +723,12 @@ static void test_sim_hook(void **state)
 }
 
 /* The GB offset the closed form gives for radius R at rolling rate omega (bisection, as the gait). */
-static double offset_for_radius(const Robot *rb, double R, double omega)
+static double offset_for_radius(const Robot *rb, double R, double omega, bool drilling)
 {
     double lo = 1e-4, hi = rb->ht_a;
     for (int i = 0; i < 60; i++) {
         double mid = 0.5 * (lo + hi);
-        if (fabs(turn_closed_form_robot(rb, mid, omega, false).rho) > R)
+        if (fabs(turn_closed_form_robot(rb, mid, omega, drilling).rho) > R)
             lo = mid;
         else
             hi = mid;
@@ -695,56 +772,66 @@ static RadiusWin radius_window(Sim *sim, TurnModel *own, const TurnInputs *in, d
     return (RadiusWin){.rho = len / fabs(o.heading - h0), .lean = lean / (double)n};
 }
 
-/* Why `gait turn-left radius 5` turns wider and wider (docs/gaits.md, "Why a turn needs a held
- * offset"): not the one-way coupling.  The analytic planar model, a constant drive, the turner
- * core held at the closed form's offset for 5 m: the coupled run (the planar model prescribes
- * gamma) and a standalone 3D model that integrates the forwarder core under the same torque
- * (TURN_FWD_TORQUE, it feels the lean) give the same radius, and both unwind towards a straight
- * roll at the lean that puts the centre of mass over the contact.  With no friction and no drive
- * the coupled run holds the closed form's radius. */
-static void test_driven_turn_unwinds_either_coupling(void **state)
+/* A driven turn at a held offset (docs/turning.md, "Driven turns and the contact"): the analytic
+ * planar model, a constant drive against rolling resistance, the turner core held at the offset
+ * the closed form gives for 5 m.  With the contact's Coulomb drilling friction (the default) the
+ * shell cannot spin about the vertical, the ball must turn to lean, and the radius holds: the
+ * k = 0 closed form within 10 % over 40 s.  Without drilling friction the same turn unwinds to a
+ * straight roll at the lean that puts the centre of mass over the contact, in the coupled run
+ * (the planar model prescribes gamma) and in a standalone 3D model that integrates the forwarder
+ * core under the same torque alike: the one-way coupling is not the cause. */
+static void test_driven_turn_radius(void **state)
 {
     (void)state;
     const double tau = 2.0, Rwant = 5.0;
     char err[256];
-    Sim sim;
-    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
-    sim.drive = (Drive){.kind = DRIVE_CONST, .value = tau};
-    assert_int_equal(sim_run(&sim, 15.0, err, sizeof err), SIM_OK); /* straight, steady */
-    const Robot *rb = &sim.robot;
-    double w = fabs(sim.turn.x[TS_WY]), phi = remainder(sim.q[PL_THETA] + sim.q[PL_GAMMA], 2.0 * M_PI);
-    double d = offset_for_radius(rb, Rwant, w);
-    TurnModel own = sim.turn;
-    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
-    in.tau = tau;
-    turn_place_turner(&own, rb, TURN_PATH_GB, d, true, TURN_FWD_TORQUE);
-    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
-    double tp = 0.0, to = 0.0;
-    RadiusWin p0 = radius_window(&sim, NULL, NULL, &tp, 0.0, 2.0), p1 = radius_window(&sim, NULL, NULL, &tp, 18.0, 38.0);
-    RadiusWin o0 = radius_window(&sim, &own, &in, &to, 0.0, 2.0), o1 = radius_window(&sim, &own, &in, &to, 18.0, 38.0);
-    /* the centre of mass over the contact: mt d cos a = mc r cos(phi) sin a */
-    double lean_com = -atan(rb->mt * d / (rb->mc * rb->r * cos(phi)));
-    print_message("drive %g N m, zeta %g, rolling at %.3f rad/s, core lifted %.1f deg; turner core at %.4f m (closed form "
-                  "%.1f m): radius over 0-2 s / 18-38 s: prescribed gamma %.2f / %.1f m, own forwarder core %.2f / %.1f m; "
-                  "lean over 18-38 s %.2f / %.2f deg, centre of mass over the contact at %.2f deg\n",
-                  tau, rb->zeta, w, phi * DEG, d, Rwant, p0.rho, p1.rho, o0.rho, o1.rho, p1.lean * DEG, o1.lean * DEG,
-                  lean_com * DEG);
-    assert_true(fabs(o0.rho / p0.rho - 1.0) < 0.05 && fabs(o1.rho / p1.rho - 1.0) < 0.05);
-    assert_true(p0.rho < 1.3 * Rwant && p1.rho > 5.0 * Rwant); /* starts near R, unwinds */
-    assert_true(fabs(p1.lean - lean_com) < 0.5 / DEG && fabs(o1.lean - lean_com) < 0.5 / DEG);
-    /* no friction, no drive: the coupled run holds the closed form */
-    assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
-    assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
-    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, 0.0, NAN, err, sizeof err), 0);
-    assert_int_equal(sim_set_state(&sim, "theta_dot", -w, err, sizeof err), 0);
-    assert_int_equal(sim_set_state(&sim, "gamma_dot", w, err, sizeof err), 0);
-    d = offset_for_radius(rb, Rwant, w);
-    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
-    tp = 0.0;
-    RadiusWin f = radius_window(&sim, NULL, NULL, &tp, 8.0, 38.0);
-    print_message("no friction, no drive, coupled: radius over 8-38 s %.2f m (closed form %.1f m)\n", f.rho, Rwant);
-    assert_true(fabs(f.rho / Rwant - 1.0) < 0.05);
-    sim_free(&sim);
+    for (int coulomb = 1; coulomb >= 0; coulomb--) {
+        Sim sim;
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        if (!coulomb)
+            assert_int_equal(sim_set(&sim, "mu_drill", "0", err, sizeof err), 0);
+        sim.drive = (Drive){.kind = DRIVE_CONST, .value = tau};
+        assert_int_equal(sim_run(&sim, 15.0, err, sizeof err), SIM_OK); /* straight, steady */
+        const Robot *rb = &sim.robot;
+        double w = fabs(sim.turn.x[TS_WY]), phi = remainder(sim.q[PL_THETA] + sim.q[PL_GAMMA], 2.0 * M_PI);
+        double d = offset_for_radius(rb, Rwant, w, coulomb);
+        TurnModel own = sim.turn;
+        TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
+        in.tau = tau;
+        turn_place_turner(&own, rb, TURN_PATH_GB, d, true, TURN_FWD_TORQUE);
+        assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
+        double tp = 0.0, to = 0.0;
+        RadiusWin p0 = radius_window(&sim, NULL, NULL, &tp, 0.0, 2.0), p1 = radius_window(&sim, NULL, NULL, &tp, 18.0, 38.0);
+        RadiusWin o0 = radius_window(&sim, &own, &in, &to, 0.0, 2.0), o1 = radius_window(&sim, &own, &in, &to, 18.0, 38.0);
+        /* the centre of mass over the contact: mt d cos a = mc r cos(phi) sin a */
+        double lean_com = -atan(rb->mt * d / (rb->mc * rb->r * cos(phi)));
+        print_message("%s: drive %g N m, zeta %g, rolling at %.3f rad/s, core lifted %.1f deg; turner core at %.4f m "
+                      "(closed form %.1f m): radius over 0-2 s / 18-38 s: prescribed gamma %.2f / %.2f m, own forwarder "
+                      "core %.2f / %.2f m; lean over 18-38 s %.2f / %.2f deg (centre of mass over the contact %.2f)\n",
+                      coulomb ? "Coulomb drilling friction" : "no drilling friction", tau, rb->zeta, w, phi * DEG, d,
+                      Rwant, p0.rho, p1.rho, o0.rho, o1.rho, p1.lean * DEG, o1.lean * DEG, lean_com * DEG);
+        assert_true(fabs(o0.rho / p0.rho - 1.0) < 0.05 && fabs(o1.rho / p1.rho - 1.0) < 0.05);
+        if (coulomb) {
+            assert_true(fabs(p0.rho / Rwant - 1.0) < 0.1 && fabs(p1.rho / Rwant - 1.0) < 0.1);
+        } else {
+            assert_true(p0.rho < 1.3 * Rwant && p1.rho > 5.0 * Rwant); /* starts near R, unwinds */
+            assert_true(fabs(p1.lean - lean_com) < 0.5 / DEG && fabs(o1.lean - lean_com) < 0.5 / DEG);
+            /* no rolling resistance, no drive: the coupled run holds the closed form */
+            assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+            assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, 0.0, NAN, err, sizeof err), 0);
+            assert_int_equal(sim_set_state(&sim, "theta_dot", -w, err, sizeof err), 0);
+            assert_int_equal(sim_set_state(&sim, "gamma_dot", w, err, sizeof err), 0);
+            d = offset_for_radius(rb, Rwant, w, false);
+            assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
+            tp = 0.0;
+            RadiusWin f = radius_window(&sim, NULL, NULL, &tp, 8.0, 38.0);
+            print_message("no drilling friction, no rolling resistance, no drive, coupled: radius over 8-38 s %.2f m "
+                          "(closed form %.1f m)\n", f.rho, Rwant);
+            assert_true(fabs(f.rho / Rwant - 1.0) < 0.05);
+        }
+        sim_free(&sim);
+    }
 }
 
 /* The adaptive integrator and RK4 agree on a turning run. */
@@ -775,6 +862,7 @@ int main(void)
         cmocka_unit_test(test_planar_limit),
         cmocka_unit_test(test_energy_conserved),
         cmocka_unit_test(test_power_balance),
+        cmocka_unit_test(test_coulomb_drilling),
         cmocka_unit_test(test_straight_when_centred),
         cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_closed_form_reference),
@@ -782,7 +870,7 @@ int main(void)
         cmocka_unit_test(test_turn_from_straight_start),
         cmocka_unit_test(test_axle_end_turn),
         cmocka_unit_test(test_prescribed_matches_torque),
-        cmocka_unit_test(test_driven_turn_unwinds_either_coupling),
+        cmocka_unit_test(test_driven_turn_radius),
         cmocka_unit_test(test_ht_geometry),
         cmocka_unit_test(test_dams_ends_junctions),
         cmocka_unit_test(test_sim_hook),
