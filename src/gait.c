@@ -694,6 +694,10 @@ void gait_fill(const Sim *sim, TmSample *s)
     s->v[TM_GAIT] = st.index;
     s->v[TM_GAIT_STEP] = st.def ? st.state + 1 : 0;
     s->v[TM_MODE] = st.mode;
+    GaitTurnStatus ts;
+    gait_turn_status(sim, &ts);
+    s->v[TM_TGAIT] = ts.index;
+    s->v[TM_TGAIT_STEP] = ts.name ? ts.step_index + 1 : 0;
 }
 
 static const char *exit_text(const GaitState *st, bool mirror, char *buf, size_t bufsz)

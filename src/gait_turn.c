@@ -30,6 +30,24 @@
 #endif
 #define TG_CTL_DT 0.05   /* s between the heading controller's dam moves */
 #define TG_DAM_GRID 0.002 /* m: the dams' spacing along the GB */
+/* Angular locomotion (docs/gaits.md): the HT ports' pressure range, kPa; the legs' braking (the
+ * share of the push the brake profile plans with, the speed it arrives at, m/s, the speed error
+ * that gets the full push, m/s); the aim, deg; the most moves. */
+#define TG_ANG_KPA_MIN 5.0  /* `push P` */
+#define TG_ANG_KPA_MAX 250.0
+#define TG_ANG_BRAKE 0.6
+#define TG_ANG_V_END 0.05
+#define TG_ANG_V_BAND 0.05
+#define TG_ANG_TOL 0.6
+#define TG_ANG_MOVES 12
+#ifndef TG_ANG_REST
+#define TG_ANG_REST 0.003 /* rad/s: at rest, the gyros below it */
+#endif
+#ifndef TG_ANG_REST_T
+#define TG_ANG_REST_T 0.5 /* s, for this long */
+#endif
+#define ANG_TABLE_PUSH 30.0, 35.0, 40.0, 50.0, 60.0, 80.0, 100.0, 120.0, 150.0, 200.0, 250.0 /* kPa */
+#define ANG_TABLE_SIZE 60.39, 55.57, 52.16, 48.11, 45.35, 42.36, 40.76, 39.73, 38.62, 37.60, 36.92 /* deg */
 
 typedef enum { TG_TURN_L, TG_TURN_R, TG_HEADING, TG_ANGULAR, TG_SLIDE_L, TG_SLIDE_R } TgKind;
 
@@ -64,14 +82,14 @@ static const TgStep heading_steps[] = {
      "reached when |e| < 1 deg for 2 s; the loop keeps running (back to Step 2 if |e| > 3 deg)"},
 };
 static const TgStep angular_steps[] = {
-    {"case a: initial gesture (at rest)", "until the IMU reads |rate| and |gyro| below 0.05 rad/s"},
+    {"case a: at rest; plan the next move", "until the IMU's gyros read rest (below 0.01 rad/s, yaw below 0.005) "
+                                            "for 0.3 s; then done, or the next move's size and push"},
     {"case b: turner core to the axle end along the GB",
-     "TP1 or TP2 pushes it; the GB end stops it (the ball leans to that side)"},
-    {"case b: the core round MM-front to the other axle end",
-     "the junction gate turns it into the MM, TP3 pushes it round: the shell turns the other way (H_z = 0)"},
+     "the HT ports push it, braking on the HT's core sensor to arrive slowly; the GB end stops it"},
+    {"case b: the core round an MM half to the other axle end",
+     "the junction gate turns it into the MM (front and back halves alternate); pushed and braked the same way: "
+     "the shell turns the other way (the drilling friction slips)"},
     {"case c: the core back to C along the GB", "the gate turns it into the GB; a dam at C stops it"},
-    {"settle: wait for rest, then the next 45-degree move",
-     "until |gyro| < 0.02 rad/s and |rate| < 0.05 rad/s for 0.3 s, or 4 s"},
 };
 static const TgStep slide_steps[] = {
     {"Step 1: initialize (at rest, turner core at C)", "until the IMU reads rest"},
@@ -94,12 +112,15 @@ static const char heading_algo[] =
     "levels off (a centred core lets the ball drift back), so holding a heading keeps an offset.";
 static const char angular_algo[] =
     "Thesis ch. 2.2.3, angular locomotion (Fig 2.6), our reading: the shell on its own, no forward\n"
-    "gait.  Per 45-degree move: the turner core goes along the GB to an axle end (b), through the\n"
-    "junction round MM-front to the other axle end (b), and back along the GB to C (c).  With no\n"
-    "drilling friction the vertical angular momentum stays 0, so the shell turns against the\n"
-    "core's sweep round the vertical (it starts at the axle end on the turn's side); the GB legs\n"
-    "are radial and sweep nothing.  Moves repeat\n"
-    "until the gyro's heading change is within half a move of the asked one.";
+    "gait.  A move: the turner core goes along the GB to an axle end (b), through the junction\n"
+    "round one MM half to the other axle end (b), and back along the GB to C (c).  The sweep round\n"
+    "the vertical is fast, so the contact's drilling friction slips and the shell turns against\n"
+    "it (about 45 degrees a move); the GB legs are radial and sweep nothing; once the core rests\n"
+    "at C the drilling friction stops what spin is left.  The ports' push sets a move's size (a\n"
+    "harder push, less wobble, a smaller turn): each move's push comes from the turn still to go,\n"
+    "through a table of move size against push that the gait corrects after every move from what\n"
+    "the IMU measured.  Less than one move's worth left: a move back, then a larger one forward.\n"
+    "Done within 0.5 degree of the asked change (by the integrated gyro).";
 static const char slide_algo[] =
     "Thesis ch. 2.2.4, slide locomotion (Fig 2.7): Step 1 initialize; Step 2 the turner core\n"
     "passes through the GB to that side; Step 3 it reaches the end of the TT and is held there.\n"
@@ -135,6 +156,15 @@ typedef struct TgRun {
     double t_ctl, t_ok;
     double integ; /* rad s: the heading loop's integral */
     int moves, nmoves, dir;
+    /* angular locomotion: the move that runs, and what the moves so far taught */
+    double kpa_fixed;  /* the HT ports' pressure for every move, kPa; 0: the gait picks each move's */
+    double mv_kpa;     /* this move's, kPa */
+    double mv_size;    /* deg, what the corrected table expects of it (signed: the shell's turn) */
+    double mv_psi0;    /* rad, IMU heading at the move's start */
+    double bias[2];    /* deg, measured minus tabled size, the last move on each MM half */
+    bool biased[2];    /* that half has moved */
+    int mv_sense, mv_half, mv_start; /* +1: the shell turns left; 0 front, 1 back; the side it starts at */
+    double leg_s;      /* the HT core sensor's last reading (NAN: none yet this leg) */
     bool done;
     char last[256];
 } TgRun;
@@ -179,6 +209,13 @@ double gait_turn_gyro(const Sim *sim)
     return o.yaw_rate;
 }
 
+/* The IMU's three gyros: how fast the shell turns, whatever the axis, rad/s. */
+static double gyro_norm(const Sim *sim)
+{
+    const double *w = sim->turn.x + TS_WX;
+    return sim->cfg.turning ? sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) : 0.0;
+}
+
 /* ---- actuators: the HT's ports push the core along a path, a dam (or a GB end) stops it ---- */
 
 static void push_gb(Sim *sim, double sign, double dam)
@@ -203,6 +240,12 @@ static void core_to(Sim *sim, TgRun *r, double y)
 static bool core_stopped(const Sim *sim)
 {
     return sim->turn.caught;
+}
+
+/* The cross-section a port's pressure acts on: the core's. */
+static double ang_port_area(const Robot *rb)
+{
+    return M_PI * rb->rc * rb->rc;
 }
 
 static void enter(Sim *sim, TgRun *r, int step)
@@ -230,7 +273,7 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
         snprintf(err, errsz, "gait %s: needs the 3D turning model (`set turning on`)", d->name);
         return -1;
     }
-    double radius = 0.0, deg = NAN;
+    double radius = 0.0, deg = NAN, push_kpa = 0.0;
     if (d->kind == TG_TURN_L || d->kind == TG_TURN_R) {
         if (argc == 3 && strcmp(argv[1], "radius") == 0) {
             char *end;
@@ -245,13 +288,22 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
         }
     } else if (d->kind == TG_HEADING || d->kind == TG_ANGULAR) {
         char *end = NULL;
-        if (argc == 2)
+        if (argc >= 2)
             deg = strtod(argv[1], &end);
-        if (argc != 2 || *end || !isfinite(deg) || fabs(deg) > (d->kind == TG_ANGULAR ? 360.0 : 1e5)) {
-            snprintf(err, errsz, "usage: gait %s DEG  (%s)", d->name,
+        bool with_push = d->kind == TG_ANGULAR && argc == 4 && strcmp(argv[2], "push") == 0;
+        if ((argc != 2 && !with_push) || *end || !isfinite(deg) || fabs(deg) > (d->kind == TG_ANGULAR ? 360.0 : 1e5)) {
+            snprintf(err, errsz, "usage: gait %s DEG%s  (%s)", d->name, d->kind == TG_ANGULAR ? " [push KPA]" : "",
                      d->kind == TG_ANGULAR ? "a heading change, |DEG| <= 360, + to the left"
                                            : "an absolute heading on the IMU, deg, + to the left");
             return -1;
+        }
+        if (with_push) {
+            push_kpa = strtod(argv[3], &end);
+            if (*end || !(push_kpa >= TG_ANG_KPA_MIN && push_kpa <= TG_ANG_KPA_MAX)) {
+                snprintf(err, errsz, "gait angular: push %s is not a pressure in [%g, %g] kPa", argv[3],
+                         TG_ANG_KPA_MIN, TG_ANG_KPA_MAX);
+                return -1;
+            }
         }
     } else if (argc != 1) {
         snprintf(err, errsz, "usage: gait %s", d->name);
@@ -294,8 +346,12 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
     r->t_ctl = -1.0;
     r->integ = 0.0;
     r->moves = 0;
-    r->nmoves = d->kind == TG_ANGULAR ? (int)fmax(1.0, (double)lround(fabs(deg) / 45.0)) : 0;
+    r->nmoves = 0;
     r->dir = d->kind == TG_ANGULAR ? (deg >= 0.0 ? 1 : -1) : 0;
+    r->kpa_fixed = push_kpa;
+    r->bias[0] = r->bias[1] = 0.0;
+    r->biased[0] = r->biased[1] = false;
+    r->mv_half = 1; /* the first move sweeps the front half */
     r->done = false;
     r->last[0] = '\0';
     enter(sim, r, 0);
@@ -351,6 +407,160 @@ static void heading_loop(Sim *sim, TgRun *r, double err, double gyro)
     d = TG_DAM_GRID * round(d / TG_DAM_GRID);
     r->offset = d;
     core_to(sim, r, d);
+}
+
+/* ---- angular locomotion ------------------------------------------------------------------ */
+
+/* A move's size (deg, the shell's turn once at rest again) against the HT ports' pressure (kPa,
+ * on the core's cross-section), measured with `gait angular D push P` on the default robot in `model tubes`
+ * (docs/gaits.md, "Angular locomotion"); the size falls as the push grows. */
+static const double ang_push[] = {ANG_TABLE_PUSH};
+static const double ang_size[] = {ANG_TABLE_SIZE};
+#define ANG_N NS(ang_push)
+
+static double ang_size_of(double push)
+{
+    if (push <= ang_push[0])
+        return ang_size[0];
+    for (int i = 1; i < ANG_N; i++)
+        if (push <= ang_push[i]) {
+            double f = (push - ang_push[i - 1]) / (ang_push[i] - ang_push[i - 1]);
+            return ang_size[i - 1] + f * (ang_size[i] - ang_size[i - 1]);
+        }
+    return ang_size[ANG_N - 1];
+}
+
+static double ang_kpa_of(double size)
+{
+    if (size >= ang_size[0])
+        return ang_push[0];
+    for (int i = 1; i < ANG_N; i++)
+        if (size >= ang_size[i]) {
+            double f = (size - ang_size[i - 1]) / (ang_size[i] - ang_size[i - 1]);
+            return ang_push[i - 1] + f * (ang_push[i] - ang_push[i - 1]);
+        }
+    return ang_push[ANG_N - 1];
+}
+
+/* The HT's core sensor: the path the turner core is on and its coordinate there (MM arc length
+ * or GB y, m). */
+static double ht_sensor(const Sim *sim, TurnPath *path)
+{
+    TurnOutputs o;
+    turn_outputs(&sim->turn, &sim->robot, &o);
+    *path = (TurnPath)o.ht_path;
+    return o.ht_s;
+}
+
+/* One tick of a leg: push the core along `path` (sense +1 or -1 in its coordinate) towards
+ * `target`, at up to `push` N/kg, braking on the core sensor so that it arrives at a walking
+ * pace.  While the core still sits at the junction on the other path it is pressed into the
+ * junction (sense `press` in that path's coordinate) so that the gate turns it.  Returns true
+ * once the stop at the target holds it. */
+static bool ang_leg(Sim *sim, TgRun *r, TurnPath path, double target, double sense, double press, double push,
+                    double ts)
+{
+    const double L = turn_ht_length(&sim->robot), dt = sim->cfg.dt;
+    TurnPath on;
+    double s = ht_sensor(sim, &on);
+    double ds = isfinite(r->leg_s) ? remainder(s - r->leg_s, L) : 0.0;
+    r->leg_s = s;
+    double v = sense * ds / dt, rem = 1.0; /* not on the path yet: full push */
+    if (on == path) {
+        rem = sense * (target - s);
+        if (path == TURN_PATH_MM)
+            rem = fmod(fmod(rem, L) + L, L);
+    }
+    double vwant = sqrt(2.0 * TG_ANG_BRAKE * push * fmax(rem, 0.0)) + TG_ANG_V_END;
+    double gain = fmin(push / TG_ANG_V_BAND, 0.5 / dt); /* full push 5 cm/s off the profile */
+    double acc = fmax(-push, fmin(push, gain * (vwant - v)));
+    char err[160];
+    double force = on == path ? sense * acc : press * push;
+    sim_turner(sim, TURNER_PUSH, path, force * sim->robot.mt, target, err, sizeof err);
+    return ts > 0.01 && on == path && core_stopped(sim);
+}
+
+/* At rest: the next move, or done.  Sizes in deg, + the shell's turn to the left. */
+static void angular_plan(Sim *sim, TgRun *r)
+{
+    double changed = (r->psi - r->psi0) * 180.0 / M_PI, target = r->target * 180.0 / M_PI, e = target - changed;
+    if (r->moves > 0) { /* what the last move taught: measured against tabled, for its half */
+        r->bias[r->mv_half] = (r->psi - r->mv_psi0) * 180.0 / M_PI * r->mv_sense - ang_size_of(r->mv_kpa);
+        r->biased[r->mv_half] = true;
+    }
+    int half = r->mv_half ^ 1; /* the halves take turns */
+    double bias = r->biased[half] ? r->bias[half] : r->bias[half ^ 1];
+    bool fixed = r->kpa_fixed > 0.0;
+    double lo = ang_size[ANG_N - 1] + bias, hi = ang_size[0] + bias; /* what a move can do */
+    double tol = fixed ? 0.5 * (ang_size_of(r->kpa_fixed) + bias) : TG_ANG_TOL;
+    if (fabs(e) <= tol || r->moves >= TG_ANG_MOVES) {
+        r->done = fabs(e) <= tol;
+        snprintf(r->last, sizeof r->last, "gait angular: %d move%s, heading change %.2f deg (IMU) of %.2f asked%s",
+                 r->moves, r->moves == 1 ? "" : "s", changed, target, r->done ? "" : "; gave up");
+        r->def = NULL;
+        return;
+    }
+    double size; /* this move's, signed */
+    if (fixed) {
+        size = copysign(ang_size_of(r->kpa_fixed) + bias, e);
+    } else if (fabs(e) >= lo) {
+        double n = ceil(fabs(e) / hi), each = fabs(e) / n;
+        size = copysign(each >= lo ? each : hi, e);
+    } else if (fabs(e) <= hi - lo) {
+        size = -copysign(lo, e); /* back first: then one move forward of |e| + lo */
+    } else {
+        size = copysign(lo, e); /* past it, then back and forward */
+    }
+    r->mv_kpa = fixed ? r->kpa_fixed : ang_kpa_of(fabs(size) - bias);
+    r->mv_size = size;
+    r->mv_half = half;
+    r->mv_sense = size > 0.0 ? 1 : -1;
+    /* the core sweeps round the vertical against the shell's turn: clockwise (seen from above)
+     * for a left turn; the front half clockwise runs from the left end to the right one */
+    r->mv_start = r->mv_sense * (r->mv_half == 0 ? 1 : -1);
+    r->mv_psi0 = r->psi;
+    r->leg_s = NAN;
+    enter(sim, r, 1);
+}
+
+static void angular_tick(Sim *sim, TgRun *r, const SensorView *v, double ts)
+{
+    const double a = sim->robot.ht_a, L = turn_ht_length(&sim->robot);
+    double start = (double)r->mv_start;
+    double push = r->mv_kpa * 1e3 * ang_port_area(&sim->robot) / sim->robot.mt; /* N/kg */
+    switch (r->step) {
+    case 0: {
+        bool rest = gyro_norm(sim) < TG_ANG_REST && fabs(v->yaw_rate) < 0.5 * TG_ANG_REST;
+        if (!rest)
+            r->t_ok = -1.0;
+        else if (r->t_ok < 0.0)
+            r->t_ok = sim->t;
+        if ((rest && sim->t - r->t_ok >= TG_ANG_REST_T - 1e-9) || ts >= 30.0)
+            angular_plan(sim, r);
+        break;
+    }
+    case 1:
+        if (ang_leg(sim, r, TURN_PATH_GB, start * a, start, start, push, ts)) {
+            r->leg_s = NAN;
+            enter(sim, r, 2);
+        }
+        break;
+    case 2:
+        if (ang_leg(sim, r, TURN_PATH_MM, -start * 0.25 * L, -(double)r->mv_sense, start, push, ts)) {
+            r->leg_s = NAN;
+            enter(sim, r, 3);
+        }
+        break;
+    case 3:
+        if (ang_leg(sim, r, TURN_PATH_GB, 0.0, start, -(double)r->mv_sense, push, ts)) {
+            char err[160];
+            sim_turner(sim, TURNER_HOLD, TURN_PATH_GB, 0.0, NAN, err, sizeof err); /* the dam holds it at C */
+            r->core_y = 0.0;
+            r->moves++;
+            enter(sim, r, 0);
+        }
+        break;
+    }
 }
 
 void gait_turn_tick(Sim *sim)
@@ -437,48 +647,9 @@ void gait_turn_tick(Sim *sim)
         }
         break;
     }
-    case TG_ANGULAR: {
-        double side = (double)r->dir; /* the core starts at the turn's side: its sweep through MM-front is then clockwise for a left turn, and the shell turns against it */
-        bool rest = fabs(v.rate) < 0.05 && fabs(v.yaw_rate) < 0.02;
-        if (r->step == 0 || r->step == 4) {
-            if (!rest)
-                r->t_ok = -1.0;
-            else if (r->t_ok < 0.0)
-                r->t_ok = sim->t;
-            if ((rest && sim->t - r->t_ok >= 0.3 - 1e-9) || ts >= 4.0) {
-                double changed = r->psi - r->psi0;
-                if (r->moves >= r->nmoves || fabs(wrap(r->target - changed)) < M_PI / 8.0) {
-                    r->done = true;
-                    snprintf(r->last, sizeof r->last,
-                             "gait angular: %d move%s, heading change %.2f deg (IMU) of %.2f asked", r->moves,
-                             r->moves == 1 ? "" : "s", changed * 180.0 / M_PI, r->target * 180.0 / M_PI);
-                    r->def = NULL;
-                    return;
-                }
-                enter(sim, r, 1);
-            }
-        } else if (r->step == 1) {
-            core_to(sim, r, side * a);
-            if (core_stopped(sim))
-                enter(sim, r, 2);
-        } else if (r->step == 2) {
-            /* into the MM at this end, round MM-front to the other end (a junction stops it) */
-            char err[160];
-            double s_to = -side * 0.25 * turn_ht_length(&sim->robot);
-            sim_turner(sim, TURNER_PUSH, TURN_PATH_MM, -side * TG_PUSH_PER_KG * sim->robot.mt, s_to, err, sizeof err);
-            if (ts > 0.01 && core_stopped(sim))
-                enter(sim, r, 3);
-        } else if (r->step == 3) {
-            r->core_y = -side * a;
-            if (sim->turn_in.path != TURN_PATH_GB)
-                push_gb(sim, side, 0.0), r->core_y = 0.0;
-            if (ts > 0.01 && core_stopped(sim)) {
-                r->moves++;
-                enter(sim, r, 4);
-            }
-        }
+    case TG_ANGULAR:
+        angular_tick(sim, r, &v, ts);
         break;
-    }
     case TG_SLIDE_L:
     case TG_SLIDE_R: {
         double side = k == TG_SLIDE_L ? 1.0 : -1.0;
@@ -512,6 +683,7 @@ void gait_turn_status(const Sim *sim, GaitTurnStatus *st)
     if (!r->def)
         return;
     st->name = r->def->name;
+    st->index = (int)(r->def - tg_defs) + 1;
     st->step_index = r->step;
     st->step = r->def->steps[r->step].name;
 }

@@ -35,6 +35,7 @@ typedef struct GaitTurnStatus {
     const char *name;   ///< the turning gait that runs, or NULL
     const char *step;   ///< its step's name
     int step_index;     ///< 0-based
+    int index;          ///< 1-based among the turning gaits (gait_turn_name(index - 1)), 0 none
     double heading_imu; ///< the gait's heading from the integrated gyro, rad (0 at the sim's reset)
     double target;      ///< heading or heading change asked, rad (heading, angular)
     double offset;      ///< turner core offset asked on the GB, m (turn, heading)

@@ -408,6 +408,7 @@ static void turning_fill(const Sim *sim, TmSample *s)
     s->v[TM_YF] = o.Y;
     s->v[TM_HEADING] = o.heading;
     s->v[TM_LEAN] = o.lean;
+    s->v[TM_DRILL] = sim->cfg.turning ? sim->turn.drill_torque : 0.0;
     s->v[TM_YAW_RATE] = o.yaw_rate;
     s->v[TM_HT_S] = o.ht_s;
     s->v[TM_HT_X] = o.ht_pos[0];

@@ -73,6 +73,10 @@ const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_GAIT] = {"gait", "", "running gait: 1-based index (gait explain), 0 none"},
     [TM_GAIT_STEP] = {"gait_step", "", "the gait's state, 1-based (gait explain lists them), 0 none"},
     [TM_MODE] = {"mode", "", "Table 2.2 row of the gait's state: 1..5 for a..e, 0 none"},
+    [TM_TGAIT] = {"tgait", "", "running turning gait: 1-based (turn-left turn-right heading angular slide-left "
+                               "slide-right), 0 none"},
+    [TM_TGAIT_STEP] = {"tgait_step", "", "the turning gait's step, 1-based (gait explain lists them), 0 none"},
+    [TM_DRILL] = {"drill", "N m", "drilling friction torque of the floor on the shell, about the vertical"},
 };
 
 int telemetry_find(const char *name)

@@ -79,6 +79,9 @@ typedef enum TmCol {
     TM_GAIT,      ///< running gait: 1-based index into gait_defs, 0 none
     TM_GAIT_STEP, ///< its state: 1-based index into the gait's states, 0 none
     TM_MODE,      ///< Table 2.2 row of that state: 1..5 for a..e, 0 none
+    TM_TGAIT,      ///< running turning gait (gait_turn.h): 1-based, 0 none
+    TM_TGAIT_STEP, ///< its step, 1-based, 0 none
+    TM_DRILL,      ///< the contact's drilling friction torque on the shell (3D model), N m
     TM_COUNT
 } TmCol;
 

@@ -837,7 +837,12 @@ int turn_step(TurnModel *m, const Robot *rb, double dt, const TurnInputs *in, ch
     double xi_before = m->x[TS_U];
     /* Coulomb drilling friction: a shell not spinning about the vertical tries to stay so; if
      * the torque that needs is beyond the limit, the step is taken again slipping. */
-    double limit = drill_limit(rb), wz0 = m->x[TS_WZ], x0[TS_N];
+    double limit = drill_limit(rb), x0[TS_N];
+    /* a spin the limit stops within this step (on the smallest inertia about the vertical) is
+     * stopped now: slipping for a whole step against it would kick the shell the other way */
+    if (limit > 0.0 && fabs(m->x[TS_WZ]) <= limit * dt / (rb->Is + rb->Ic))
+        m->x[TS_WZ] = 0.0;
+    double wz0 = m->x[TS_WZ];
     c.stuck = limit > 0.0 && wz0 == 0.0;
     c.drill_tau = -copysign(limit, wz0);
     if (c.stuck)

@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
@@ -218,25 +219,77 @@ static void test_slide(void **state)
 }
 
 /* Angular locomotion (Fig 2.6).  The claim: within 1 degree of the asked heading change and 5 cm
- * of the start.  NOT met on this model (docs/gaits.md): the turn now has the asked sign, but the
- * move leaves the shell spinning about the vertical at 0.76 rad/s (no drilling friction: nothing
- * internal can take that spin off and hold still) and its leans roll it 20-40 cm.  The test measures and
- * reports, and is skipped (not passed) while the claim fails. */
+ * of the start, the gait ending by itself (its aim reached on the IMU) with the ball at rest.
+ * Sizes from one move up to several, either sense, and small changes (a move back, then a larger
+ * one forward). */
 static void test_angular_claim(void **state)
 {
     (void)state;
-    Sim sim;
-    start(&sim);
-    tgait(&sim, "angular", "45", NULL);
-    run(&sim, 20.0);
-    TurnOutputs o = out(&sim);
-    double change = o.heading * DEG, dist = hypot(o.X, o.Y);
-    print_message("angular 45: heading change %.1f deg, %.3f m from the start, yaw rate %.3f rad/s\n", change,
-                  dist, o.yaw_rate);
-    bool met = fabs(change - 45.0) < 1.0 && dist < 0.05;
-    sim_free(&sim);
-    if (!met)
-        skip();
+    const char *asks[] = {"45", "-45", "90", "15", "-10", "180"};
+    double y45 = NAN;
+    for (size_t i = 0; i < sizeof asks / sizeof asks[0]; i++) {
+        Sim sim;
+        start(&sim);
+        tgait(&sim, "angular", asks[i], NULL);
+        double t = 0.0;
+        GaitTurnStatus st;
+        do {
+            run(&sim, 1.0);
+            t += 1.0;
+            gait_turn_status(&sim, &st);
+        } while (st.name && t < 150.0);
+        TurnOutputs o = out(&sim);
+        double want = atof(asks[i]), change = o.heading * DEG, dist = hypot(o.X, o.Y);
+        print_message("angular %4s: %d moves in %.0f s, heading change %8.3f deg (error %+.3f; IMU %+.3f), %.4f m from "
+                      "the start, yaw rate %.1e rad/s\n", asks[i], st.moves, t, change, change - want,
+                      (st.heading_imu - o.heading) * DEG, dist, o.yaw_rate);
+        assert_null(st.name);
+        assert_true(st.done);
+        assert_true(fabs(change - want) < 1.0);
+        assert_true(dist < 0.05);
+        assert_true(fabs(o.yaw_rate) < 1e-3);
+        assert_true(fabs(st.heading_imu - o.heading) * DEG < 0.2);
+        if (i == 0)
+            y45 = o.Y;
+        if (i == 1) /* the mirror image of +45 */
+            assert_true(fabs(o.Y + y45) < 1e-9 && fabs(change + 44.953) < 0.1);
+        sim_free(&sim);
+    }
+}
+
+/* A move's size falls as the HT ports' pressure grows (less wobble), the table the gait plans
+ * with; at the tube model's default 6 kPa the core is too slow: the ball leans far, rolls and the
+ * move is several times its size. */
+static void test_angular_push(void **state)
+{
+    (void)state;
+    const char *kpa[] = {"6", "30", "60", "250"};
+    double size[4];
+    for (int i = 0; i < 4; i++) {
+        Sim sim;
+        start(&sim);
+        char *argv[4] = {"angular", "40", "push", (char *)kpa[i]};
+        char err[256];
+        must(gait_turn_start(&sim, 4, argv, err, sizeof err), "gait angular push", err);
+        GaitTurnStatus st;
+        double t = 0.0;
+        do {
+            run(&sim, 0.5);
+            t += 0.5;
+            gait_turn_status(&sim, &st);
+        } while (st.moves < 1 && t < 40.0);
+        while (st.step_index == 0 && st.name && t < 60.0) { /* at rest again */
+            run(&sim, 0.1);
+            t += 0.1;
+            gait_turn_status(&sim, &st);
+        }
+        TurnOutputs o = out(&sim);
+        size[i] = o.heading * DEG;
+        print_message("one move at %3s kPa: %.2f deg, %.3f m from the start\n", kpa[i], size[i], hypot(o.X, o.Y));
+        sim_free(&sim);
+    }
+    assert_true(size[0] > 100.0);
+    assert_true(size[1] > size[2] + 10.0 && size[2] > size[3] + 5.0 && size[3] > 30.0);
 }
 
 static void quiet(void *user, OutKind kind, const char *text)
@@ -285,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_heading_90_closed_vs_open), cmocka_unit_test(test_heading_other_targets),
         cmocka_unit_test(test_turn_left_right_mirror),    cmocka_unit_test(test_turn_radius_offset),
         cmocka_unit_test(test_slide),                     cmocka_unit_test(test_angular_claim),
+        cmocka_unit_test(test_angular_push),
         cmocka_unit_test(test_syntax),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
