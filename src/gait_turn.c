@@ -29,6 +29,10 @@
 #define TG_DMAX 0.25
 #endif
 #define TG_CTL_DT 0.05   /* s between the heading controller's dam moves */
+/* `radius R`: the curvature's low-pass time constant (s, over the forward gait's ripple) and the
+ * offset correction's integral gain (per s, on the relative curvature error) */
+#define TG_RADIUS_FILTER 1.0
+#define TG_RADIUS_KI 1.0
 #define TG_DAM_GRID 0.002 /* m: the dams' spacing along the GB */
 /* Angular locomotion (docs/gaits.md): the HT ports' pressure range, kPa; the legs' braking (the
  * share of the push the brake profile plans with, the speed it arrives at, m/s, the speed error
@@ -154,7 +158,8 @@ typedef struct TgRun {
     double offset;  /* m: the core's GB offset asked now */
     double core_y;  /* m: where the gait last sent the core on the GB (its memory, not a sensor) */
     double t_ctl, t_ok;
-    double integ; /* rad s: the heading loop's integral */
+    double integ; /* rad s: the heading loop's integral; radius R: the offset's relative correction */
+    double kappa; /* 1/m: radius R, the low-passed curvature */
     int moves, nmoves, dir;
     /* angular locomotion: the move that runs, and what the moves so far taught */
     double kpa_fixed;  /* the HT ports' pressure for every move, kPa; 0: the gait picks each move's */
@@ -214,6 +219,15 @@ static double gyro_norm(const Sim *sim)
 {
     const double *w = sim->turn.x + TS_WX;
     return sim->cfg.turning ? sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) : 0.0;
+}
+
+/* The speed over the floor from the IMU's gyros and attitude: R times the shell's angular
+ * velocity about horizontal axes (rolling without slip), m/s.  (The rolling rate about the axle
+ * alone overstates it once the ball leans.) */
+static double floor_speed(const Sim *sim)
+{
+    const double *w = sim->turn.x + TS_WX;
+    return sim->robot.R * hypot(w[0], w[1]);
 }
 
 /* ---- actuators: the HT's ports push the core along a path, a dam (or a GB end) stops it ---- */
@@ -611,12 +625,28 @@ void gait_turn_tick(Sim *sim)
             if (fabs(v.rate) > 1.0)
                 enter(sim, r, 1);
         } else if (r->radius == 0.0 || r->t_ctl < 0.0 || sim->t - r->t_ctl >= TG_CTL_DT - 1e-9) {
-            /* the offset of radius R follows the IMU's rolling rate (a dam every 2 mm); open loop:
-             * a loop on the gyro's turn rate does not hold R on this model (docs/gaits.md) */
+            /* radius R: the closed form's offset for R at the IMU's rolling rate, times a
+             * correction the measured curvature (gyro yaw rate / speed, low-passed over the
+             * forward gait's ripple) integrates; a dam every 2 mm */
+            double h = r->t_ctl >= 0.0 ? sim->t - r->t_ctl : 0.0;
             r->t_ctl = sim->t;
-            double d = r->radius > 0.0 ? TG_DAM_GRID * round(offset_for_radius(sim, r->radius, fabs(v.rate)) /
-                                                             TG_DAM_GRID)
-                                       : a;
+            double d = a;
+            if (r->radius > 0.0) {
+                double speed = floor_speed(sim), kappa = speed > 0.05 ? fabs(v.yaw_rate) / speed : 0.0;
+                double f = h / (TG_RADIUS_FILTER + h);
+                r->kappa = r->step == 2 ? r->kappa + f * (kappa - r->kappa) : kappa;
+                if (r->step == 2 && r->t_ok >= 0.0 && sim->t - r->t_ok > TG_RADIUS_FILTER)
+                    r->integ = fmax(-0.8, fmin(3.0, r->integ + TG_RADIUS_KI * h * (1.0 - r->kappa * r->radius)));
+                if (r->step == 2 && r->t_ok < 0.0)
+                    r->t_ok = sim->t; /* the loop waits one filter time after the core got there */
+                d = TG_DAM_GRID * round(offset_for_radius(sim, r->radius, fabs(v.rate)) * (1.0 + r->integ) / TG_DAM_GRID);
+                if (d >= a && r->step == 2 && !r->done) { /* said once a turn */
+                    r->done = true;
+                    snprintf(r->last, sizeof r->last, "gait %s radius %g: tighter than the axle end turns at %.2f m/s",
+                             r->def->name, r->radius, floor_speed(sim));
+                }
+                d = fmin(d, a);
+            }
             r->offset = side * d;
             core_to(sim, r, side * d);
             if (r->step == 1 && core_stopped(sim))

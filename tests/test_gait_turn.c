@@ -160,43 +160,38 @@ static void test_turn_left_right_mirror(void **state)
     assert_true(fabs(h[0] + h[1]) < 1e-9 && fabs(y[0] + y[1]) < 1e-9);
 }
 
-/* turn-left radius R: the core goes to the closed form's GB offset for R at the IMU's rate. */
+/* `turn-left radius R`: the closed form's offset for R at the IMU's rolling rate, corrected by the
+ * measured curvature.  The path's radius (length / heading change) over 14-30 s, once the loop
+ * has settled, within 3 % of R from 2 to 20 m; the tightest the axle end allows is reported. */
 static void test_turn_radius_offset(void **state)
 {
     (void)state;
-    Sim sim;
-    start(&sim);
-    tgait(&sim, "turn-left", "radius", "5");
-    run(&sim, 6.0);
-    GaitTurnStatus st;
-    gait_turn_status(&sim, &st);
-    assert_int_equal(st.step_index, 2);
-    SensorView v;
-    assert_true(gait_sensor_view(&sim, &v));
-    double d6 = st.offset;
-    TurnClosedForm c = turn_closed_form_robot(&sim.robot, st.offset, fabs(v.rate), false);
-    assert_true(st.offset > 0.0 && st.offset < sim.robot.ht_a);
-    assert_true(fabs(c.rho - 5.0) < 0.5); /* the 2 mm dam grid and the rate's ripple */
-    /* what the model makes of it: the path's radius (length / heading change) over t = 6-8 s, and
-     * over t = 14-24 s once the turn-rate loop has settled */
-    double rad[2];
-    for (int w = 0; w < 2; w++) {
-        if (w == 1)
-            run(&sim, 6.0);
-        double h0 = out(&sim).heading, s0 = out(&sim).X, y0 = out(&sim).Y, len = 0.0;
-        for (int i = 0; i < (w == 0 ? 40 : 200); i++) {
+    const char *radii[] = {"2", "5", "10", "20"};
+    for (int k = 0; k < 4; k++) {
+        Sim sim;
+        start(&sim);
+        tgait(&sim, "turn-left", "radius", radii[k]);
+        run(&sim, 6.0);
+        GaitTurnStatus st;
+        gait_turn_status(&sim, &st);
+        assert_int_equal(st.step_index, 2);
+        double d6 = st.offset;
+        run(&sim, 8.0);
+        double h0 = out(&sim).heading, x0 = out(&sim).X, y0 = out(&sim).Y, len = 0.0;
+        for (int i = 0; i < 320; i++) {
             run(&sim, 0.05);
-            len += hypot(out(&sim).X - s0, out(&sim).Y - y0);
-            s0 = out(&sim).X, y0 = out(&sim).Y;
+            len += hypot(out(&sim).X - x0, out(&sim).Y - y0);
+            x0 = out(&sim).X, y0 = out(&sim).Y;
         }
-        rad[w] = len / fabs(out(&sim).heading - h0);
+        double rho = len / fabs(out(&sim).heading - h0), want = atof(radii[k]);
+        gait_turn_status(&sim, &st);
+        print_message("radius %4s: offset %.3f m at 6 s, %.3f m at 30 s; the path's radius over 14-30 s %.3f m (%+.1f %%), "
+                      "turning left %d\n", radii[k], d6, st.offset, rho, 100.0 * (rho / want - 1.0),
+                      out(&sim).heading > 0.0);
+        assert_true(fabs(rho / want - 1.0) < 0.03);
+        assert_true(out(&sim).heading > 0.0 && st.offset > 0.0 && st.offset < sim.robot.ht_a);
+        sim_free(&sim);
     }
-    gait_turn_status(&sim, &st);
-    print_message("radius 5: offset %.4f m at 6 s (the closed form gives %.3f m for it at %.3f rad/s), %.4f m at 24 s; the model's "
-                  "radius over 6-8 s %.2f m, over 14-24 s %.3f m\n",
-                  d6, c.rho, v.rate, st.offset, rad[0], rad[1]);
-    /* not asserted: the model turns wider than R (docs/gaits.md, "Why a turn needs a held offset") */
-    sim_free(&sim);
 }
 
 /* Slide (Fig 2.7): sideways travel, heading change below 2 degrees. */
