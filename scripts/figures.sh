@@ -32,6 +32,8 @@
 # open loop: its macro gets a `log` line after each `# figure-log RUN` line, OUTDIR/fig4_21_RUN.csv:
 #   fig4_21.png  the floor path X vs Y, and heading and turner core offset against time
 #   fig4_22.png  a 3D view of the path: X, Y and t, coloured by the lean
+# Angular locomotion (ch. 2.2.3) runs three times (scripts/angular.rr), `# figure-log RUN` lines:
+#   fig2_6.png   heading, the turner core's position and the floor path against time
 set -eu
 
 die() { echo "figures.sh: $*" >&2; exit 1; }
@@ -142,6 +144,22 @@ done
 echo "$out/fig4_21.txt"
 gp "$here/fig4_21.gp" "$term" "$out/fig4_21.png" "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
 gp "$here/fig4_22.gp" "$term" "$out/fig4_22.png" "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
+
+# Thesis Fig 2.6 (ch. 2.2.3): angular locomotion, three runs (scripts/angular.rr).
+macro=$here/angular.rr
+[ -r "$macro" ] || die "missing $macro"
+rm -f "$out/fig2_6_45.csv" "$out/fig2_6_m90.csv" "$out/fig2_6_15.csv"
+awk -v out="$out" '
+    { print }
+    $1 == "#" && $2 == "figure-log" { print "log " out "/fig2_6_" $3 ".csv every 0.01" }
+' "$macro" | "$bin" --headless - >"$out/fig2_6.txt" ||
+    { cat "$out/fig2_6.txt"; die "the scenario $macro failed (its messages are above); not drawing fig2_6"; }
+for run in 45 m90 15; do
+    [ -s "$out/fig2_6_$run.csv" ] || die "$macro wrote no $out/fig2_6_$run.csv"
+    echo "$out/fig2_6_$run.csv"
+done
+echo "$out/fig2_6.txt"
+gp "$here/fig2_6.gp" "$term" "$out/fig2_6.png" "$out/fig2_6_45.csv" "$out/fig2_6_m90.csv" "$out/fig2_6_15.csv"
 
 # Thesis Figs 4.18-4.20 (ch. 4.2.2): the gaits.
 for fig in fig4_18 fig4_19 fig4_20; do
