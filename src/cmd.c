@@ -832,7 +832,7 @@ const Command cmd_table[] = {
      "  gaits: forward reverse (closed loop, Table 2.2), forward-timed (open loop, the Adams run),\n"
      "         circulate (the normal method), jump, stop\n"
      "  turning (the 3D model, docs/gaits.md \"Turning gaits\"): turn-left|turn-right [radius R],\n"
-     "         heading DEG (closed loop on the IMU), angular DEG, slide-left|slide-right\n"
+     "         heading DEG (closed loop on the IMU), angular DEG [push KPA], slide-left|slide-right\n"
      "  cycles N   stop after N cycles        speed S   trim the push to hold |theta_dot| at S, rad/s\n"
      "  push P     the pushing ports' level, a valve duty in (0, 1] of p_supply / p_suction (default 1)\n"
      "  gait explain NAME   the algorithm, its states (what each sets, when it ends) and Table 2.2.\n"

@@ -86,8 +86,8 @@ static const TgStep heading_steps[] = {
      "reached when |e| < 1 deg for 2 s; the loop keeps running (back to Step 2 if |e| > 3 deg)"},
 };
 static const TgStep angular_steps[] = {
-    {"case a: at rest; plan the next move", "until the IMU's gyros read rest (below 0.01 rad/s, yaw below 0.005) "
-                                            "for 0.3 s; then done, or the next move's size and push"},
+    {"case a: at rest; plan the next move", "until the IMU's gyros read rest (below 0.003 rad/s, yaw below 0.0015) "
+                                            "for 0.5 s; then done, or the next move's size and pressure"},
     {"case b: turner core to the axle end along the GB",
      "the HT ports push it, braking on the HT's core sensor to arrive slowly; the GB end stops it"},
     {"case b: the core round an MM half to the other axle end",
@@ -124,7 +124,8 @@ static const char angular_algo[] =
     "harder push, less wobble, a smaller turn): each move's push comes from the turn still to go,\n"
     "through a table of move size against push that the gait corrects after every move from what\n"
     "the IMU measured.  Less than one move's worth left: a move back, then a larger one forward.\n"
-    "Done within 0.5 degree of the asked change (by the integrated gyro).";
+    "Done within 0.6 degree of the asked change (by the integrated gyro).  `push KPA` fixes the\n"
+    "pressure (30-250 kPa: moves of 60-37 degrees) and repeats moves while over half of one is left.";
 static const char slide_algo[] =
     "Thesis ch. 2.2.4, slide locomotion (Fig 2.7): Step 1 initialize; Step 2 the turner core\n"
     "passes through the GB to that side; Step 3 it reaches the end of the TT and is held there.\n"
@@ -262,6 +263,8 @@ static double ang_port_area(const Robot *rb)
     return M_PI * rb->rc * rb->rc;
 }
 
+static double ht_sensor(const Sim *sim, TurnPath *path);
+
 static void enter(Sim *sim, TgRun *r, int step)
 {
     r->step = step;
@@ -378,6 +381,12 @@ void gait_turn_cancel(Sim *sim)
     if (r && r->def) {
         snprintf(r->last, sizeof r->last, "gait %s: ended", r->def->name);
         r->def = NULL;
+        if (sim->turn_in.turner == TURNER_PUSH) { /* the ports close, the dams nearest the core hold it */
+            TurnPath path;
+            double s = ht_sensor(sim, &path);
+            char err[160];
+            sim_turner(sim, TURNER_HOLD, path, s, NAN, err, sizeof err);
+        }
     }
 }
 

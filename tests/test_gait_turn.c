@@ -252,6 +252,40 @@ static void test_angular_claim(void **state)
     }
 }
 
+/* `gait stop` in every step of an angular move: the ports close and the dams hold the core where
+ * it is (on its tube), nothing diverges, and the ball comes to rest. */
+static void test_angular_interrupted(void **state)
+{
+    (void)state;
+    for (int step = 1; step <= 3; step++) {
+        Sim sim;
+        start(&sim);
+        tgait(&sim, "angular", "45", NULL);
+        GaitTurnStatus st;
+        double t = 0.0;
+        do {
+            run(&sim, 0.002);
+            t += 0.002;
+            gait_turn_status(&sim, &st);
+        } while (st.name && st.step_index != step && t < 20.0);
+        assert_true(st.name && st.step_index == step);
+        run(&sim, 0.03); /* into the step */
+        gait_turn_cancel(&sim);
+        TurnOutputs o0 = out(&sim);
+        assert_int_equal(sim.turn_in.turner, TURNER_HOLD);
+        run(&sim, 30.0);
+        TurnOutputs o = out(&sim);
+        print_message("angular 45 stopped in step %d: core on %s at %.3f m (held), after 30 s heading %.2f deg, %.3f m "
+                      "from the start, lean %.1f deg, yaw rate %.1e\n", step + 1, o0.ht_path == TURN_PATH_GB ? "GB" : "MM",
+                      o0.ht_s, o.heading * DEG, hypot(o.X, o.Y), o.lean * DEG, o.yaw_rate);
+        assert_true(o.ht_path == o0.ht_path && fabs(o.ht_s - o0.ht_s) < 1e-12);
+        assert_true(fabs(o.yaw_rate) < 1e-3 && isfinite(o.X) && isfinite(o.heading));
+        gait_turn_status(&sim, &st);
+        assert_null(st.name);
+        sim_free(&sim);
+    }
+}
+
 /* A move's size falls as the HT ports' pressure grows (less wobble), the table the gait plans
  * with; at the tube model's default 6 kPa the core is too slow: the ball leans far, rolls and the
  * move is several times its size. */
@@ -334,6 +368,7 @@ int main(void)
         cmocka_unit_test(test_turn_left_right_mirror),    cmocka_unit_test(test_turn_radius_offset),
         cmocka_unit_test(test_slide),                     cmocka_unit_test(test_angular_claim),
         cmocka_unit_test(test_angular_push),
+        cmocka_unit_test(test_angular_interrupted),
         cmocka_unit_test(test_syntax),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
