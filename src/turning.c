@@ -282,29 +282,30 @@ static inline void sym3_solve(const double *M, const double b[3], double y[3])
 /* Solves M nu' = f for the unknown accelerations only: the known ones (prescribed forwarder core,
  * held turner core) move to the right-hand side.  M is the omega block bordered by the gamma and
  * xi rows, which do not couple with each other (M[G][U] = 0), so a 3x3 solve and a Schur
- * complement of at most 2x2 do it.  On return f holds all five accelerations. */
-static void solve_unknowns(const TurnCtx *c, double *M, double *f, double gdd)
+ * complement of at most 2x2 do it.  On return f holds all five accelerations.  If f2 is not
+ * NULL it is solved too, with the same M and the known accelerations 0 (the stuck drilling
+ * friction's unit torque), reusing the factors. */
+static void solve_unknowns(const TurnCtx *c, const double *M, double *f, double gdd, double *f2)
 {
     if (c->fwd_known) {
         for (int i = 0; i < 3; i++)
             f[i] -= M[i * NU + NU_G] * gdd;
         f[NU_G] = gdd;
+        if (f2)
+            f2[NU_G] = 0.0;
     }
-    if (c->turner_fixed)
+    if (c->turner_fixed) {
         f[NU_U] = 0.0;
+        if (f2)
+            f2[NU_U] = 0.0;
+    }
     int extra[2], k = 0;
     if (!c->fwd_known)
         extra[k++] = NU_G;
     if (!c->turner_fixed)
         extra[k++] = NU_U;
-    double y0[3], col[2][3];
-    sym3_solve(M, f, y0); /* A^-1 f1 */
-    if (k == 0) {
-        f[0] = y0[0], f[1] = y0[1], f[2] = y0[2];
-        return;
-    }
-    /* S x2 = f2 - B^T A^-1 f1 with S = C - B^T A^-1 B;  then x1 = A^-1 f1 - A^-1 B x2 */
-    double S[2][2], r[2];
+    /* S = C - B^T A^-1 B (at most 2x2) from the columns A^-1 B */
+    double col[2][3], S[2][2];
     for (int p = 0; p < k; p++) {
         int j = extra[p];
         double bj[3] = {M[j * NU], M[j * NU + 1], M[j * NU + 2]};
@@ -312,27 +313,34 @@ static void solve_unknowns(const TurnCtx *c, double *M, double *f, double gdd)
     }
     for (int p = 0; p < k; p++) {
         int j = extra[p];
-        r[p] = f[j] - (M[j * NU] * y0[0] + M[j * NU + 1] * y0[1] + M[j * NU + 2] * y0[2]);
         for (int q = 0; q < k; q++)
             S[p][q] = (p == q ? M[j * NU + j] : 0.0) -
                       (M[j * NU] * col[q][0] + M[j * NU + 1] * col[q][1] + M[j * NU + 2] * col[q][2]);
     }
-    double x2[2];
-    if (k == 1) {
-        x2[0] = r[0] / S[0][0];
-    } else {
-        double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
-        x2[0] = (S[1][1] * r[0] - S[0][1] * r[1]) / det;
-        x2[1] = (S[0][0] * r[1] - S[1][0] * r[0]) / det;
-    }
-    for (int i = 0; i < 3; i++) {
-        double v = y0[i];
+    for (double *rhs = f; rhs; rhs = rhs == f ? f2 : NULL) {
+        /* S x2 = f2 - B^T A^-1 f1;  then x1 = A^-1 f1 - A^-1 B x2 */
+        double y0[3], r[2], x2[2];
+        sym3_solve(M, rhs, y0); /* A^-1 f1 */
+        for (int p = 0; p < k; p++) {
+            int j = extra[p];
+            r[p] = rhs[j] - (M[j * NU] * y0[0] + M[j * NU + 1] * y0[1] + M[j * NU + 2] * y0[2]);
+        }
+        if (k == 1) {
+            x2[0] = r[0] / S[0][0];
+        } else if (k == 2) {
+            double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+            x2[0] = (S[1][1] * r[0] - S[0][1] * r[1]) / det;
+            x2[1] = (S[0][0] * r[1] - S[1][0] * r[0]) / det;
+        }
+        for (int i = 0; i < 3; i++) {
+            double v = y0[i];
+            for (int p = 0; p < k; p++)
+                v -= col[p][i] * x2[p];
+            rhs[i] = v;
+        }
         for (int p = 0; p < k; p++)
-            v -= col[p][i] * x2[p];
-        f[i] = v;
+            rhs[extra[p]] = x2[p];
     }
-    for (int p = 0; p < k; p++)
-        f[extra[p]] = x2[p];
 }
 
 static void turn_deriv(double t, const double *x, double *dx, void *vctx)
@@ -345,8 +353,7 @@ static void turn_deriv(double t, const double *x, double *dx, void *vctx)
     if (c->stuck) {
         /* omega_z' = 0: the drilling torque lam on the shell is the unknown of the z row */
         double e[NU] = {0, 0, 1.0, 0, 0};
-        solve_unknowns(c, M, f, k.gdd); /* reads M only */
-        solve_unknowns(c, M, e, 0.0);
+        solve_unknowns(c, M, f, k.gdd, e);
         double lam = -f[2] / e[2];
         for (int i = 0; i < NU; i++)
             f[i] += lam * e[i];
@@ -355,7 +362,7 @@ static void turn_deriv(double t, const double *x, double *dx, void *vctx)
             c->stuck_tau0 = lam;
     } else {
         f[2] += c->drill_tau;
-        solve_unknowns(c, M, f, k.gdd);
+        solve_unknowns(c, M, f, k.gdd, NULL);
     }
 
     const double *q = x + TS_QW, *w = k.w;
@@ -714,7 +721,7 @@ static double end_stop_force(const TurnModel *m, const Robot *rb, const TurnInpu
     mass_and_forces(&c, &k, M, f);
     memcpy(Mc, M, sizeof M);
     double fu = f[NU_U];
-    solve_unknowns(&c, Mc, f, k.gdd);
+    solve_unknowns(&c, Mc, f, k.gdd, NULL);
     double lam = -fu;
     for (int j = 0; j < NU_U; j++)
         lam += M[NU_U * NU + j] * f[j];
