@@ -65,6 +65,14 @@ static TurnOutputs out(const Sim *sim)
     return o;
 }
 
+/* Runs dt seconds, counts them into *t and reads the turning gait's status. */
+static void advance(Sim *sim, double dt, double *t, GaitTurnStatus *st)
+{
+    run(sim, dt);
+    *t += dt;
+    gait_turn_status(sim, st);
+}
+
 /* 6 s forward, then `gait heading DEG` for 34 s: the final error and the worst over the last 10 s. */
 static void heading_run(double target_deg, double *final_err, double *worst_late, double *imu_err)
 {
@@ -228,11 +236,9 @@ static void test_angular_claim(void **state)
         tgait(&sim, "angular", asks[i], NULL);
         double t = 0.0;
         GaitTurnStatus st;
-        do {
-            run(&sim, 1.0);
-            t += 1.0;
-            gait_turn_status(&sim, &st);
-        } while (st.name && t < 150.0);
+        do
+            advance(&sim, 1.0, &t, &st);
+        while (st.name && t < 150.0);
         TurnOutputs o = out(&sim);
         double want = atof(asks[i]), change = o.heading * DEG, dist = hypot(o.X, o.Y);
         print_message("angular %4s: %d moves in %.0f s, heading change %8.3f deg (error %+.3f; IMU %+.3f), %.4f m from "
@@ -263,11 +269,9 @@ static void test_angular_interrupted(void **state)
         tgait(&sim, "angular", "45", NULL);
         GaitTurnStatus st;
         double t = 0.0;
-        do {
-            run(&sim, 0.002);
-            t += 0.002;
-            gait_turn_status(&sim, &st);
-        } while (st.name && st.step_index != step && t < 20.0);
+        do
+            advance(&sim, 0.002, &t, &st);
+        while (st.name && st.step_index != step && t < 20.0);
         assert_true(st.name && st.step_index == step);
         run(&sim, 0.03); /* into the step */
         gait_turn_cancel(&sim);
@@ -302,16 +306,11 @@ static void test_angular_push(void **state)
         must(gait_turn_start(&sim, 4, argv, err, sizeof err), "gait angular push", err);
         GaitTurnStatus st;
         double t = 0.0;
-        do {
-            run(&sim, 0.5);
-            t += 0.5;
-            gait_turn_status(&sim, &st);
-        } while (st.moves < 1 && t < 40.0);
-        while (st.step_index == 0 && st.name && t < 60.0) { /* at rest again */
-            run(&sim, 0.1);
-            t += 0.1;
-            gait_turn_status(&sim, &st);
-        }
+        do
+            advance(&sim, 0.5, &t, &st);
+        while (st.moves < 1 && t < 40.0);
+        while (st.step_index == 0 && st.name && t < 60.0) /* at rest again */
+            advance(&sim, 0.1, &t, &st);
         TurnOutputs o = out(&sim);
         size[i] = o.heading * DEG;
         print_message("one move at %3s kPa: %.2f deg, %.3f m from the start\n", kpa[i], size[i], hypot(o.X, o.Y));
