@@ -61,6 +61,20 @@ wait_num() {
     done
     return 1
 }
+now_s() { date +%s.%N; }
+# sim_t: the simulated time on the status line; resumed_t: the t of the "resumed ..." message
+sim_t() { printf '%s\n' "$1" | sed -n 's/^ rollroller .* t \([0-9.]*\) s .*/\1/p' | head -1; }
+resumed_t() { printf '%s\n' "$1" | sed -n 's/.*resumed after [0-9.]* s suspended; the clock goes on from t = \([0-9.]*\) s.*/\1/p' | tail -1; }
+# wait_t_above SESSION T DT [SECONDS]: polls until the status line's t exceeds T + DT
+wait_t_above() {
+    local n=$(( ${4:-5} * 20 )) t
+    while [ "$n" -gt 0 ]; do
+        t=$(sim_t "$(screen "$1")")
+        [ -n "$t" ] && awk -v a="$t" -v b="$2" -v d="$3" 'BEGIN { exit !(a > b + d) }' && return 0
+        sleep 0.05; n=$((n - 1))
+    done
+    return 1
+}
 typeline() { tm send-keys -t "$S" ':'; tm send-keys -t "$S" -l -- "$1"; tm send-keys -t "$S" Enter; }
 # start SESSION COLS ROWS [ENV...]: the dashboard in a shell that saves stty before and after, its
 # pid in $T/SESSION/pid, its exit status in $T/SESSION/rc and its stderr in $T/SESSION/stderr
@@ -151,6 +165,28 @@ if wait_gone "$S" 'too small' 5 && wait_for "$S" 'cross-section' 3 && wait_for "
     pass "back to 100x30 redraws the dashboard"
 else fail "back to 100x30 redraws the dashboard" "$(screen "$S")"; fi
 
+# the floor panel (and the canvas under it) with absurd positions, and a 1x1 terminal: frames
+# go on (the clock moves, a typed line answers) instead of hanging or drawing garbage
+typeline 'set turning off'
+typeline 'state theta 1e6'
+typeline 'state theta -1e6'
+if wait_for "$S" 'X -3[56][0-9]{4}\.[0-9]{2} Y \+0\.00 m' 3 && wait_t_above "$S" "$(sim_t "$(screen "$S")")" 0.2 3; then
+    pass "floor: a path 720 km long draws, and the clock runs on"
+else fail "floor: a path 720 km long draws, and the clock runs on" "$(screen "$S")"; fi
+typeline 'set turning on'
+typeline 'state theta_dot 1e6'
+typeline 'echo still answering'
+if wait_for "$S" '^ still answering' 3; then pass "floor: a diverging model (inf, nan positions) draws, and a typed line still answers"
+else fail "floor: a diverging model (inf, nan positions) draws, and a typed line still answers" "$(screen "$S")"; fi
+tm resize-window -t "$S" -x 1 -y 1
+typeline 'echo at 1x1'
+sleep 0.2 # a few frames at 1x1: nothing to read back there
+tm resize-window -t "$S" -x 100 -y 30
+if wait_for "$S" 'floor, from above' 5 && wait_for "$S" '^ at 1x1' 2; then pass "a 1x1 terminal, then back to 100x30: it redraws, the line typed at 1x1 ran"
+else fail "a 1x1 terminal, then back to 100x30: it redraws, the line typed at 1x1 ran" "$(screen "$S")"; fi
+typeline 'reset all'
+typeline 'pause off'
+
 # play: each scenario macro ends in the same state as --headless
 macros=$(ls scripts/*.rr 2>/dev/null)
 if [ -z "$macros" ]; then
@@ -205,6 +241,141 @@ if wait_file "$T/$S/stty.after" 5; then
     else fail "q leaves the terminal sane (stty -g unchanged)" "$(cat "$T/$S/stty.before") / $(cat "$T/$S/stty.after")"; fi
     if [ -s "$T/$S/stderr" ]; then fail "nothing on stderr" "$(head -20 "$T/$S/stderr")"; else pass "nothing on stderr"; fi
 else fail "q quits" "$(screen "$S")"; fi
+
+# ---- job control: ^Z to the shell, fg back ---------------------------------------------------
+# The dashboard under an interactive dash (job control on).  Unlike bash, dash does not put back
+# the tty modes of a job that stops, so `stty -g` typed there shows what the dashboard left.
+# Timings are measured around each step (no result rests on a fixed sleep): the simulated time may
+# advance at most by the wall time the dashboard can have run, never by the time it was stopped.
+wait_prompt() {
+    local n=$(( ${2:-5} * 20 ))
+    while [ "$n" -gt 0 ]; do
+        screen "$1" | grep -v '^ *$' | tail -1 | grep -qE '^rrsh\$ ?$' && return 0
+        sleep 0.05; n=$((n - 1))
+    done
+    return 1
+}
+# wait_stopped SESSION [SECONDS]: the shell's last lines say the job stopped, then prompt
+wait_stopped() {
+    local n=$(( ${2:-5} * 20 ))
+    while [ "$n" -gt 0 ]; do
+        tm capture-pane -p -J -t "$1" 2>/dev/null | grep -v '^ *$' | tail -2 | tr '\n' '|' |
+            grep -qE '^\[1\] [+] Stopped[^|]*[|]rrsh\$ *[|]$' && return 0
+        sleep 0.05; n=$((n - 1))
+    done
+    return 1
+}
+J=jobs
+if command -v dash >/dev/null 2>&1; then
+    d="$T/$J"; mkdir -p "$d"
+    S_main=$S; S=$J
+    tm new-session -d -s "$J" -x 100 -y 30 \
+        "cd '$TOP' && exec env XDG_STATE_HOME='$T/state' LANG=C.UTF-8 LC_ALL=C.UTF-8 ENV= PS1='rrsh\$ ' dash -i"
+    wait_prompt "$J" 5
+    tm send-keys -t "$J" -l "stty -g > '$d/stty.before'"; tm send-keys -t "$J" Enter
+    wait_file "$d/stty.before" 5
+    printf 'echo $$ > "%s/pid"\nexec "%s" 2> "%s/stderr"\n' "$d" "$BIN" "$d" > "$d/run"
+    tm send-keys -t "$J" -l "sh '$d/run'"; tm send-keys -t "$J" Enter
+    if wait_for "$J" 'numbers' 10 && wait_for "$J" 'rollroller .* t [0-9.]+ s' 3; then
+        tm send-keys -t "$J" Down
+        wait_num theta_dot 'v < -0.05' 5
+        w0=$(now_s); t0=$(sim_t "$(screen "$J")")
+        tm send-keys -t "$J" C-z
+        if wait_stopped "$J" 5 && ! screen "$J" | grep -q 'numbers'; then
+            w1=$(now_s)
+            pass "^Z: the dashboard stops and the shell's prompt shows"
+            rm -f "$d/stty.during"
+            tm send-keys -t "$J" -l "stty -g > '$d/stty.during'"; tm send-keys -t "$J" Enter
+            if wait_file "$d/stty.during" 3 && cmp -s "$d/stty.before" "$d/stty.during"; then
+                pass "while suspended, stty -g equals the value before the launch"
+            else fail "while suspended, stty -g equals the value before the launch" \
+                "before: $(cat "$d/stty.before")
+during: $(cat "$d/stty.during" 2>/dev/null)"; fi
+            tm resize-window -t "$J" -x 110 -y 32 # the SIGWINCH goes to the shell, not to the stopped job
+            # stay stopped for at least 1 s: a clock catching up would show it
+            rest=$(awk -v a="$w1" -v b="$(now_s)" 'BEGIN { r = 1.0 - (b - a); print (r > 0 ? r : 0) }')
+            sleep "$rest"
+            w2=$(now_s)
+            tm send-keys -t "$J" -l 'fg'; tm send-keys -t "$J" Enter
+            if wait_for "$J" 'resumed after' 5 && wait_for "$J" 'numbers' 1; then
+                scr=$(screen "$J"); w3=$(now_s)
+                missing=""
+                for p in 'cross-section' 'numbers' 'floor, from above' ' plot ' 'messages' 'theta_dot' 'zeta'; do
+                    printf '%s\n' "$scr" | grep -qF -- "$p" || missing="$missing '$p'"
+                done
+                if [ -z "$missing" ] && printf '%s\n' "$scr" | sed -n 32p | grep -q 'q quit' &&
+                   printf '%s\n' "$scr" | sed -n 1p | grep -q '^ rollroller '; then
+                    pass "fg redraws the whole dashboard, at the size set while it was stopped (110x32)"
+                else fail "fg redraws the whole dashboard, at the size set while it was stopped (110x32):${missing:- layout}" "$scr"; fi
+                t1=$(resumed_t "$scr"); t2=$(sim_t "$scr")
+                # stopped at t1, at most w1 - w0 s (and a frame) after the frame t0 was read from;
+                # since fg at most w3 - w2 s of running: not the >= 1 s it was stopped
+                if [ -n "$t0" ] && [ -n "$t1" ] && [ -n "$t2" ] && awk -v t0="$t0" -v t1="$t1" -v t2="$t2" \
+                     -v before="$(awk -v a="$w0" -v b="$w1" 'BEGIN { print b - a }')" \
+                     -v after="$(awk -v a="$w2" -v b="$w3" 'BEGIN { print b - a }')" \
+                     'BEGIN { exit !(t1 >= t0 - 0.002 && t1 - t0 <= before + 0.05 && t2 >= t1 && t2 - t1 <= after + 0.02) }'; then
+                    pass "the clock goes on from where it stopped (t $t0 -> $t2 s over $(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.1f", b - a }') s suspended)"
+                else fail "the clock goes on from where it stopped, not catching up the suspended time" \
+                    "before ^Z t0=$t0 (^Z within $(awk -v a="$w0" -v b="$w1" 'BEGIN { print b - a }') s); message t1=$t1; after fg t2=$t2 (read within $(awk -v a="$w2" -v b="$w3" 'BEGIN { print b - a }') s of fg)
+$scr"; fi
+                if wait_t_above "$J" "${t2:-0}" 0.2 3; then
+                    pass "and keeps running after fg"
+                else fail "and keeps running after fg" "$(screen "$J")"; fi
+                tm send-keys -t "$J" Up
+                if wait_num theta_dot 'v > 0.05' 8; then pass "a key works after fg: Up turns theta_dot from < 0 to > 0"
+                else fail "a key works after fg: Up turns theta_dot from < 0 to > 0" "$(screen "$J")"; fi
+            else fail "fg brings the dashboard back" "$(screen "$J")"; fi
+        else fail "^Z: the dashboard stops and the shell's prompt shows" "$(screen "$J")"; fi
+        # a half-typed command line outlives a suspension, then runs
+        tm send-keys -t "$J" ':'; tm send-keys -t "$J" -l 'set zeta 1.7'
+        wait_for "$J" '^:set zeta 1\.7' 3
+        tm send-keys -t "$J" C-z
+        if wait_stopped "$J" 5; then
+            tm send-keys -t "$J" -l 'fg'; tm send-keys -t "$J" Enter
+            if wait_for "$J" '^:set zeta 1\.7 *$' 5; then
+                tm send-keys -t "$J" Enter
+                if wait_for "$J" 'zeta 1.7 ' 3; then pass "the command line comes back from ^Z as typed, and runs"
+                else fail "the command line comes back from ^Z as typed, and runs" "$(screen "$J")"; fi
+            else fail "the command line comes back from ^Z as typed" "$(screen "$J")"; fi
+        else fail "^Z with the command line open stops the dashboard" "$(screen "$J")"; fi
+        # a SIGTSTP from outside suspends the same way
+        typeline 'messages clear'
+        child=$(cat "$d/pid" 2>/dev/null)
+        [ -n "$child" ] && kill -TSTP "$child"
+        if wait_stopped "$J" 5; then
+            tm send-keys -t "$J" -l 'fg'; tm send-keys -t "$J" Enter
+            if wait_for "$J" 'resumed after' 5 && wait_for "$J" 'floor, from above' 1; then
+                pass "kill -TSTP suspends to the shell too, and fg brings the dashboard back"
+            else fail "kill -TSTP suspends to the shell too, and fg brings the dashboard back" "$(screen "$J")"; fi
+        else fail "kill -TSTP suspends to the shell too" "$(screen "$J")"; fi
+        tm send-keys -t "$J" q
+        if wait_prompt "$J" 5; then
+            tm send-keys -t "$J" -l "echo \$? > '$d/rc'; stty -g > '$d/stty.after'"; tm send-keys -t "$J" Enter
+            if wait_file "$d/stty.after" 3 && [ "$(cat "$d/rc")" = 0 ] && cmp -s "$d/stty.before" "$d/stty.after" &&
+               [ ! -s "$d/stderr" ]; then
+                pass "after ^Z and fg, q exits 0 with the terminal as it was and nothing on stderr"
+            else fail "after ^Z and fg, q exits 0 with the terminal as it was and nothing on stderr" \
+                "rc $(cat "$d/rc" 2>/dev/null); stty $(cat "$d/stty.before") / $(cat "$d/stty.after" 2>/dev/null); stderr: $(cat "$d/stderr")"; fi
+        else fail "after ^Z and fg, q returns to the shell" "$(screen "$J")"; fi
+        # under a shell script that waits for it (as `make run` does): ^Z must stop that one too,
+        # or the shell would never get the terminal back
+        printf '"%s" 2>> "%s/stderr"\n:\n' "$BIN" "$d" > "$d/wrap"
+        tm send-keys -t "$J" -l "sh '$d/wrap'"; tm send-keys -t "$J" Enter
+        if wait_for "$J" 'numbers' 10; then
+            tm send-keys -t "$J" C-z
+            if wait_stopped "$J" 5; then
+                tm send-keys -t "$J" -l 'fg'; tm send-keys -t "$J" Enter
+                if wait_for "$J" 'resumed after' 5; then
+                    tm send-keys -t "$J" q
+                    if wait_prompt "$J" 5; then pass "under a waiting script (as make run): ^Z gives the prompt, fg and q work"
+                    else fail "under a waiting script (as make run): q returns to the shell" "$(screen "$J")"; fi
+                else fail "under a waiting script (as make run): fg brings the dashboard back" "$(screen "$J")"; fi
+            else fail "under a waiting script (as make run): ^Z gives the shell's prompt" "$(screen "$J")"; fi
+        else fail "under a waiting script (as make run): the dashboard opens" "$(screen "$J")"; fi
+    else fail "job control: the dashboard did not open under dash -i" "$(screen "$J")"; fi
+    tm kill-session -t "$J" 2>/dev/null
+    S=$S_main
+else echo "e2e SKIP  job control: dash (a shell that leaves the tty modes alone) is not installed"; fi
 
 # ---- signals and a crash restore the terminal ----------------------------------------------
 for sig in INT TERM HUP SEGV; do

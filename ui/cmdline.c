@@ -539,6 +539,26 @@ bool cmdline_is_open(void)
     return is_open;
 }
 
+/* Readline never owns the terminal here (prep/deprep are off, its output goes to /dev/null), so
+ * a stop needs neither rl_cleanup_after_signal nor rl_reset_after_signal: the line being typed,
+ * its point, mark, undo list and a half-typed key sequence are kept as they are, snapshot and
+ * restored around the stop. */
+static struct readline_state suspended_state;
+static bool suspended;
+
+void cmdline_suspend(void)
+{
+    inq_n = 0;
+    suspended = installed && rl_save_state(&suspended_state) == 0;
+}
+
+void cmdline_resume(void)
+{
+    if (suspended && installed)
+        rl_restore_state(&suspended_state);
+    suspended = false;
+}
+
 void cmdline_key(int key)
 {
     if (!is_open)

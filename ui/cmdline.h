@@ -21,6 +21,10 @@ void cmdline_open(const char *prefill);
 /// Closes it, dropping the line being edited.
 void cmdline_close(void);
 bool cmdline_is_open(void);
+/// Around a stop (^Z, SIGTSTP): saves readline's state (the line, the point, a pending key
+/// sequence) and restores it, so the command line comes back as it was.
+void cmdline_suspend(void);
+void cmdline_resume(void);
 
 /// Feeds one key from curses (wgetch codes).  Enter queues the line and closes the command line;
 /// Esc and ^C cancel it.

@@ -143,6 +143,12 @@ static double sval(const TmSample *s, int c)
     return c >= 0 ? s->v[c] : 0.0;
 }
 
+/* A small integer column (gate function, port mode, gait step); -1 for anything else. */
+static int ival(double v)
+{
+    return isfinite(v) && fabs(v) < 1e6 ? (int)lround(v) : -1;
+}
+
 /* ---- status and bottom lines ---------------------------------------------------------- */
 
 static void draw_status(Ui *ui)
@@ -229,8 +235,9 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
     int floor_y = (int)lround(cy + Rpx + 1);
     canvas_line(&cv_xsec, 0, floor_y, w - 1, floor_y, C_FLOOR);
     double span_m = w / scale;
-    long k0 = (long)floor((x - span_m) / 0.1), k1 = (long)ceil((x + span_m) / 0.1);
-    for (long k = k0; isfinite(x) && k <= k1 && k - k0 < 2000; k++) {
+    bool ticks = isfinite(x) && fabs(x) < 1e12; /* else the casts below would overflow */
+    long k0 = ticks ? (long)floor((x - span_m) / 0.1) : 0, k1 = ticks ? (long)ceil((x + span_m) / 0.1) : -1;
+    for (long k = k0; k <= k1 && k - k0 < 2000; k++) {
         double sx = cx + (k * 0.1 - x) * scale;
         if (sx < 0 || sx >= w)
             continue;
@@ -261,14 +268,14 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
         for (int i = 0; i < 4; i++) {
             double a = tn_junction_angle(i) - theta, jx = cx + rr * cos(a), jy = cy - rr * sin(a);
             if (gates[i] >= 0) {
-                int v = (int)lround(s->v[gates[i]]);
+                int v = ival(s->v[gates[i]]);
                 canvas_disc(&cv_xsec, jx, jy, 1.3, v == 1 ? C_ERROR : v == 2 ? C_OK : C_S3);
             }
             if (sens_j[i] >= 0 && s->v[sens_j[i]] > 0.5)
                 canvas_circle(&cv_xsec, jx, jy, 2.6, C_CORE);
             double b = tn_port_angle(i) - theta;
             if (ports[i] >= 0) {
-                int m = (int)lround(s->v[ports[i]]);
+                int m = ival(s->v[ports[i]]);
                 int pc = m == 0 ? C_DIM : m == 1 ? C_TUBE : m == 2 ? C_ERROR : C_S3;
                 canvas_line(&cv_xsec, cx + rr * 1.04 * cos(b), cy - rr * 1.04 * sin(b), cx + rr * 1.16 * cos(b),
                             cy - rr * 1.16 * sin(b), pc);
@@ -288,7 +295,7 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
     if (any_gate) {
         size_t n = (size_t)snprintf(line, sizeof line, "G");
         for (int i = 0; i < 4 && n < sizeof line; i++) {
-            int v = (int)lround(sval(s, gates[i]));
+            int v = ival(sval(s, gates[i]));
             int k = snprintf(line + n, sizeof line - n, " %s", gates[i] < 0 ? "-" : roman[v >= 1 && v <= 3 ? v : 0]);
             n += k > 0 ? (size_t)k : 0;
         }
@@ -297,7 +304,7 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
     if (any_port) {
         size_t n = (size_t)snprintf(line, sizeof line, "P");
         for (int i = 0; i < 4 && n < sizeof line; i++) {
-            int v = (int)lround(sval(s, ports[i]));
+            int v = ival(sval(s, ports[i]));
             char m = ports[i] < 0 ? '-' : (v >= 0 && v <= 3 ? modes[v] : '?');
             int k = snprintf(line + n, sizeof line - n, press[i] >= 0 && cw >= 26 ? " %c%.0fk" : " %c", m,
                              sval(s, press[i]) / 1000.0);
@@ -441,6 +448,9 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
             hi = fmax(hi, v);
         }
     }
+    /* a range whose span, padding and positions all stay finite */
+    lo = fmax(lo, -1e300);
+    hi = fmin(hi, 1e300);
     if (hi - lo < 1e-9) {
         hi += 1.0;
         lo -= 1.0;
@@ -451,7 +461,7 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
     int w = cv_plot.w, h = cv_plot.h;
     double zero_y = (hi - 0.0) / (hi - lo) * (h - 1);
     for (int px = 0; px < w; px += 4)
-        canvas_dot(&cv_plot, px, (int)lround(zero_y), C_DIM);
+        canvas_dotf(&cv_plot, px, zero_y, C_DIM);
     for (int k = 0; k < ui->nplot; k++) {
         int c = ui->plot_cols[k];
         double px0 = 0, py0 = 0;
@@ -465,7 +475,7 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
             if (have)
                 canvas_line(&cv_plot, px0, py0, px, py, series_color[k]);
             else
-                canvas_dot(&cv_plot, (int)lround(px), (int)lround(py), series_color[k]);
+                canvas_dotf(&cv_plot, px, py, series_color[k]);
             px0 = px;
             py0 = py;
             have = true;
@@ -486,6 +496,19 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
 
 /* ---- floor path from above -------------------------------------------------------------- */
 
+#define FLOOR_MAX_M 1e9 /* positions beyond this (a model blowing up) are left off the floor view */
+
+/* A sample's position on the floor, false when it is not a usable number. */
+static bool floor_xy(const TmSample *sm, bool planar, int cX, int cY, double *X, double *Y)
+{
+    *X = planar ? sm->v[TM_X] : sm->v[cX];
+    *Y = planar ? 0.0 : sm->v[cY];
+    return isfinite(*X) && isfinite(*Y) && fabs(*X) <= FLOOR_MAX_M && fabs(*Y) <= FLOOR_MAX_M;
+}
+
+/* Every input is read from the simulation, so nothing here may trust it: non-finite and absurd
+ * positions are skipped, screen coordinates are taken relative to the view's centre (no huge
+ * offsets cancelling), and every loop has an integer bound independent of the values. */
 static void draw_floor(Ui *ui, const TmSample *now, Rect r)
 {
     panel(r, "floor, from above");
@@ -496,51 +519,75 @@ static void draw_floor(Ui *ui, const TmSample *now, Rect r)
         return;
     canvas_reset(&cv_floor, cw, ch);
     const TmRing *ring = &ui->sim.ring;
-    double minx = 1e300, maxx = -1e300, miny = 1e300, maxy = -1e300;
-    size_t step = ring->count > 4000 ? ring->count / 4000 : 1;
-    for (size_t i = 0; i <= ring->count; i += (i == ring->count ? 1 : step)) {
-        const TmSample *sm = i < ring->count ? tm_ring_get(ring, i) : now;
-        double X = planar ? sm->v[TM_X] : sm->v[cX], Y = planar ? 0.0 : sm->v[cY];
-        if (!isfinite(X) || !isfinite(Y))
+    size_t step = ring->count > 4000 ? ring->count / 4000 : 1; /* at most ~4000 path points a frame */
+    double X, Y;
+    bool have_now = floor_xy(now, planar, cX, cY, &X, &Y);
+    /* the view: the path held and where the ball is now */
+    double minx = INFINITY, maxx = -INFINITY, miny = INFINITY, maxy = -INFINITY;
+    for (size_t i = 0; i < ring->count; i += step) {
+        double px, py;
+        if (!floor_xy(tm_ring_get(ring, i), planar, cX, cY, &px, &py))
             continue;
+        minx = fmin(minx, px), maxx = fmax(maxx, px), miny = fmin(miny, py), maxy = fmax(maxy, py);
+    }
+    if (have_now)
         minx = fmin(minx, X), maxx = fmax(maxx, X), miny = fmin(miny, Y), maxy = fmax(maxy, Y);
-        if (i == ring->count)
-            break;
-    }
-    double X = planar ? now->v[TM_X] : now->v[cX], Y = planar ? 0.0 : now->v[cY];
-    double hd = cH >= 0 ? now->v[cH] : 0.0;
-    double span = fmax(fmax(maxx - minx, maxy - miny) * 1.15, 2.0);
-    int w = cv_floor.w, h = cv_floor.h;
-    double scale = fmin((w - 2) / span, (h - 2) / span); /* dots per metre, same both ways */
+    if (!(minx <= maxx)) /* nothing usable: an empty view round the origin */
+        minx = maxx = miny = maxy = 0.0;
+    double span = fmax(fmax(maxx - minx, maxy - miny) * 1.15, 2.0); /* m, <= 2.3e9 */
+    int w = cv_floor.w, h = cv_floor.h;                              /* dots, >= 8 */
+    double scale = fmin((w - 2) / span, (h - 2) / span);             /* dots per metre, same both ways, > 0 */
     double midx = 0.5 * (minx + maxx), midy = 0.5 * (miny + maxy);
-    double ox = w / 2.0 - midx * scale, oy = h / 2.0 + midy * scale;
-    /* a 1 m grid (integer-bounded: a wild value must not stall the frame) */
-    if (isfinite(scale) && scale > 1e-6 && isfinite(midx) && isfinite(midy) && fabs(midx) < 1e9 && fabs(midy) < 1e9) {
-        double gx0 = floor(midx - w / scale), gy0 = floor(midy - h / scale);
-        int nx = (int)fmin(2.0 * w / scale + 2.0, 200.0), ny = (int)fmin(2.0 * h / scale + 2.0, 200.0);
-        for (int i = 0; i <= nx; i++)
-            for (int j = 0; j <= ny; j++)
-                canvas_dot(&cv_floor, (int)lround(ox + (gx0 + i) * scale), (int)lround(oy - (gy0 + j) * scale),
-                           C_DIM);
-    }
+#define FLOOR_SX(px) (w / 2.0 + ((px) - midx) * scale)
+#define FLOOR_SY(py) (h / 2.0 - ((py) - midy) * scale)
+    /* the grid: 1 m, or the power of ten that keeps its dots 3 or more apart */
+    double grid = 1.0;
+    for (int k = 0; k < 12 && grid * scale < 3.0; k++)
+        grid *= 10.0;
+    double gx0 = floor((midx - 0.5 * w / scale) / grid), gy0 = floor((midy - 0.5 * h / scale) / grid);
+    int nx = (int)fmin(w / (grid * scale) + 2.0, 400.0), ny = (int)fmin(h / (grid * scale) + 2.0, 400.0);
+    for (int i = 0; i <= nx; i++)
+        for (int j = 0; j <= ny; j++)
+            canvas_dotf(&cv_floor, FLOOR_SX((gx0 + i) * grid), FLOOR_SY((gy0 + j) * grid), C_DIM);
+    /* the path, oldest first, up to the ball */
     double px0 = 0, py0 = 0;
     bool have = false;
-    for (size_t i = 0; i < ring->count; i += step) {
-        const TmSample *sm = tm_ring_get(ring, i);
-        double sx = ox + (planar ? sm->v[TM_X] : sm->v[cX]) * scale;
-        double sy = oy - (planar ? 0.0 : sm->v[cY]) * scale;
-        if (have)
-            canvas_line(&cv_floor, px0, py0, sx, sy, C_FLOOR);
-        px0 = sx, py0 = sy, have = true;
+    for (size_t i = 0; i <= ring->count; i += step) {
+        double px, py;
+        bool last = i >= ring->count;
+        if (last ? !have_now : !floor_xy(tm_ring_get(ring, i), planar, cX, cY, &px, &py)) {
+            have = false; /* a gap, not a line across it */
+        } else {
+            if (last)
+                px = X, py = Y;
+            double sx = FLOOR_SX(px), sy = FLOOR_SY(py);
+            if (have)
+                canvas_line(&cv_floor, px0, py0, sx, sy, C_FLOOR);
+            px0 = sx, py0 = sy, have = true;
+        }
+        if (last)
+            break;
+        if (i + step > ring->count)
+            i = ring->count - step; /* the next pass is the ball */
     }
-    double bx = ox + X * scale, by = oy - Y * scale;
-    canvas_circle(&cv_floor, bx, by, fmax(ui->sim.robot.R * scale, 1.5), C_SHELL);
-    double len = 6.0;
-    canvas_line(&cv_floor, bx, by, bx + len * cos(hd), by - len * sin(hd), C_CORE);
+    double hd = cH >= 0 ? now->v[cH] : 0.0;
+    if (have_now) {
+        double bx = FLOOR_SX(X), by = FLOOR_SY(Y);
+        canvas_circle(&cv_floor, bx, by, fmax(ui->sim.robot.R * scale, 1.5), C_SHELL);
+        if (isfinite(hd))
+            canvas_line(&cv_floor, bx, by, bx + 6.0 * cos(hd), by - 6.0 * sin(hd), C_CORE);
+    }
+#undef FLOOR_SX
+#undef FLOOR_SY
     canvas_blit(&cv_floor, stdscr, r.y + 1, r.x + 1, ui->utf8);
-    char buf[96];
-    snprintf(buf, sizeof buf, "X %+.2f Y %+.2f m  hdg %+.1f deg  grid 1 m%s", X, Y, hd * RAD2DEG,
-             planar ? "  (planar)" : "");
+    char buf[128];
+    double Xs = planar ? now->v[TM_X] : now->v[cX], Ys = planar ? 0.0 : now->v[cY];
+    if (fabs(Xs) < 1e6 && fabs(Ys) < 1e6)
+        snprintf(buf, sizeof buf, "X %+.2f Y %+.2f m  hdg %+.1f deg  grid %g m%s", Xs, Ys, hd * RAD2DEG, grid,
+                 planar ? "  (planar)" : "");
+    else /* also nan, inf */
+        snprintf(buf, sizeof buf, "X %+.3g Y %+.3g m  hdg %+.1f deg  grid %g m%s", Xs, Ys, hd * RAD2DEG, grid,
+                 planar ? "  (planar)" : "");
     ink_on(C_DIM, 0);
     put_clip(r.y + r.h - 2, r.x + 1, cw, buf);
     ink_off(C_DIM, 0);
@@ -552,7 +599,7 @@ static void draw_gait(Ui *ui, const TmSample *s, Rect r)
 {
     (void)ui;
     panel(r, "gait");
-    int gi = (int)lround(s->v[TM_GAIT]), si = (int)lround(s->v[TM_GAIT_STEP]), m = (int)lround(s->v[TM_MODE]);
+    int gi = ival(s->v[TM_GAIT]), si = ival(s->v[TM_GAIT_STEP]), m = ival(s->v[TM_MODE]);
     int y = r.y + 1, x = r.x + 1, w = r.w - 2, bottom = r.y + r.h - 1;
     char buf[160];
     const GaitDef *d = gi >= 1 && gi <= gait_count() ? &gait_defs[gi - 1] : NULL;

@@ -540,6 +540,8 @@ static CmdStatus ui_command(CmdCtx *ctx, int argc, char **argv)
             return cmd_fail(ctx, "bind: '%s' is not a key name (a character, ^X, Up, Down, Left, Right, Space, "
                                  "Tab, Enter, Esc, Backspace, Del, Ins, Home, End, PgUp, PgDn, F1..F12)",
                             argv[1]);
+        if (key == 26)
+            return cmd_fail(ctx, "bind: ^Z suspends the dashboard to the shell (fg resumes it); it cannot be bound");
         if (argc == 2) {
             const KeyBinding *b = keys_lookup(&ui->keys, key);
             ui_messagef(ui, OUT_INFO, "%s: %s", argv[1], b ? b->command : "(not bound)");
@@ -779,6 +781,10 @@ static void handle_key(Ui *ui, int key)
 {
     if (key == KEY_RESIZE || key == ERR)
         return;
+    if (key == 26) { /* ^Z: raw mode sends no SIGTSTP; suspends from the pager and the command line too */
+        ui->suspend_req = true;
+        return;
+    }
     if (ui->pager.open) {
         int page = LINES > 8 ? LINES - 8 : 1;
         switch (key) {
@@ -811,11 +817,6 @@ static void handle_key(Ui *ui, int key)
         }
         return;
     }
-    if (key == 26) { /* ^Z: raw mode sends no SIGTSTP */
-        term_suspend();
-        ui->redraw_all = true;
-        return;
-    }
     const KeyBinding *b = keys_lookup(&ui->keys, key);
     if (b) {
         ui_run_line(ui, b->command, true);
@@ -824,6 +825,42 @@ static void handle_key(Ui *ui, int key)
     char name[32];
     keys_name(key, name, sizeof name);
     ui_messagef(ui, OUT_INFO, "key %s is not bound (? lists the keys)", name);
+}
+
+/* Job control: ^Z (SUSPEND_REQ), a SIGTSTP from outside, or the SIGCONT after a SIGSTOP we
+ * could not see coming.  Returns true when the program was stopped: the caller restarts its
+ * clocks then, so that the simulation goes on from where it was instead of catching up the
+ * time it was stopped. */
+static bool ui_job_control(Ui *ui, double last_pass)
+{
+    bool own = ui->suspend_req || term_take_suspend();
+    bool cont = term_take_continued();
+    if (!own && !cont)
+        return false;
+    double t0 = mono_s();
+    if (own) {
+        /* ^Z stands for the terminal's own ^Z: the whole process group stops (as `make run`) */
+        bool key = ui->suspend_req;
+        ui->suspend_req = false;
+        cmdline_suspend();
+        bool stopped = term_suspend(key);
+        cmdline_resume();
+        term_take_continued(); /* consumed by term_suspend */
+        ui->redraw_all = true;
+        if (!stopped) {
+            ui_message(ui, OUT_INFO, "^Z: not suspended: no job-control shell here to resume it (q quits)");
+            return false;
+        }
+        ui_messagef(ui, OUT_INFO, "resumed after %.1f s suspended; the clock goes on from t = %.3f s", mono_s() - t0,
+                    ui->sim.t);
+        return true;
+    }
+    /* SIGCONT alone: a SIGSTOP stopped us some time after the last loop pass */
+    term_resume();
+    ui->redraw_all = true;
+    ui_messagef(ui, OUT_INFO, "continued after a stop (about %.1f s); the clock goes on from t = %.3f s",
+                t0 - last_pass, ui->sim.t);
+    return true;
 }
 
 static int ui_setup(Ui *ui, const char *config, char *err, size_t errsz)
@@ -895,11 +932,20 @@ int ui_run(const char *config, double bench_s)
             ui.exit_status = 128 + sig;
             break;
         }
+        double now = mono_s();
+        if (ui_job_control(&ui, last)) {
+            /* back from a stop: the stopped wall time is not owed to the physics, and the
+             * statistics window must not count it */
+            now = last = next_frame = win_start = mono_s();
+            win_cpu = cpu_s();
+            win_draw = 0.0;
+            win_frames = 0;
+            pc = (PhysClock){0};
+        }
         if (term_take_resize()) {
             term_resize();
             ui.redraw_all = true;
         }
-        double now = mono_s();
         if (!ui.paused)
             ui.owed_s += (now - last) * ui.speed;
         last = now;
@@ -907,12 +953,15 @@ int ui_run(const char *config, double bench_s)
 
         int key;
         bool typed = false;
-        while (!ui.quit && (key = getch()) != ERR) {
+        /* keys typed after ^Z stay in the tty's input for the shell */
+        while (!ui.quit && !ui.suspend_req && (key = getch()) != ERR) {
             handle_key(&ui, key);
             typed = true;
         }
         if (ui.quit)
             break;
+        if (ui.suspend_req)
+            continue;
         if (bench_s > 0.0 && now - start >= bench_s)
             break;
 

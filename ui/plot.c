@@ -61,49 +61,70 @@ void canvas_dot(Canvas *c, int x, int y, int color)
         c->color[cell] = (unsigned char)color;
 }
 
+void canvas_dotf(Canvas *c, double x, double y, int color)
+{
+    /* also false for NaN; and lround must not see what an int cannot hold */
+    if (!(x > -1.0 && y > -1.0 && x < c->w + 1.0 && y < c->h + 1.0))
+        return;
+    canvas_dot(c, (int)lround(x), (int)lround(y), color);
+}
+
+/* False when the box [x0, x1] x [y0, y1] (MARGIN dots wider each way) misses the canvas, and
+ * for any NaN. */
+static bool box_meets(const Canvas *c, double x0, double y0, double x1, double y1, double margin)
+{
+    return fmax(x0, x1) >= -margin && fmin(x0, x1) < c->w + margin && fmax(y0, y1) >= -margin &&
+           fmin(y0, y1) < c->h + margin;
+}
+
 void canvas_line(Canvas *c, double x0, double y0, double x1, double y1, int color)
 {
     if (!isfinite(x0) || !isfinite(y0) || !isfinite(x1) || !isfinite(y1))
+        return;
+    if (!box_meets(c, x0, y0, x1, y1, 1.0))
         return;
     double dx = x1 - x0, dy = y1 - y0;
     double len = fmax(fabs(dx), fabs(dy));
     if (len > 4.0 * (c->w + c->h)) /* clip the absurd: nothing on screen is that long */
         return;
+    /* from here every point is within len of the canvas: small numbers */
     int n = (int)ceil(len);
     if (n < 1)
         n = 1;
     for (int i = 0; i <= n; i++) {
         double t = (double)i / n;
-        canvas_dot(c, (int)lround(x0 + t * dx), (int)lround(y0 + t * dy), color);
+        canvas_dotf(c, x0 + t * dx, y0 + t * dy, color);
     }
 }
 
 void canvas_circle(Canvas *c, double cx, double cy, double r, int color)
 {
-    if (!(r > 0.0) || r > 4.0 * (c->w + c->h))
+    if (!(r > 0.0) || r > 4.0 * (c->w + c->h) || !box_meets(c, cx - r, cy - r, cx + r, cy + r, 1.0))
         return;
     int n = (int)ceil(2.0 * M_PI * r * 1.5) + 8;
     for (int i = 0; i < n; i++) {
         double a = 2.0 * M_PI * i / n;
-        canvas_dot(c, (int)lround(cx + r * cos(a)), (int)lround(cy + r * sin(a)), color);
+        canvas_dotf(c, cx + r * cos(a), cy + r * sin(a), color);
     }
 }
 
 void canvas_disc(Canvas *c, double cx, double cy, double r, int color)
 {
-    if (!(r >= 0.0) || r > c->w + c->h)
+    if (!(r >= 0.0) || r > c->w + c->h || !box_meets(c, cx - r, cy - r, cx + r, cy + r, 1.0))
         return;
-    int y0 = (int)floor(cy - r), y1 = (int)ceil(cy + r);
+    /* rows and columns clipped to the canvas: the loops stay within it whatever the centre */
+    int y0 = (int)fmax(floor(cy - r), 0.0), y1 = (int)fmin(ceil(cy + r), c->h - 1.0);
     for (int y = y0; y <= y1; y++) {
         double dy = y - cy;
         double half = r * r - dy * dy;
         if (half < 0.0)
             continue;
         half = sqrt(half);
-        for (int x = (int)ceil(cx - half); x <= (int)floor(cx + half); x++)
+        int x0 = (int)fmax(ceil(cx - half), 0.0), x1 = (int)fmin(floor(cx + half), c->w - 1.0);
+        for (int x = x0; x <= x1; x++)
             canvas_dot(c, x, y, color);
     }
-    canvas_dot(c, (int)lround(cx), (int)lround(cy), color);
+    canvas_dotf(c, cx, cy, color);
 }
 
 static int popcount8(unsigned v)

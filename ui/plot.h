@@ -20,6 +20,10 @@ void canvas_free(Canvas *c);
 int canvas_reset(Canvas *c, int cols, int rows);
 /// Dot (x, y), y downward from the top; outside is ignored.
 void canvas_dot(Canvas *c, int x, int y, int color);
+/// The dot nearest (x, y); outside, NaN and infinities are ignored.
+void canvas_dotf(Canvas *c, double x, double y, int color);
+/* Lines, circles and discs ignore NaN, infinities and whatever lies off the canvas or is absurdly
+ * large for it: their loops are bounded by the canvas size, not by the values. */
 void canvas_line(Canvas *c, double x0, double y0, double x1, double y1, int color);
 void canvas_circle(Canvas *c, double cx, double cy, double r, int color);
 void canvas_disc(Canvas *c, double cx, double cy, double r, int color);

@@ -16,6 +16,8 @@
 
 static volatile sig_atomic_t quit_sig;
 static volatile sig_atomic_t resize_flag;
+static volatile sig_atomic_t tstp_flag; ///< a SIGTSTP arrived (kill -TSTP; ^Z itself is a key in raw mode)
+static volatile sig_atomic_t cont_flag; ///< a SIGCONT arrived
 static volatile sig_atomic_t is_open;
 
 static struct termios saved_tio;
@@ -39,6 +41,19 @@ static void on_resize(int sig)
 {
     (void)sig;
     resize_flag = 1;
+}
+
+static void on_tstp(int sig)
+{
+    (void)sig;
+    tstp_flag = 1;
+}
+
+static void on_cont(int sig)
+{
+    (void)sig;
+    cont_flag = 1;
+    resize_flag = 1; /* the size may have changed while stopped: SIGWINCH went to the shell */
 }
 
 static void write_all(int fd, const char *p, size_t n)
@@ -175,12 +190,14 @@ int term_open(char *err, size_t errsz)
     }
 
     /* Ours before curses starts: ncurses installs its own only where the default is in place.
-     * SIGTSTP is left to ncurses, which restores the terminal around a stop. */
+     * That holds for SIGTSTP too: ncurses's handler would call endwin() inside the signal
+     * handler; ours sets a flag and the loop stops the program (term_suspend). */
     install(SIGINT, on_quit, 0);
     install(SIGTERM, on_quit, 0);
     install(SIGHUP, on_quit, 0);
     install(SIGWINCH, on_resize, SA_RESTART);
-    install(SIGCONT, on_resize, SA_RESTART);
+    install(SIGTSTP, on_tstp, SA_RESTART);
+    install(SIGCONT, on_cont, SA_RESTART);
     install(SIGPIPE, SIG_IGN, 0);
     for (size_t i = 0; i < sizeof crash_signals / sizeof crash_signals[0]; i++)
         install(crash_signals[i], on_crash, SA_RESETHAND | SA_NODEFER);
@@ -260,15 +277,90 @@ void term_resize(void)
     clearok(curscr, TRUE);
 }
 
-void term_suspend(void)
+bool term_take_suspend(void)
 {
-    def_prog_mode();
-    endwin();
-    if (have_tio)
-        tcsetattr(STDIN_FILENO, TCSANOW, &saved_tio);
-    kill(getpid(), SIGSTOP);
-    /* resumed */
-    reset_prog_mode();
+    if (!tstp_flag)
+        return false;
+    tstp_flag = 0;
+    return true;
+}
+
+bool term_take_continued(void)
+{
+    if (!cont_flag)
+        return false;
+    cont_flag = 0;
+    return true;
+}
+
+/* Back from a stop: the size may have changed, and the whole screen must be repainted (the
+ * shell wrote over it). */
+static void resume_screen(void)
+{
     term_resize();
-    refresh();
+    clearok(curscr, TRUE);
+}
+
+bool term_suspend(bool whole_group)
+{
+    if (!is_open)
+        return false;
+    /* SIGTTOU blocked: the restore must happen even when the shell has taken the terminal back
+     * already (a SIGTSTP from outside to the whole group stops a wrapper such as make first, and
+     * the shell then reclaims the terminal at once); a background tcsetattr would stop us
+     * half-way, the tty left raw.  No def_prog_mode(): ncurses keeps the modes raw() and
+     * noecho() set, and the tty may hold the shell's by now. */
+    sigset_t ttou, old;
+    sigemptyset(&ttou);
+    sigaddset(&ttou, SIGTTOU);
+    sigprocmask(SIG_BLOCK, &ttou, &old);
+    endwin(); /* leaves the alternate screen, cursor shown, the shell's tty modes */
+    if (have_tio)
+        tcsetattr(STDIN_FILENO, TCSADRAIN, &saved_tio);
+    fflush(stdout);
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    /* Stop as the terminal's ^Z would have: SIGTSTP with its default action, to the whole
+     * process group when it stands for the key (`make run` waits for us: stopping only this
+     * process would leave the shell waiting for make, the screen already given up).  In an
+     * orphaned process group (no job-control shell above) the kernel discards it and
+     * kill returns at once. */
+    cont_flag = 0;
+    struct sigaction dfl, ours;
+    memset(&dfl, 0, sizeof dfl);
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    sigaction(SIGTSTP, &dfl, &ours);
+    sigset_t tstp;
+    sigemptyset(&tstp);
+    sigaddset(&tstp, SIGTSTP);
+    sigprocmask(SIG_UNBLOCK, &tstp, &old);
+    kill(whole_group ? 0 : getpid(), SIGTSTP);
+    /* Continued (SIGCONT, whose handler ran before kill returned), or never stopped. */
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    sigaction(SIGTSTP, &ours, NULL);
+    bool stopped = cont_flag != 0;
+    cont_flag = 0;
+    tstp_flag = 0;
+    /* Settings changed while suspended (stty) should stick, as ncurses does: take the modes
+     * the shell hands back as the ones to restore at the end.  Only in the foreground: after
+     * `bg` the shell may be reading its next line in its own modes. */
+    struct termios now;
+    if (stopped && have_tio && tcgetpgrp(STDIN_FILENO) == getpgrp() && tcgetattr(STDIN_FILENO, &now) == 0) {
+        saved_tio = now;
+        def_shell_mode();
+    }
+    resume_screen(); /* the next refresh re-enters curses: prog modes, alternate screen, keypad */
+    return stopped;
+}
+
+void term_resume(void)
+{
+    if (!is_open)
+        return;
+    /* Stopped without our knowing (SIGSTOP): the shell may have changed the tty modes, left
+     * the alternate screen or keypad mode.  Leave curses and let the next refresh re-enter it
+     * in full; the prog modes ncurses keeps are ours (raw()...), not what the tty has now. */
+    if (!isendwin())
+        endwin();
+    resume_screen();
 }

@@ -25,8 +25,25 @@ int term_quit_signal(void);
 bool term_take_resize(void);
 /// Resizes curses to the terminal's current size.
 void term_resize(void);
-/// Suspends the program (Ctrl-Z in raw mode): restores the terminal, stops, resumes curses.
-void term_suspend(void);
+
+/* Job control.  Raw mode turns ^Z into a key, so the loop calls term_suspend for it; a SIGTSTP
+ * from outside only sets a flag (term_take_suspend) and the loop does the same.  A SIGSTOP
+ * cannot be caught: its SIGCONT (term_take_continued) leads to term_resume. */
+
+/// A SIGTSTP arrived since the last call.
+bool term_take_suspend(void);
+/// A SIGCONT arrived since the last call (one that term_suspend did not consume).
+bool term_take_continued(void);
+/// Restores the terminal as it was before the dashboard, stops (SIGTSTP, default action: to the
+/// whole process group when WHOLE_GROUP, as the ^Z key would in cooked mode; else this process),
+/// and on SIGCONT takes the screen back: the next refresh repaints it at the current size.
+/// Returns false when the program was not stopped (no job control: the kernel discards the
+/// stop in an orphaned process group).  Call from the loop, never from a handler.
+bool term_suspend(bool whole_group);
+/// After a stop we did not arrange (SIGSTOP, then SIGCONT): leaves curses so that the next
+/// refresh re-enters it in full (tty modes, alternate screen, keypad) and repaints at the
+/// current size.
+void term_resume(void);
 
 /// True when the locale is UTF-8 (braille and line drawing available).
 bool term_utf8(void);

@@ -88,6 +88,7 @@ typedef struct Ui {
     bool quit;
     int exit_status;
     bool redraw_all;   ///< clear and repaint everything at the next frame
+    bool suspend_req;  ///< ^Z was pressed: the loop suspends before reading more keys
     bool utf8;         ///< braille and box drawing available
     bool colors;
     UiStats stats;
