@@ -42,8 +42,9 @@
 #define TG_ANG_BRAKE 0.6
 #define TG_ANG_V_END 0.05
 #define TG_ANG_V_BAND 0.05
-#define TG_ANG_TOL 0.6
+#define TG_ANG_TOL 0.8
 #define TG_ANG_MOVES 12
+#define TG_ANG_MEM 8 /* the moves the gait learns from */
 #ifndef TG_ANG_REST
 #define TG_ANG_REST 0.003 /* rad/s: at rest, the gyros below it */
 #endif
@@ -124,7 +125,7 @@ static const char angular_algo[] =
     "harder push, less wobble, a smaller turn): each move's push comes from the turn still to go,\n"
     "through a table of move size against push that the gait corrects after every move from what\n"
     "the IMU measured.  Less than one move's worth left: a move back, then a larger one forward.\n"
-    "Done within 0.6 degree of the asked change (by the integrated gyro).  `push KPA` fixes the\n"
+    "Done within 0.8 degree of the asked change (by the integrated gyro).  `push KPA` fixes the\n"
     "pressure (30-250 kPa: moves of 60-37 degrees) and repeats moves while over half of one is left.";
 static const char slide_algo[] =
     "Thesis ch. 2.2.4, slide locomotion (Fig 2.7): Step 1 initialize; Step 2 the turner core\n"
@@ -167,8 +168,9 @@ typedef struct TgRun {
     double mv_kpa;     /* this move's, kPa */
     double mv_size;    /* deg, what the corrected table expects of it (signed: the shell's turn) */
     double mv_psi0;    /* rad, IMU heading at the move's start */
-    double bias[2];    /* deg, measured minus tabled size, the last move on each MM half */
-    bool biased[2];    /* that half has moved */
+    /* the moves so far: pressure and measured size over the tabled one, on which MM half */
+    struct { double kpa, ratio; int half; } seen[TG_ANG_MEM];
+    int nseen;
     int mv_sense, mv_half, mv_start; /* +1: the shell turns left; 0 front, 1 back; the side it starts at */
     double leg_s;      /* the HT core sensor's last reading (NAN: none yet this leg) */
     bool done;
@@ -204,6 +206,13 @@ bool gait_turn_is(const char *name)
 const char *gait_turn_name(int i)
 {
     return i >= 0 && i < NS(tg_defs) ? tg_defs[i].name : NULL;
+}
+
+const char *gait_turn_step_name(int index, int step)
+{
+    if (index < 1 || index > NS(tg_defs) || step < 0 || step >= tg_defs[index - 1].nsteps)
+        return NULL;
+    return tg_defs[index - 1].steps[step].name;
 }
 
 double gait_turn_gyro(const Sim *sim)
@@ -366,8 +375,7 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
     r->nmoves = 0;
     r->dir = d->kind == TG_ANGULAR ? (deg >= 0.0 ? 1 : -1) : 0;
     r->kpa_fixed = push_kpa;
-    r->bias[0] = r->bias[1] = 0.0;
-    r->biased[0] = r->biased[1] = false;
+    r->nseen = 0;
     r->mv_half = 1; /* the first move sweeps the front half */
     r->done = false;
     r->last[0] = '\0';
@@ -453,18 +461,6 @@ static double ang_size_of(double push)
     return ang_size[ANG_N - 1];
 }
 
-static double ang_kpa_of(double size)
-{
-    if (size >= ang_size[0])
-        return ang_push[0];
-    for (int i = 1; i < ANG_N; i++)
-        if (size >= ang_size[i]) {
-            double f = (size - ang_size[i - 1]) / (ang_size[i] - ang_size[i - 1]);
-            return ang_push[i - 1] + f * (ang_push[i] - ang_push[i - 1]);
-        }
-    return ang_push[ANG_N - 1];
-}
-
 /* The HT's core sensor: the path the turner core is on and its coordinate there (MM arc length
  * or GB y, m). */
 static double ht_sensor(const Sim *sim, TurnPath *path)
@@ -503,19 +499,75 @@ static bool ang_leg(Sim *sim, TgRun *r, TurnPath path, double target, double sen
     return ts > 0.01 && on == path && core_stopped(sim);
 }
 
+/* What the moves so far say of a move at kpa on this half: its measured size over the tabled one,
+ * interpolated in log(pressure) between the nearest moves below and above (the other half's
+ * moves if this one has none yet), 1 before any move. */
+static double ang_ratio(const TgRun *r, int half, double kpa)
+{
+    int any = 0;
+    for (int i = 0; i < r->nseen; i++)
+        any |= r->seen[i].half == half;
+    int lo = -1, hi = -1;
+    for (int i = 0; i < r->nseen; i++) {
+        if (any && r->seen[i].half != half)
+            continue;
+        double p = r->seen[i].kpa;
+        if (p <= kpa && (lo < 0 || p > r->seen[lo].kpa))
+            lo = i;
+        if (p >= kpa && (hi < 0 || p < r->seen[hi].kpa))
+            hi = i;
+    }
+    if (lo < 0 && hi < 0)
+        return 1.0;
+    if (lo < 0 || hi < 0 || r->seen[hi].kpa == r->seen[lo].kpa)
+        return r->seen[lo < 0 ? hi : lo].ratio;
+    double f = log(kpa / r->seen[lo].kpa) / log(r->seen[hi].kpa / r->seen[lo].kpa);
+    return r->seen[lo].ratio + f * (r->seen[hi].ratio - r->seen[lo].ratio);
+}
+
+/* The size the gait expects of a move at kpa on this half, deg. */
+static double ang_expect(const TgRun *r, int half, double kpa)
+{
+    return ang_size_of(kpa) * ang_ratio(r, half, kpa);
+}
+
+/* The pressure for a move of `size` deg on this half (the expected size falls with the pressure). */
+static double ang_kpa_for(const TgRun *r, int half, double size)
+{
+    double lo = ang_push[0], hi = ang_push[ANG_N - 1];
+    if (size >= ang_expect(r, half, lo))
+        return lo;
+    if (size <= ang_expect(r, half, hi))
+        return hi;
+    for (int i = 0; i < 50; i++) {
+        double mid = sqrt(lo * hi);
+        if (ang_expect(r, half, mid) > size)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return sqrt(lo * hi);
+}
+
 /* At rest: the next move, or done.  Sizes in deg, + the shell's turn to the left. */
 static void angular_plan(Sim *sim, TgRun *r)
 {
     double changed = (r->psi - r->psi0) * 180.0 / M_PI, target = r->target * 180.0 / M_PI, e = target - changed;
-    if (r->moves > 0) { /* what the last move taught: measured against tabled, for its half */
-        r->bias[r->mv_half] = (r->psi - r->mv_psi0) * 180.0 / M_PI * r->mv_sense - ang_size_of(r->mv_kpa);
-        r->biased[r->mv_half] = true;
+    if (r->moves > 0) { /* what the last move taught */
+        if (r->nseen == TG_ANG_MEM)
+            memmove(r->seen, r->seen + 1, sizeof r->seen[0] * (TG_ANG_MEM - 1)), r->nseen--;
+        double measured = (r->psi - r->mv_psi0) * 180.0 / M_PI * r->mv_sense;
+        r->seen[r->nseen].kpa = r->mv_kpa;
+        r->seen[r->nseen].ratio = measured / ang_size_of(r->mv_kpa);
+        r->seen[r->nseen].half = r->mv_half;
+        r->nseen++;
     }
-    int half = r->mv_half ^ 1; /* the halves take turns */
-    double bias = r->biased[half] ? r->bias[half] : r->bias[half ^ 1];
     bool fixed = r->kpa_fixed > 0.0;
-    double lo = ang_size[ANG_N - 1] + bias, hi = ang_size[0] + bias; /* what a move can do */
-    double tol = fixed ? 0.5 * (ang_size_of(r->kpa_fixed) + bias) : TG_ANG_TOL;
+    int pref = r->mv_half ^ 1, half = pref; /* the halves take turns where they can */
+    double lo[2], hi[2]; /* what a move can do on each half */
+    for (int h = 0; h < 2; h++)
+        lo[h] = ang_expect(r, h, ang_push[ANG_N - 1]), hi[h] = ang_expect(r, h, ang_push[0]);
+    double tol = fixed ? 0.5 * ang_expect(r, pref, r->kpa_fixed) : TG_ANG_TOL;
     if (fabs(e) <= tol || r->moves >= TG_ANG_MOVES) {
         r->done = fabs(e) <= tol;
         snprintf(r->last, sizeof r->last, "gait angular: %d move%s, heading change %.2f deg (IMU) of %.2f asked%s",
@@ -523,18 +575,28 @@ static void angular_plan(Sim *sim, TgRun *r)
         r->def = NULL;
         return;
     }
-    double size; /* this move's, signed */
-    if (fixed) {
-        size = copysign(ang_size_of(r->kpa_fixed) + bias, e);
-    } else if (fabs(e) >= lo) {
-        double n = ceil(fabs(e) / hi), each = fabs(e) / n;
-        size = copysign(each >= lo ? each : hi, e);
-    } else if (fabs(e) <= hi - lo) {
-        size = -copysign(lo, e); /* back first: then one move forward of |e| + lo */
-    } else {
-        size = copysign(lo, e); /* past it, then back and forward */
+    double E = fabs(e), size = NAN; /* this move's, signed */
+    if (fixed)
+        size = copysign(ang_expect(r, pref, r->kpa_fixed), e);
+    for (int i = 0; i < 2 && isnan(size); i++) { /* one move does it */
+        int h = pref ^ i;
+        if (E >= lo[h] && E <= hi[h])
+            size = copysign(E, e), half = h;
     }
-    r->mv_kpa = fixed ? r->kpa_fixed : ang_kpa_of(fabs(size) - bias);
+    if (isnan(size) && E > fmax(hi[0], hi[1])) { /* several moves: even ones, else the largest */
+        double n = ceil(E / hi[pref]), each = E / n;
+        size = copysign(each >= lo[pref] ? each : hi[pref], e);
+    }
+    for (int i = 0; i < 4 && isnan(size) && E < fmin(lo[0], lo[1]); i++) {
+        /* less than any move: one back by A on half h1, then one forward by E + A on h2 */
+        int h1 = i < 2 ? pref ^ i : pref ^ (i - 2), h2 = i < 2 ? h1 ^ 1 : h1;
+        double a0 = fmax(lo[h1], lo[h2] - E), a1 = fmin(hi[h1], hi[h2] - E);
+        if (a0 <= a1)
+            size = -copysign(0.5 * (a0 + a1), e), half = h1;
+    }
+    if (isnan(size))
+        size = copysign(lo[pref], e); /* past it, then back and forward */
+    r->mv_kpa = fixed ? r->kpa_fixed : ang_kpa_for(r, half, fabs(size));
     r->mv_size = size;
     r->mv_half = half;
     r->mv_sense = size > 0.0 ? 1 : -1;

@@ -20,6 +20,9 @@
 bool gait_turn_is(const char *name);
 /// The i-th turning gait's name, or NULL past the last (for lists in messages and completion).
 const char *gait_turn_name(int i);
+/// Step `step` (0-based) of the turning gait with 1-based index `index` (the `tgait` column), or
+/// NULL past its last step.
+const char *gait_turn_step_name(int index, int step);
 /// Starts a turning gait: argv[0] its name, then its arguments (`radius R`, DEG).  Replaces any
 /// gait that runs, but keeps a running forward gait going.  Returns 0, or -1 with a message.
 int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz);

@@ -152,6 +152,18 @@ if wait_for "$S" 'tubes/' 3; then
     tm send-keys -t "$S" F1
     if wait_for "$S" 'gate G1 (I|II|III)' 3 && wait_for "$S" '^.G (I|II|III) ' 2; then pass "F1 cycles gate G1 and the cross-section shows it"
     else fail "F1 cycles gate G1 and the cross-section shows it" "$(screen "$S")"; fi
+    # angular locomotion on its key: the gait panel shows it and its step, and the floor panel's
+    # heading ends within 1 degree of 15 (at 16x: about 22 simulated seconds)
+    typeline "set zeta 0.8"
+    wait_for "$S" 'zeta 0\.8 ' 3
+    tm send-keys -t "$S" x
+    if wait_for "$S" 'angular \+15\.0 deg' 3 && wait_for "$S" '>case' 2; then
+        typeline "speed 16"
+        if wait_gone "$S" 'angular \+15\.0 deg' 15 && wait_for "$S" 'hdg \+1[45]\.[0-9] deg' 3; then
+            pass "x: angular 15 shows in the gait panel and turns the ball 15 deg"
+        else fail "x: angular 15 turns the ball 15 deg" "$(screen "$S")"; fi
+        typeline "speed 1"
+    else fail "x: angular 15 shows in the gait panel" "$(screen "$S")"; fi
     tm send-keys -t "$S" 1
     wait_for "$S" 'analytic/' 3
 else echo "e2e SKIP  gates by hand: model tubes is not in this build"; fi

@@ -258,6 +258,36 @@ static void test_angular_claim(void **state)
     }
 }
 
+/* The same gait on a robot that is not the one its table was measured on: the rolling resistance
+ * 30 % off either way.  The moves' sizes differ; the gait learns them from the IMU after each move
+ * and still ends within 1 degree and 5 cm. */
+static void test_angular_robust(void **state)
+{
+    (void)state;
+    const char *zetas[] = {"0.56", "1.04"};
+    const char *asks[] = {"45", "15"};
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 2; k++) {
+            Sim sim;
+            start(&sim);
+            char err[256];
+            must(sim_set(&sim, "zeta", zetas[i], err, sizeof err), "set zeta", err);
+            tgait(&sim, "angular", asks[k], NULL);
+            GaitTurnStatus st;
+            double t = 0.0;
+            do
+                advance(&sim, 1.0, &t, &st);
+            while (st.name && t < 150.0);
+            TurnOutputs o = out(&sim);
+            double change = o.heading * DEG, dist = hypot(o.X, o.Y);
+            print_message("zeta %s, angular %s: %d moves, heading change %.3f deg, %.4f m from the start\n", zetas[i],
+                          asks[k], st.moves, change, dist);
+            assert_true(st.done && fabs(change - atof(asks[k])) < 1.0 && dist < 0.05);
+            sim_free(&sim);
+        }
+    }
+}
+
 /* `gait stop` in every step of an angular move: the ports close and the dams hold the core where
  * it is (on its tube), nothing diverges, and the ball comes to rest. */
 static void test_angular_interrupted(void **state)
@@ -368,6 +398,7 @@ int main(void)
         cmocka_unit_test(test_slide),                     cmocka_unit_test(test_angular_claim),
         cmocka_unit_test(test_angular_push),
         cmocka_unit_test(test_angular_interrupted),
+        cmocka_unit_test(test_angular_robust),
         cmocka_unit_test(test_syntax),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -11,6 +11,7 @@
 
 #include "cmdline.h"
 #include "gait.h"
+#include "gait_turn.h"
 #include "plot.h"
 #include "tubenet.h"
 #include "turning.h"
@@ -595,10 +596,58 @@ static void draw_floor(Ui *ui, const TmSample *now, Rect r)
 
 /* ---- gait panel ------------------------------------------------------------------------- */
 
+/* A turning gait: its name, its steps with the current one highlighted, what it reads and aims
+ * at; below it, a planar gait that runs with it (turn, heading), one line. */
+static void draw_turning_gait(Ui *ui, const TmSample *s, Rect r)
+{
+    GaitTurnStatus st;
+    gait_turn_status(&ui->sim, &st);
+    int y = r.y + 1, x = r.x + 1, w = r.w - 2, bottom = r.y + r.h - 1;
+    char buf[200];
+    int ti = ival(s->v[TM_TGAIT]), si = ival(s->v[TM_TGAIT_STEP]);
+    const char *name = st.name ? st.name : "";
+    const double deg = 180.0 / M_PI;
+    /* short lines first: the panel may be 30 columns wide */
+    if (strcmp(name, "angular") == 0)
+        snprintf(buf, sizeof buf, "angular %+.1f deg", st.target * deg);
+    else if (strcmp(name, "heading") == 0)
+        snprintf(buf, sizeof buf, "heading to %+.1f deg", st.target * deg);
+    else
+        snprintf(buf, sizeof buf, "%s", name);
+    put_clip(y++, x, w, buf);
+    if (strcmp(name, "angular") == 0)
+        snprintf(buf, sizeof buf, "IMU %+.1f deg, %d move%s", st.heading_imu * deg, st.moves, st.moves == 1 ? "" : "s");
+    else
+        snprintf(buf, sizeof buf, "IMU %+.1f deg, core %+.3f m", st.heading_imu * deg, st.offset);
+    if (y < bottom)
+        put_clip(y++, x, w, buf);
+    for (int k = 0; gait_turn_step_name(ti, k) && y < bottom - 1; k++) {
+        bool cur = k == si - 1;
+        snprintf(buf, sizeof buf, "%c%s", cur ? '>' : ' ', gait_turn_step_name(ti, k));
+        if (cur)
+            ink_on(C_HIGHLIGHT, 0);
+        put_clip(y++, x, w, buf);
+        if (cur)
+            ink_off(C_HIGHLIGHT, 0);
+    }
+    int gi = ival(s->v[TM_GAIT]);
+    if (gi >= 1 && gi <= gait_count() && y < bottom) {
+        const GaitDef *d = &gait_defs[gi - 1];
+        int pi = ival(s->v[TM_GAIT_STEP]) - 1;
+        snprintf(buf, sizeof buf, "+ %s: %s", d->name, pi >= 0 && pi < d->nstates ? d->states[pi].name : "");
+        ink_on(C_DIM, 0);
+        put_clip(y++, x, w, buf);
+        ink_off(C_DIM, 0);
+    }
+}
+
 static void draw_gait(Ui *ui, const TmSample *s, Rect r)
 {
-    (void)ui;
     panel(r, "gait");
+    if (ival(s->v[TM_TGAIT]) > 0) {
+        draw_turning_gait(ui, s, r);
+        return;
+    }
     int gi = ival(s->v[TM_GAIT]), si = ival(s->v[TM_GAIT_STEP]), m = ival(s->v[TM_MODE]);
     int y = r.y + 1, x = r.x + 1, w = r.w - 2, bottom = r.y + r.h - 1;
     char buf[160];
@@ -808,7 +857,7 @@ void dash_draw(Ui *ui)
     int right_x = xsec_w + num_w, right_w = W - right_x;
     enum { P_GAIT, P_FLOOR, P_TURN };
     int want[3], nwant = 0;
-    if (col("gait") >= 0 && s.v[TM_GAIT] > 0) /* while a gait runs: it takes the floor's place first */
+    if (s.v[TM_GAIT] > 0 || s.v[TM_TGAIT] > 0) /* while a gait runs: it takes the floor's place first */
         want[nwant++] = P_GAIT;
     want[nwant++] = P_FLOOR;
     if (col("lean") >= 0)
