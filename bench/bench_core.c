@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "sim.h"
@@ -25,6 +26,24 @@ static double children_cpu_s(void)
     getrusage(RUSAGE_CHILDREN, &ru);
     return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
            1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
+/* CPU time of `bin --headless macro`, started directly: through system() the shell's own start
+ * (some 10 ms on this machine) counted as the program's.  -1 unless it exits 0. */
+static double headless_cpu_s(const char *bin, const char *macro)
+{
+    double t0 = children_cpu_s();
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        execl(bin, bin, "--headless", macro, (char *)NULL);
+        _exit(127);
+    }
+    int status;
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        return -1;
+    return children_cpu_s() - t0;
 }
 
 /* The yardstick: the equations and RK4 written out in one function, no indirection. */
@@ -117,15 +136,14 @@ int main(int argc, char **argv)
         dprintf(fd, "set zeta 0\n%storque 1 for 1\nlog %s every 0.01\nrun 2000\nexpect abs(theta_dot) > 0.5\n",
                 runs[k].setup, csv);
         close(fd);
-        char cmd[512];
-        snprintf(cmd, sizeof cmd, "%s --headless %s", bin, macro);
         double best = 1e9;
         for (int rep = 0; rep < 3; rep++) {
-            double t0 = children_cpu_s();
-            int rc = system(cmd);
-            double el = children_cpu_s() - t0;
-            if (rc != 0) {
-                fprintf(stderr, "bench: '%s' failed (%d)\n", cmd, rc);
+            /* each run writes a new file, as a single run does: truncating the last run's 58 MB
+             * would cost this one kernel time */
+            unlink(csv);
+            double el = headless_cpu_s(bin, macro);
+            if (el < 0) {
+                fprintf(stderr, "bench: '%s --headless %s' failed\n", bin, macro);
                 return 1;
             }
             best = fmin(best, el);

@@ -91,11 +91,19 @@ SimConfig sim_config_default(void)
 
 const char *const sim_setting_names[] = {"dt", "variant", "integrator", "rtol", "atol", "tol", "ring_dt", "turning", NULL};
 
+/* Samples fall on the step counts that are multiples of their period; sim_step compares with the
+ * next one instead of dividing each step. */
+static long next_multiple(long steps, long every)
+{
+    return (steps / every + 1) * every;
+}
+
 static void sim_refresh(Sim *sim)
 {
     sim->coef = planar_coef(&sim->robot, sim->cfg.variant);
     long every = lround(sim->cfg.ring_dt / sim->cfg.dt);
     sim->ring_every = every < 1 ? 1 : every;
+    sim->ring_next = next_multiple(sim->steps, sim->ring_every);
 }
 
 /* Keeps t exact across a change of dt: t = t_base + (steps - steps_base) dt. */
@@ -286,6 +294,8 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     memset(sim->q, 0, sizeof sim->q);
     sim->t = sim->t_base = 0.0;
     sim->steps = sim->steps_base = 0;
+    sim->ring_next = sim->ring_every;
+    sim->log_next = sim->log.every_steps;
     sim->drive = (Drive){.kind = DRIVE_CONST, .value = 0.0};
     sim->tau = 0.0;
     sim->cfg.adaptive.h = 0.0;
@@ -498,17 +508,22 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
         return SIM_ERROR;
     sim->steps++;
     sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;
-    bool want_ring = sim->steps % sim->ring_every == 0;
-    bool want_log = sim->log.fp && sim->steps % sim->log.every_steps == 0;
+    bool want_ring = sim->steps == sim->ring_next;
+    bool want_log = sim->log.fp && sim->steps == sim->log_next;
+    if (want_ring)
+        sim->ring_next += sim->ring_every;
+    if (want_log)
+        sim->log_next += sim->log.every_steps;
     if (want_ring || want_log || sim->stats_on) {
-        TmSample s;
-        sim_sample(sim, &s);
-        if (want_ring)
-            tm_ring_push(&sim->ring, &s);
+        /* sampled straight into the ring when it takes this one: a sample is some 70 columns */
+        TmSample local, *s = want_ring ? tm_ring_claim(&sim->ring) : NULL;
+        if (!s)
+            s = &local;
+        sim_sample(sim, s);
         if (want_log)
-            tm_log_row(&sim->log, &s);
+            tm_log_row(&sim->log, s);
         if (sim->stats_on)
-            tm_stats_add(&sim->stats, &s);
+            tm_stats_add(&sim->stats, s);
     }
     return SIM_OK;
 }
@@ -534,6 +549,7 @@ int sim_log_start(Sim *sim, const char *path, double every_s, char *err, size_t 
         return -1;
     sim_log_stop(sim);
     sim->log = log;
+    sim->log_next = next_multiple(sim->steps, log.every_steps);
     TmSample s;
     sim_sample(sim, &s);
     tm_log_row(&sim->log, &s);

@@ -65,7 +65,9 @@ struct Sim {
     PlanarCoef coef;    ///< cached from robot and variant
     TmRing ring;
     long ring_every;    ///< steps between ring samples
+    long ring_next;     ///< step count of the next ring sample, the next multiple of ring_every
     TmLog log;
+    long log_next;      ///< step count of the next log row, the next multiple of log.every_steps
     TmStats stats;      ///< statistics window for mean()/std()/... in expressions
     bool stats_on;
     /// The 3D turning model (turning.h), stepped after the planar model when cfg.turning is on;

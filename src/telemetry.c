@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <sys/mman.h>
 
 const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_T] = {"t", "s", "simulated time"},
@@ -87,9 +88,27 @@ int telemetry_find(const char *name)
     return -1;
 }
 
+/* A ring of some 9 MB is written once round before it wraps, and in 4 kB pages that first round
+ * costs two thousand page faults: some 25 ms of a 0.3 s headless run (bench_core) on the benchmark
+ * machine.  Linux backs a 2 MB-aligned block it is advised of with 2 MB pages: five faults.  The
+ * samples need no zeroing: only those pushed are ever read. */
+static void *ring_alloc(size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+    const size_t huge = (size_t)2 << 20;
+    if (bytes >= huge) {
+        void *p = aligned_alloc(huge, (bytes + huge - 1) / huge * huge);
+        if (p)
+            madvise(p, bytes, MADV_HUGEPAGE); /* only advice: 4 kB pages are still correct */
+        return p;
+    }
+#endif
+    return malloc(bytes);
+}
+
 int tm_ring_init(TmRing *ring, size_t cap)
 {
-    ring->buf = calloc(cap, sizeof *ring->buf);
+    ring->buf = cap <= SIZE_MAX / sizeof *ring->buf ? ring_alloc(cap * sizeof *ring->buf) : NULL;
     ring->cap = ring->buf ? cap : 0;
     ring->head = ring->count = 0;
     return ring->buf ? 0 : -1;
@@ -107,14 +126,22 @@ void tm_ring_clear(TmRing *ring)
     ring->head = ring->count = 0;
 }
 
-void tm_ring_push(TmRing *ring, const TmSample *s)
+TmSample *tm_ring_claim(TmRing *ring)
 {
     if (!ring->cap)
-        return;
-    ring->buf[ring->head] = *s;
+        return NULL;
+    TmSample *slot = &ring->buf[ring->head];
     ring->head = (ring->head + 1) % ring->cap;
     if (ring->count < ring->cap)
         ring->count++;
+    return slot;
+}
+
+void tm_ring_push(TmRing *ring, const TmSample *s)
+{
+    TmSample *slot = tm_ring_claim(ring);
+    if (slot)
+        *slot = *s;
 }
 
 const TmSample *tm_ring_get(const TmRing *ring, size_t i)
@@ -157,15 +184,31 @@ int tm_log_open(TmLog *log, const char *path, long every_steps, char *err, size_
         snprintf(err, errsz, "cannot write '%s': %s", path, strerror(errno));
         return -1;
     }
-    /* a large buffer: a run logged every step writes tens of megabytes */
-    setvbuf(fp, NULL, _IOFBF, 1 << 20);
+    /* Rows are formatted straight into our own buffer and written TM_LOG_BUF bytes at a time, the
+     * stream unbuffered so that nothing is copied twice: a 2000 s run logged every 10 ms writes
+     * 58 MB.  (glibc ignores setvbuf's size unless it is handed the buffer: stdio's would be one
+     * 4 kB page, 14000 write calls for that run.) */
+    char *buf = malloc(TM_LOG_BUF);
+    if (!buf) {
+        fclose(fp);
+        snprintf(err, errsz, "out of memory for the log buffer of '%s'", path);
+        return -1;
+    }
+    setvbuf(fp, NULL, _IONBF, 0);
     log->fp = fp;
+    log->buf = buf;
+    log->len = 0;
     snprintf(log->path, sizeof log->path, "%s", path);
     log->every_steps = every_steps < 1 ? 1 : every_steps;
     log->rows = 0;
-    for (int i = 0; i < TM_COUNT; i++)
-        fprintf(fp, "%s%s", i ? "," : "", telemetry_columns[i].name);
-    fputc('\n', fp);
+    for (int i = 0; i < TM_COUNT; i++) {
+        size_t n = strlen(telemetry_columns[i].name);
+        if (i)
+            log->buf[log->len++] = ',';
+        memcpy(log->buf + log->len, telemetry_columns[i].name, n);
+        log->len += n;
+    }
+    log->buf[log->len++] = '\n';
     return 0;
 }
 
@@ -261,7 +304,9 @@ int tm_format_double(char *buf, double v)
         m = (unsigned long long)(v * POW10(10 - e) + 0.5);
         e--;
     }
-    char digits[10];
+    /* the 10 digits, then NULs: the layouts below copy blocks of a fixed size (no library call)
+     * and move p by the part that counts; bytes past p are scratch within the caller's 24 */
+    char digits[20] = {0};
     unsigned hi = (unsigned)(m / 100000), lo = (unsigned)(m % 100000);
     digits[4] = (char)('0' + hi % 10);
     memcpy(digits + 2, digit_pairs + 2 * ((hi / 10) % 100), 2);
@@ -274,26 +319,25 @@ int tm_format_double(char *buf, double v)
         nd--;
     if (e >= -4 && e < 10) {
         if (e < 0) {
-            *p++ = '0';
-            *p++ = '.';
-            for (int i = -1; i > e; i--)
-                *p++ = '0';
-            memcpy(p, digits, (size_t)nd);
+            memcpy(p, "0.000", 5);
+            p += 1 - e; /* "0." and -e - 1 zeros */
+            memcpy(p, digits, 10);
             p += nd;
         } else {
-            for (int i = 0; i <= e; i++)
-                *p++ = i < nd ? digits[i] : '0';
+            memcpy(p, digits, 10); /* the integer part, with its zeros when nd <= e */
             if (nd > e + 1) {
-                *p++ = '.';
-                memcpy(p, digits + e + 1, (size_t)(nd - e - 1));
-                p += nd - e - 1;
+                p[e + 1] = '.';
+                memcpy(p + e + 2, digits + e + 1, 9);
+                p += nd + 1;
+            } else {
+                p += e + 1;
             }
         }
     } else {
         *p++ = digits[0];
         if (nd > 1) {
             *p++ = '.';
-            memcpy(p, digits + 1, (size_t)(nd - 1));
+            memcpy(p, digits + 1, 9);
             p += nd - 1;
         }
         int ae = e < 0 ? -e : e;
@@ -308,33 +352,50 @@ int tm_format_double(char *buf, double v)
     return (int)(p - buf);
 }
 
+/* The buffer's bytes go to the file; an error stays in the stream for tm_log_close to report. */
+static void log_write_out(TmLog *log)
+{
+    fwrite(log->buf, 1, log->len, log->fp);
+    log->len = 0;
+}
+
 void tm_log_row(TmLog *log, const TmSample *s)
 {
     if (!log->fp)
         return;
-    char line[TM_COUNT * 24 + 2];
-    size_t n = 0;
+    if (TM_LOG_BUF - log->len < TM_LOG_ROW_MAX)
+        log_write_out(log);
+    char *p = log->buf + log->len;
     for (int i = 0; i < TM_COUNT; i++) {
-        if (i)
-            line[n++] = ',';
-        n += (size_t)tm_format_double(line + n, s->v[i]);
+        /* most columns of most models are zero: spare them the formatter's call */
+        if (s->v[i] == 0.0)
+            *p++ = '0';
+        else
+            p += tm_format_double(p, s->v[i]);
+        *p++ = ',';
     }
-    line[n++] = '\n';
-    fwrite(line, 1, n, log->fp);
+    p[-1] = '\n';
+    log->len = (size_t)(p - log->buf);
     log->rows++;
 }
 
 int tm_log_flush(TmLog *log)
 {
-    return log->fp ? fflush(log->fp) : 0;
+    if (!log->fp)
+        return 0;
+    log_write_out(log);
+    return fflush(log->fp);
 }
 
 int tm_log_close(TmLog *log)
 {
     if (!log->fp)
         return 0;
+    log_write_out(log);
     int bad = ferror(log->fp);
     bad |= fclose(log->fp);
+    free(log->buf);
     log->fp = NULL;
+    log->buf = NULL;
     return bad ? -1 : 0;
 }

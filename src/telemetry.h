@@ -112,6 +112,9 @@ int tm_ring_init(TmRing *ring, size_t cap);
 void tm_ring_free(TmRing *ring);
 void tm_ring_clear(TmRing *ring);
 void tm_ring_push(TmRing *ring, const TmSample *s);
+/// Pushes a slot for the caller to fill at once (no copy of a sample built elsewhere), or NULL when
+/// the ring has no room at all.  It becomes the newest sample, overwriting the oldest when full.
+TmSample *tm_ring_claim(TmRing *ring);
 /// The i-th oldest sample held (0 = oldest), or NULL.
 const TmSample *tm_ring_get(const TmRing *ring, size_t i);
 
@@ -131,12 +134,17 @@ typedef struct TmLog {
     char path[512];
     long every_steps; ///< a row every so many physics steps (>= 1)
     long rows;        ///< rows written
+    char *buf;        ///< rows not yet written to fp (TM_LOG_BUF bytes)
+    size_t len;       ///< bytes held in buf
 } TmLog;
+
+#define TM_LOG_BUF (1 << 16)               ///< bytes of rows held before a write
+#define TM_LOG_ROW_MAX (TM_COUNT * 24 + 2) ///< room a row needs: tm_format_double's 24 bytes a number
 
 /// Opens PATH for writing (truncates) and writes the header.  Returns 0 or -1 with a message.
 int tm_log_open(TmLog *log, const char *path, long every_steps, char *err, size_t errsz);
 void tm_log_row(TmLog *log, const TmSample *s);
-/// Formats v like %.10g into buf (at least 24 bytes); returns the length.
+/// Formats v like %.10g into buf (at least 24 bytes, all of which it may write); returns the length.
 int tm_format_double(char *buf, double v);
 /// Flushes and closes; safe to call when not open.  Returns -1 if a write failed.
 int tm_log_close(TmLog *log);

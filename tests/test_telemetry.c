@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "telemetry.h"
 
@@ -64,9 +65,58 @@ static void test_ring(void **state)
     for (int i = 0; i < 4; i++)
         assert_true(tm_ring_get(&ring, (size_t)i)->v[TM_T] == 6 + i);
     assert_null(tm_ring_get(&ring, 4));
+    tm_ring_claim(&ring)->v[TM_T] = 10; /* filled in place: the newest, the oldest dropped */
+    assert_true(tm_ring_get(&ring, 0)->v[TM_T] == 7 && tm_ring_get(&ring, 3)->v[TM_T] == 10);
     tm_ring_clear(&ring);
     assert_int_equal(ring.count, 0);
     tm_ring_free(&ring);
+}
+
+/* The CSV: the header, then each row as its numbers formatted one by one, across the many writes
+ * of its buffer that a long log takes. */
+static void test_log_rows(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/rr_test_log_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    TmLog log = {0};
+    char err[256];
+    assert_int_equal(tm_log_open(&log, path, 1, err, sizeof err), 0);
+    const int rows = 3000;
+    size_t cap = (size_t)rows * TM_LOG_ROW_MAX + 4096, n = 0;
+    char *want = malloc(cap), *got = malloc(cap);
+    assert_non_null(want);
+    assert_non_null(got);
+    for (int i = 0; i < TM_COUNT; i++)
+        n += (size_t)snprintf(want + n, cap - n, "%s%s", i ? "," : "", telemetry_columns[i].name);
+    want[n++] = '\n';
+    const double special[] = {0.0, -0.0, 1.0, -2.5, NAN, INFINITY, -INFINITY, 1e-300, 0.36};
+    uint64_t seed = 11;
+    for (int r = 0; r < rows; r++) {
+        TmSample s;
+        for (int i = 0; i < TM_COUNT; i++) {
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            double mant = (double)(seed >> 11) / 9007199254740992.0 - 0.5;
+            s.v[i] = (seed >> 60) < 9 ? special[seed >> 60] : mant * pow(10.0, (int)((seed >> 3) % 30) - 15);
+            n += (size_t)tm_format_double(want + n, s.v[i]);
+            want[n++] = i < TM_COUNT - 1 ? ',' : '\n';
+        }
+        tm_log_row(&log, &s);
+    }
+    assert_int_equal(log.rows, rows);
+    assert_int_equal(tm_log_close(&log), 0);
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    size_t len = fread(got, 1, cap, fp);
+    fclose(fp);
+    unlink(path);
+    assert_true(n > 16 * TM_LOG_BUF);
+    assert_int_equal(len, n);
+    assert_memory_equal(got, want, n);
+    free(want);
+    free(got);
 }
 
 static void test_stats(void **state)
@@ -90,6 +140,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_format_matches_printf),
         cmocka_unit_test(test_ring),
+        cmocka_unit_test(test_log_rows),
         cmocka_unit_test(test_stats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
