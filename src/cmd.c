@@ -164,6 +164,18 @@ int cmd_check_arity(const Command *c, int argc, char *err, size_t errsz)
     return 0;
 }
 
+/* Did this command line change the simulation?  Alone, most state commands only show it. */
+static bool changes_sim(const Command *c, int argc, char **argv)
+{
+    if (!(c->flags & CMD_F_STATE))
+        return false;
+    if (strcmp(c->name, "set") == 0)
+        return argc >= 3;
+    if (argc == 1)
+        return strcmp(c->name, "reset") == 0;
+    return !(strcmp(c->name, "gait") == 0 && strcmp(argv[1], "explain") == 0);
+}
+
 CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
 {
     ctx->err[0] = '\0';
@@ -181,7 +193,12 @@ CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
         return cmd_fail(ctx, "%s: file access is disabled here", c->name);
     if (c->flags & CMD_F_BLOCK)
         return cmd_fail(ctx, "'%s' only works in a macro file, on its own line", c->name);
-    return c->fn(ctx, argc, argv);
+    long steps = ctx->sim ? ctx->sim->steps : 0;
+    double dt = ctx->sim ? ctx->sim->cfg.dt : 0.0;
+    CmdStatus st = c->fn(ctx, argc, argv);
+    if (ctx->journal && (st == CMD_OK || st == CMD_ADVANCE) && changes_sim(c, argc, argv))
+        ctx->journal(ctx->journal_user, c->name, steps, dt, argc, argv);
+    return st;
 }
 
 /* ---- the commands ----------------------------------------------------------------------- */
@@ -796,37 +813,37 @@ const Command cmd_table[] = {
     {"help", "[COMMAND]", 0, 1, "list the commands, or explain one", NULL, do_help, 0},
     {"echo", "[TEXT]...", 0, -1, "print text; {EXPR} is replaced by its value",
      "  example: echo speed {theta_dot} rad/s, ripple {std(theta_dot)/abs(mean(theta_dot))}", do_echo, 0},
-    {"model", "[analytic|arm|tubes]", 0, 1, "show or switch the planar physics model", NULL, do_model, 0},
+    {"model", "[analytic|arm|tubes]", 0, 1, "show or switch the planar physics model", NULL, do_model, CMD_F_STATE},
     {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting",
      "  robot: R Ms Is mc r rc Ic mt zeta g ht_a ht_b zeta_d (SI units; Is, Ic, mt, ht_a, ht_b\n"
      "         follow their inputs until set)\n"
      "  settings: dt (s), variant consistent|thesis, integrator rk4|dopri5, rtol, atol,\n"
      "            tol (default tolerance of ==), ring_dt (s between dashboard samples),\n"
      "            turning on|off (the 3D turning model beside the planar one)",
-     do_set, 0},
+     do_set, CMD_F_STATE},
     {"get", "NAME", 1, 1, "print a parameter, setting or telemetry value", NULL, do_get, 0},
     {"preset", "simulink|adams", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",
-     NULL, do_preset, 0},
+     NULL, do_preset, CMD_F_STATE},
     {"config", "FILE", 1, 1, "load an INI file: [robot] parameters (and preset), [sim] settings",
-     "  all or nothing: a bad line is reported as FILE:LINE and nothing changes", do_config, CMD_F_FILES},
+     "  all or nothing: a bad line is reported as FILE:LINE and nothing changes", do_config, CMD_F_FILES | CMD_F_STATE},
     {"state", "NAME VALUE", 2, 2, "set theta, theta_dot, gamma, gamma_dot or phi now (rad, rad/s)", NULL,
-     do_state, 0},
+     do_state, CMD_F_STATE},
     {"torque", "VALUE [for S] | step T0 H0 T1 H1 ... | off", 1, -1, "drive torque on the core, N m",
      "  torque 1            constant 1 N m\n"
      "  torque 1 for 1      a 1 s pulse starting now\n"
      "  torque step 0 0 0.5 2 step 1 0 1.5 -2\n"
      "                      a sum of Adams STEP(t, T0, H0, T1, H1) cubics, times from now\n"
      "  torque off          no drive",
-     do_torque, 0},
+     do_torque, CMD_F_STATE},
     {"gate", "[G1..G4 I|II|III]", 0, 2, "set a gate's function (model tubes); alone: show gates and ports",
      "  I: all closed (the core stops at the gate)   II: the MM ring runs through, the GB spoke is closed\n"
      "  III: either MM arc connects to the GB spoke, arc to arc is closed.  A closing edge the core still\n"
      "  touches waits until it has left (telemetry gpend).  See docs/geometry.md.",
-     do_gate, 0},
+     do_gate, CMD_F_STATE},
     {"port", "[P1..P4 O|S|I|T]", 0, 2, "set an air port's mode (model tubes); alone: show gates and ports",
      "  O off, S suction, I injection, T injection/suction through the tank; pressures follow with the\n"
      "  time constant t_rise (parameters p_supply, p_suction, t_rise, tank_V)",
-     do_gate, 0},
+     do_gate, CMD_F_STATE},
     {"gait", "[NAME [cycles N] [speed S] [push P] | stop | explain NAME]", 0, 7,
      "run a gait (model tubes); alone: what runs now",
      "  gaits: forward reverse (closed loop, Table 2.2), forward-timed (open loop, the Adams run),\n"
@@ -837,7 +854,7 @@ const Command cmd_table[] = {
      "  push P     the pushing ports' level, a valve duty in (0, 1] of p_supply / p_suction (default 1)\n"
      "  gait explain NAME   the algorithm, its states (what each sets, when it ends) and Table 2.2.\n"
      "  See docs/gaits.md.",
-     do_gait, 0},
+     do_gait, CMD_F_STATE},
     {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
     {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
      "  a wait that times out counts as a failed expect", do_wait, 0},
@@ -852,7 +869,7 @@ const Command cmd_table[] = {
     {"stats", "[start|stop|COLUMN...]", 0, -1, "statistics window for mean()/std()...; print it", NULL,
      do_stats, 0},
     {"columns", "", 0, 0, "list the telemetry columns and their units", NULL, do_columns, 0},
-    {"reset", "[all]", 0, 1, "zero the state and time (all: also robot, settings, model)", NULL, do_reset, 0},
+    {"reset", "[all]", 0, 1, "zero the state and time (all: also robot, settings, model)", NULL, do_reset, CMD_F_STATE},
     {"turner", "[hold [mm|gb] [POS] | free [mm|gb] [catch POS] | push F [mm|gb] [catch POS]]", 0, 5,
      "hold, free or push the turner core (3D turning model); no argument: show it",
      "  paths: gb, the gravity breaker along the axle (coordinate y, m, + left); mm, the ellipse\n"
@@ -863,7 +880,7 @@ const Command cmd_table[] = {
      "  turner hold right    at the right axle end (the thesis's circular turning)\n"
      "  turner push 5 gb catch 0.05   air pushes it along the gb; a dam stops it at y = 0.05\n"
      "  turner free mm       let it slide; it enters the mm at the next axle end",
-     do_turner, 0},
+     do_turner, CMD_F_STATE},
     {"quit", "", 0, 0, "stop the macro (the dashboard: leave)", NULL, do_quit, 0},
     {"repeat", "N ... end", 1, 1, "run the lines up to 'end' N times", NULL, do_block, CMD_F_BLOCK},
     {"macro", "NAME ... end", 1, 1, "define NAME as the lines up to 'end'; call it by name", NULL, do_block,

@@ -50,6 +50,11 @@ struct CmdCtx {
     CmdAdvance advance;    ///< filled when a command returns CMD_ADVANCE
     bool sandbox;          ///< refuse commands that touch files (fuzzing)
     double max_run_s;      ///< longest single `run`, s
+    /// Called after each command that changed the simulation (not queries, not time passing)
+    /// (its full name, its words) with the step count and dt it found: the dashboard's journal, which lets a recording
+    /// replay exactly.  NULL: none.
+    void (*journal)(void *user, const char *name, long steps_before, double dt_before, int argc, char **argv);
+    void *journal_user;
 };
 
 typedef CmdStatus (*CmdFn)(CmdCtx *ctx, int argc, char **argv);
@@ -58,6 +63,7 @@ enum {
     CMD_F_BLOCK = 1, ///< repeat / macro / end: structure, handled by the macro parser
     CMD_F_FILES = 2, ///< reads or writes files: refused in a sandbox
     CMD_F_UI = 4,    ///< belongs to the dashboard; headless it is accepted and does nothing
+    CMD_F_STATE = 8, ///< changes the simulation (with arguments: alone most of these show it)
 };
 
 typedef struct Command {

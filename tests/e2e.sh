@@ -244,6 +244,35 @@ dashboard: $got
 $(cat "$rec")"; fi
 else fail "record: the file was not written" "$(screen "$S")"; fi
 
+# record started mid-gait in the tube model: the journal of the session before it lets the replay
+# reach the exact state (the Box2D core, the gait, the turner core and the floor path included)
+if [ -n "$(grep -l tubes "$TOP/src/tubes.c" 2>/dev/null)" ]; then
+    typeline 'pause off'
+    typeline 'model tubes'
+    wait_for "$S" 'tubes/' 3
+    typeline 'gait forward'
+    wait_t_above "$S" 0 1.5 5
+    typeline 'turner hold 0.04'
+    rec2="$T/rec2.rr"
+    typeline "record $rec2"
+    wait_for "$S" "record: writing .*rec2" 3
+    wait_t_above "$S" "$(sim_t "$(screen "$S")")" 1.0 5
+    typeline 'pause on'
+    typeline 'echo FINAL rec2 {t} {theta} {theta_dot} {xc} {yc} {X} {Y} {heading} {gait_step}'
+    typeline 'record stop'
+    if wait_for "$S" "record: .*rec2.rr written" 3; then
+        got=$(screen "$S" | grep -oE "FINAL rec2 [-+0-9.e]+ .*" | sed 's/ *$//' | head -1)
+        want=$("$BIN" --headless "$rec2" 2>/dev/null | grep "^FINAL rec2 ")
+        if [ -n "$want" ] && [ "$got" = "$want" ]; then pass "record mid-gait in model tubes: the replay reaches the same state exactly"
+        else fail "record mid-gait in model tubes: the replay reaches the same state exactly" "headless:  $want
+dashboard: $got
+$(head -40 "$rec2")"; fi
+    else fail "record mid-gait: the file was not written" "$(screen "$S")"; fi
+    typeline 'gait stop'
+    typeline 'model analytic'
+    typeline 'pause off'
+fi
+
 # quit
 tm send-keys -t "$S" q
 if wait_file "$T/$S/stty.after" 5; then

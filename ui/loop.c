@@ -148,17 +148,9 @@ static void rec_write(Ui *ui, const char *line)
     fflush(ui->rec);
 }
 
-static void rec_header(Ui *ui)
+/* The robot, the settings and the model as macro lines that set them from `reset all`. */
+static void write_setup(const Sim *sim, FILE *fp)
 {
-    const Sim *sim = &ui->sim;
-    FILE *fp = ui->rec;
-    time_t now = time(NULL);
-    char when[64];
-    strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", localtime(&now));
-    fprintf(fp, "# recorded by the rollroller dashboard on %s (t = %.6g s there)\n", when, sim->t);
-    fprintf(fp, "# replay: rollroller --headless FILE, or `play FILE` in the dashboard\n");
-    fprintf(fp, "# the state the recording started from:\n");
-    fprintf(fp, "reset all\n");
     Robot def = robot_default();
     /* shrink the tube before the shell, grow the shell before the tube: every step stays valid */
     bool shrink = sim->robot.R < def.R;
@@ -174,7 +166,7 @@ static void rec_header(Ui *ui)
         if (p->set_flag ? explicit_set : v != d)
             fprintf(fp, "set %s %.17g\n", p->name, v);
     }
-    /* remaining robot parameters other engineers may add */
+    /* the other robot parameters */
     for (const RobotParam *p = robot_params; p->name; p++) {
         bool listed = false;
         for (int i = 0; order[i]; i++)
@@ -190,18 +182,114 @@ static void rec_header(Ui *ui)
     }
     if (strcmp(sim->model->name, "analytic") != 0)
         fprintf(fp, "model %s\n", sim->model->name);
-    static const char *const st[] = {"theta", "theta_dot", "gamma", "gamma_dot"};
-    for (int i = 0; i < PL_N; i++)
-        if (sim->q[i] != 0.0)
-            fprintf(fp, "state %s %.17g\n", st[i], sim->q[i]);
-    const Drive *d = &sim->drive;
-    if (d->kind == DRIVE_CONST && d->value != 0.0)
-        fprintf(fp, "torque %.17g\n", d->value);
-    else if (d->kind == DRIVE_PULSE && sim->t < d->t_off)
-        fprintf(fp, "torque %.17g for %.17g\n", d->value, d->t_off - sim->t);
-    else if (d->kind == DRIVE_STEPS)
-        fprintf(fp, "# (a torque step sum was running: not reproduced)\n");
-    fprintf(fp, "# (the 3D model's floor position and heading start again from here)\n");
+}
+
+/* ---- the journal (ui.h): what a recording replays first --------------------------------- */
+
+static void journal_start(Ui *ui)
+{
+    if (ui->jfp)
+        fclose(ui->jfp);
+    free(ui->jbuf);
+    ui->jbuf = NULL;
+    ui->jlen = 0;
+    ui->jfp = open_memstream(&ui->jbuf, &ui->jlen);
+    if (!ui->jfp)
+        return;
+    fprintf(ui->jfp, "reset all\n");
+    write_setup(&ui->sim, ui->jfp);
+    ui->jlast = ui->sim.steps;
+}
+
+static void journal_end(Ui *ui)
+{
+    if (ui->jfp)
+        fclose(ui->jfp);
+    ui->jfp = NULL;
+    free(ui->jbuf);
+    ui->jbuf = NULL;
+    ui->jlen = 0;
+}
+
+/* One word as the macro parser reads it back: quoted if it holds a blank, '#' or a quote. */
+static void journal_word(FILE *fp, const char *w)
+{
+    if (*w && !strpbrk(w, " \t#\"\\")) {
+        fputs(w, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (; *w; w++) {
+        if (*w == '"' || *w == '\\')
+            fputc('\\', fp);
+        fputc(*w, fp);
+    }
+    fputc('"', fp);
+}
+
+/* CmdCtx.journal: a command changed the simulation. */
+static void journal_command(void *user, const char *name, long steps, double dt, int argc, char **argv)
+{
+    Ui *ui = user;
+    if (strcmp(name, "reset") == 0 && argc == 2) { /* reset all: the journal starts again */
+        journal_start(ui);
+        return;
+    }
+    if (!ui->jfp)
+        return;
+    if (steps > ui->jlast)
+        fprintf(ui->jfp, "run %.17g\n", (double)(steps - ui->jlast) * dt);
+    if (strcmp(name, "config") == 0 || strcmp(name, "preset") == 0) {
+        write_setup(&ui->sim, ui->jfp); /* what it did: the file may change */
+    } else {
+        for (int i = 0; i < argc; i++) {
+            if (i)
+                fputc(' ', ui->jfp);
+            journal_word(ui->jfp, argv[i]);
+        }
+        fputc('\n', ui->jfp);
+    }
+    ui->jlast = ui->sim.steps;
+    if (ftello(ui->jfp) > UI_JOURNAL_MAX)
+        journal_end(ui); /* a recording starts from a snapshot then */
+}
+
+static void rec_header(Ui *ui)
+{
+    const Sim *sim = &ui->sim;
+    FILE *fp = ui->rec;
+    time_t now = time(NULL);
+    char when[64];
+    strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", localtime(&now));
+    fprintf(fp, "# recorded by the rollroller dashboard on %s (t = %.6g s there)\n", when, sim->t);
+    fprintf(fp, "# replay: rollroller --headless FILE, or `play FILE` in the dashboard\n");
+    if (ui->jfp && fflush(ui->jfp) == 0) {
+        /* the session so far: the simulation is deterministic, so replaying it reaches the
+         * state the recording starts from exactly, whatever the model (Box2D's contacts, the
+         * gaits, the turner core and the floor path included) */
+        fprintf(fp, "# the session before the recording, to reach its state exactly (at 64x in the dashboard):\n");
+        fprintf(fp, "speed 64\n");
+        fwrite(ui->jbuf, 1, ui->jlen, fp);
+        if (sim->steps > ui->jlast)
+            fprintf(fp, "run %.17g\n", (double)(sim->steps - ui->jlast) * sim->cfg.dt);
+        fprintf(fp, "speed %.17g\n", ui->speed);
+    } else {
+        fprintf(fp, "# the state the recording started from (a snapshot: the session was too long to replay):\n");
+        fprintf(fp, "reset all\n");
+        write_setup(sim, fp);
+        static const char *const st[] = {"theta", "theta_dot", "gamma", "gamma_dot"};
+        for (int i = 0; i < PL_N; i++)
+            if (sim->q[i] != 0.0)
+                fprintf(fp, "state %s %.17g\n", st[i], sim->q[i]);
+        const Drive *d = &sim->drive;
+        if (d->kind == DRIVE_CONST && d->value != 0.0)
+            fprintf(fp, "torque %.17g\n", d->value);
+        else if (d->kind == DRIVE_PULSE && sim->t < d->t_off)
+            fprintf(fp, "torque %.17g for %.17g\n", d->value, d->t_off - sim->t);
+        else if (d->kind == DRIVE_STEPS)
+            fprintf(fp, "# (a torque step sum was running: not reproduced)\n");
+        fprintf(fp, "# (the 3D model's floor position and heading start again from here)\n");
+    }
     fprintf(fp, "# what was typed and keyed, each after the time that passed before it:\n");
     fflush(fp);
 }
@@ -875,7 +963,10 @@ static int ui_setup(Ui *ui, const char *config, char *err, size_t errsz)
     ui->hooks = (CmdUiHooks){.play = ui_play, .ui_command = ui_command};
     ui->ctx = (CmdCtx){.sim = &ui->sim, .print = ui_print, .print_user = ui, .ui = &ui->hooks, .ui_user = ui,
                        .max_run_s = 1e5};
+    ui->ctx.journal = journal_command;
+    ui->ctx.journal_user = ui;
     ui->side_ctx = ui->ctx;
+    journal_start(ui);
     interp_init(&ui->in, &ui->ctx);
     interp_init(&ui->side, &ui->side_ctx);
     keys_default(&ui->keys);
@@ -888,6 +979,7 @@ static int ui_setup(Ui *ui, const char *config, char *err, size_t errsz)
 static void ui_teardown(Ui *ui)
 {
     rec_stop(ui, false);
+    journal_end(ui);
     ui_pager_close(ui);
     free(ui->pager.lines);
     ui->pager.lines = NULL;

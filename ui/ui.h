@@ -44,6 +44,8 @@ typedef struct UiStats {
     double draw_cpu_s;   ///< CPU seconds spent drawing since start
 } UiStats;
 
+#define UI_JOURNAL_MAX (32L << 20) ///< bytes of journal kept before a recording falls back to a snapshot
+
 typedef struct Ui {
     Sim sim;
     CmdCtx ctx;        ///< the main interpreter's context: typed lines, keys, `play`
@@ -70,6 +72,13 @@ typedef struct Ui {
     FILE *rec;
     char rec_path[512];
     long rec_step;     ///< steps_total at the last recorded line
+    /// The journal: every command that changed the simulation since the dashboard started (or
+    /// the last `reset all`), after the time that passed before it, as a macro.  `record` writes
+    /// it first, so a recording replays from exactly the state it began in.
+    FILE *jfp;         ///< an open_memstream on jbuf; NULL once it outgrew UI_JOURNAL_MAX
+    char *jbuf;
+    size_t jlen;
+    long jlast;        ///< sim.steps after the last journaled command
 
     /* message area */
     UiMsg msgs[UI_MSG_CAP];
