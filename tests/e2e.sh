@@ -76,6 +76,16 @@ wait_t_above() {
     return 1
 }
 typeline() { tm send-keys -t "$S" ':'; tm send-keys -t "$S" -l -- "$1"; tm send-keys -t "$S" Enter; }
+# replay_check TAG FILE WHAT: the dashboard's "FINAL TAG ..." line against FILE replayed headless
+replay_check() {
+    local got want
+    got=$(screen "$S" | grep -oE "FINAL $1 [-+0-9.e]+ .*" | sed 's/ *$//' | head -1)
+    want=$("$BIN" --headless "$2" 2>/dev/null | grep "^FINAL $1 ")
+    if [ -n "$want" ] && [ "$got" = "$want" ]; then pass "$3"
+    else fail "$3" "headless:  $want
+dashboard: $got
+$(head -40 "$2")"; fi
+}
 # start SESSION COLS ROWS [ENV...]: the dashboard in a shell that saves stty before and after, its
 # pid in $T/SESSION/pid, its exit status in $T/SESSION/rc and its stderr in $T/SESSION/stderr
 start() {
@@ -236,20 +246,14 @@ typeline 'pause on'
 typeline 'echo FINAL rec {theta} {theta_dot} {gamma} {gamma_dot}'
 typeline 'record stop'
 if wait_for "$S" "record: .*rec.rr written" 3; then
-    got=$(screen "$S" | grep -oE "FINAL rec [-+0-9.e]+ .*" | sed 's/ *$//' | head -1)
-    want=$("$BIN" --headless "$rec" 2>/dev/null | grep "^FINAL rec ")
-    if [ -n "$want" ] && [ "$got" = "$want" ]; then pass "record: the recording replays headless to the same state"
-    else fail "record: the recording replays headless to the same state" "headless:  $want
-dashboard: $got
-$(cat "$rec")"; fi
+    replay_check rec "$rec" "record: the recording replays headless to the same state"
 else fail "record: the file was not written" "$(screen "$S")"; fi
 
 # record started mid-gait in the tube model: the journal of the session before it lets the replay
 # reach the exact state (the Box2D core, the gait, the turner core and the floor path included)
-if [ -n "$(grep -l tubes "$TOP/src/tubes.c" 2>/dev/null)" ]; then
-    typeline 'pause off'
-    typeline 'model tubes'
-    wait_for "$S" 'tubes/' 3
+typeline 'pause off'
+typeline 'model tubes'
+if wait_for "$S" 'tubes/' 3; then
     typeline 'gait forward'
     wait_t_above "$S" 0 1.5 5
     typeline 'turner hold 0.04'
@@ -261,17 +265,12 @@ if [ -n "$(grep -l tubes "$TOP/src/tubes.c" 2>/dev/null)" ]; then
     typeline 'echo FINAL rec2 {t} {theta} {theta_dot} {xc} {yc} {X} {Y} {heading} {gait_step}'
     typeline 'record stop'
     if wait_for "$S" "record: .*rec2.rr written" 3; then
-        got=$(screen "$S" | grep -oE "FINAL rec2 [-+0-9.e]+ .*" | sed 's/ *$//' | head -1)
-        want=$("$BIN" --headless "$rec2" 2>/dev/null | grep "^FINAL rec2 ")
-        if [ -n "$want" ] && [ "$got" = "$want" ]; then pass "record mid-gait in model tubes: the replay reaches the same state exactly"
-        else fail "record mid-gait in model tubes: the replay reaches the same state exactly" "headless:  $want
-dashboard: $got
-$(head -40 "$rec2")"; fi
+        replay_check rec2 "$rec2" "record mid-gait in model tubes: the replay reaches the same state exactly"
     else fail "record mid-gait: the file was not written" "$(screen "$S")"; fi
     typeline 'gait stop'
     typeline 'model analytic'
     typeline 'pause off'
-fi
+else echo "e2e SKIP  record mid-gait: model tubes is not in this build"; fi
 
 # quit
 tm send-keys -t "$S" q
