@@ -742,27 +742,28 @@ typedef struct RadiusWin {
 
 /* Steps the coupled simulation (own == NULL) or a standalone model driven by *in, from t0 to t1
  * (s after the start), and measures over (t0, t1]. */
-static RadiusWin radius_window(Sim *sim, TurnModel *own, const TurnInputs *in, double *t, double t0, double t1)
+/* One step of the coupled simulation (own == NULL) or of the standalone model. */
+static void window_step(Sim *sim, TurnModel *own, const TurnInputs *in, double *t)
 {
     char err[256];
+    if (own)
+        step_ok(own, &sim->robot, sim->cfg.dt, in);
+    else if (sim_step(sim, err, sizeof err) != SIM_OK)
+        fail_msg("sim_step: %s", err);
+    *t += sim->cfg.dt;
+}
+
+static RadiusWin radius_window(Sim *sim, TurnModel *own, const TurnInputs *in, double *t, double t0, double t1)
+{
     TurnModel *m = own ? own : &sim->turn;
     TurnOutputs o;
-    while (*t < t0 - 1e-9) {
-        if (own)
-            step_ok(own, &sim->robot, sim->cfg.dt, in);
-        else if (sim_step(sim, err, sizeof err) != SIM_OK)
-            fail_msg("sim_step: %s", err);
-        *t += sim->cfg.dt;
-    }
+    while (*t < t0 - 1e-9)
+        window_step(sim, own, in, t);
     turn_outputs(m, &sim->robot, &o);
     double h0 = o.heading, px = o.X, py = o.Y, len = 0.0, lean = 0.0;
     long n = 0;
     while (*t < t1 - 1e-9) {
-        if (own)
-            step_ok(own, &sim->robot, sim->cfg.dt, in);
-        else if (sim_step(sim, err, sizeof err) != SIM_OK)
-            fail_msg("sim_step: %s", err);
-        *t += sim->cfg.dt;
+        window_step(sim, own, in, t);
         turn_outputs(m, &sim->robot, &o);
         len += hypot(o.X - px, o.Y - py);
         px = o.X, py = o.Y;
