@@ -162,11 +162,10 @@ typedef struct TgRun {
     double t_ctl, t_ok;
     double integ; /* rad s: the heading loop's integral; radius R: the offset's relative correction */
     double kappa; /* 1/m: radius R, the low-passed curvature */
-    int moves, nmoves, dir;
+    int moves;
     /* angular locomotion: the move that runs, and what the moves so far taught */
     double kpa_fixed;  /* the HT ports' pressure for every move, kPa; 0: the gait picks each move's */
     double mv_kpa;     /* this move's, kPa */
-    double mv_size;    /* deg, what the corrected table expects of it (signed: the shell's turn) */
     double mv_psi0;    /* rad, IMU heading at the move's start */
     /* the moves so far: pressure and measured size over the tabled one, on which MM half */
     struct { double kpa, ratio; int half; } seen[TG_ANG_MEM];
@@ -372,8 +371,6 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
     r->t_ctl = -1.0;
     r->integ = 0.0;
     r->moves = 0;
-    r->nmoves = 0;
-    r->dir = d->kind == TG_ANGULAR ? (deg >= 0.0 ? 1 : -1) : 0;
     r->kpa_fixed = push_kpa;
     r->nseen = 0;
     r->mv_half = 1; /* the first move sweeps the front half */
@@ -597,7 +594,6 @@ static void angular_plan(Sim *sim, TgRun *r)
     if (isnan(size))
         size = copysign(lo[pref], e); /* past it, then back and forward */
     r->mv_kpa = fixed ? r->kpa_fixed : ang_kpa_for(r, half, fabs(size));
-    r->mv_size = size;
     r->mv_half = half;
     r->mv_sense = size > 0.0 ? 1 : -1;
     /* the core sweeps round the vertical against the shell's turn: clockwise (seen from above)

@@ -42,7 +42,7 @@ typedef struct GaitTurnStatus {
     double heading_imu; ///< the gait's heading from the integrated gyro, rad (0 at the sim's reset)
     double target;      ///< heading or heading change asked, rad (heading, angular)
     double offset;      ///< turner core offset asked on the GB, m (turn, heading)
-    int moves;          ///< angular: 45-degree moves done
+    int moves;          ///< angular: moves done
     bool done;          ///< the gait reached its aim
     const char *last;   ///< last message
 } GaitTurnStatus;
