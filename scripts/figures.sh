@@ -57,6 +57,26 @@ else die "this gnuplot has neither the pngcairo nor the png terminal"; fi
 
 gp() { gnuplot -c "$@" || die "gnuplot failed on $1 (drawing $3)"; echo "$3"; }
 
+# figure_log_runs MACRO FIG EVERY RUN...: runs scripts/MACRO headless with a `log` line after each
+# `# figure-log RUN` line, so each run goes to OUTDIR/FIG_RUN.csv (a row every EVERY s), its echo
+# output to OUTDIR/FIG.txt; checks that every RUN's CSV was written.
+figure_log_runs() {
+    local macro=$here/$1 fig=$2 every=$3 run
+    shift 3
+    [ -r "$macro" ] || die "missing $macro"
+    for run in "$@"; do rm -f "$out/${fig}_$run.csv"; done
+    awk -v out="$out" -v fig="$fig" -v every="$every" '
+        { print }
+        $1 == "#" && $2 == "figure-log" { print "log " out "/" fig "_" $3 ".csv every " every }
+    ' "$macro" | "$bin" --headless - >"$out/$fig.txt" ||
+        { cat "$out/$fig.txt"; die "the scenario $macro failed (its messages are above); not drawing $fig"; }
+    for run in "$@"; do
+        [ -s "$out/${fig}_$run.csv" ] || die "$macro wrote no $out/${fig}_$run.csv"
+        echo "$out/${fig}_$run.csv"
+    done
+    echo "$out/$fig.txt"
+}
+
 for fig in fig4_4 fig4_6a fig4_6b fig4_8; do
     macro=$here/$fig.rr
     [ -r "$macro" ] || die "missing $macro"
@@ -129,36 +149,12 @@ gp "$here/fig4_12.gp" "$term" "$out/fig4_12.png" "$out/fig4_12_analytic.csv" "$o
 gp "$here/fig4_13.gp" "$term" "$out/fig4_13.png" "$out/fig4_13_arm.csv" "$out/fig4_13_tubes.csv"
 
 # Thesis Figs 4.21 and 4.22 (ch. 4.2.3): the turn, closed loop (gait heading 90) and open loop.
-macro=$here/fig4_21.rr
-[ -r "$macro" ] || die "missing $macro"
-rm -f "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
-awk -v out="$out" '
-    { print }
-    $1 == "#" && $2 == "figure-log" { print "log " out "/fig4_21_" $3 ".csv every 0.02" }
-' "$macro" | "$bin" --headless - >"$out/fig4_21.txt" ||
-    { cat "$out/fig4_21.txt"; die "the scenario $macro failed (its messages are above); not drawing fig4_21"; }
-for run in closed open; do
-    [ -s "$out/fig4_21_$run.csv" ] || die "$macro wrote no $out/fig4_21_$run.csv"
-    echo "$out/fig4_21_$run.csv"
-done
-echo "$out/fig4_21.txt"
+figure_log_runs fig4_21.rr fig4_21 0.02 closed open
 gp "$here/fig4_21.gp" "$term" "$out/fig4_21.png" "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
 gp "$here/fig4_22.gp" "$term" "$out/fig4_22.png" "$out/fig4_21_closed.csv" "$out/fig4_21_open.csv"
 
 # Thesis Fig 2.6 (ch. 2.2.3): angular locomotion, three runs (scripts/angular.rr).
-macro=$here/angular.rr
-[ -r "$macro" ] || die "missing $macro"
-rm -f "$out/fig2_6_45.csv" "$out/fig2_6_m90.csv" "$out/fig2_6_15.csv"
-awk -v out="$out" '
-    { print }
-    $1 == "#" && $2 == "figure-log" { print "log " out "/fig2_6_" $3 ".csv every 0.01" }
-' "$macro" | "$bin" --headless - >"$out/fig2_6.txt" ||
-    { cat "$out/fig2_6.txt"; die "the scenario $macro failed (its messages are above); not drawing fig2_6"; }
-for run in 45 m90 15; do
-    [ -s "$out/fig2_6_$run.csv" ] || die "$macro wrote no $out/fig2_6_$run.csv"
-    echo "$out/fig2_6_$run.csv"
-done
-echo "$out/fig2_6.txt"
+figure_log_runs angular.rr fig2_6 0.01 45 m90 15
 gp "$here/fig2_6.gp" "$term" "$out/fig2_6.png" "$out/fig2_6_45.csv" "$out/fig2_6_m90.csv" "$out/fig2_6_15.csv"
 
 # Thesis Figs 4.18-4.20 (ch. 4.2.2): the gaits.
