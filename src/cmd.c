@@ -176,6 +176,23 @@ static bool changes_sim(const Command *c, int argc, char **argv)
     return !(strcmp(c->name, "gait") == 0 && strcmp(argv[1], "explain") == 0);
 }
 
+/* The handlers a front end registered, by row index (cmd_register). */
+#define CMD_ROWS_MAX 128
+static CmdFn cmd_registered[CMD_ROWS_MAX];
+
+int cmd_register(const char *name, CmdFn fn)
+{
+    for (const Command *c = cmd_table; c->name; c++) {
+        if (strcmp(c->name, name) != 0)
+            continue;
+        if (c - cmd_table >= CMD_ROWS_MAX)
+            return -1;
+        cmd_registered[c - cmd_table] = fn;
+        return 0;
+    }
+    return -1;
+}
+
 CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
 {
     ctx->err[0] = '\0';
@@ -195,7 +212,8 @@ CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
         return cmd_fail(ctx, "'%s' only works in a macro file, on its own line", c->name);
     long steps = ctx->sim ? ctx->sim->steps : 0;
     double dt = ctx->sim ? ctx->sim->cfg.dt : 0.0;
-    CmdStatus st = c->fn(ctx, argc, argv);
+    CmdFn fn = cmd_registered[c - cmd_table] ? cmd_registered[c - cmd_table] : c->fn;
+    CmdStatus st = fn(ctx, argc, argv);
     if (ctx->journal && (st == CMD_OK || st == CMD_ADVANCE) && changes_sim(c, argc, argv))
         ctx->journal(ctx->journal_user, c->name, steps, dt, argc, argv);
     return st;
@@ -776,36 +794,44 @@ static CmdStatus do_block(CmdCtx *ctx, int argc, char **argv)
     return cmd_fail(ctx, "'%s' only works in a macro file", argv[0]);
 }
 
-/* The dashboard's commands (rows at the end of the table).  One forwarder: with the dashboard's
- * hooks set it hands the words over; headless it does what each row's help says. */
+/* The dashboard's commands (rows at the end of the table) as they run headless; the dashboard
+ * registers its own handlers for them at start (cmd_register). */
+static CmdStatus do_play(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    if (strcmp(argv[1], "stop") == 0)
+        return CMD_OK;
+    if (!ctx->interp)
+        return cmd_fail(ctx, "play: no interpreter to run '%s'", argv[1]);
+    /* a nested macro: pushed on the interpreter's stack, it runs before the next line */
+    if (interp_load_file(ctx->interp, argv[1]) != 0)
+        return cmd_fail(ctx, "%s", ctx->interp->err);
+    return CMD_OK;
+}
+
+static CmdStatus do_step(CmdCtx *ctx, int argc, char **argv)
+{
+    double n = 1.0;
+    if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
+        return CMD_BAD_INPUT;
+    if (n < 1.0 || n > 1e6 || n != floor(n))
+        return cmd_fail(ctx, "step %g: a whole number of steps from 1 to 1000000", n);
+    ctx->advance = (CmdAdvance){.seconds = n * ctx->sim->cfg.dt};
+    return CMD_ADVANCE;
+}
+
+static CmdStatus do_record(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return cmd_fail(ctx, "record: only the dashboard records (it writes what is typed and keyed there)");
+}
+
 static CmdStatus do_ui(CmdCtx *ctx, int argc, char **argv)
 {
-    const char *name = argv[0];
-    if (strcmp(name, "play") == 0 && ctx->ui && ctx->ui->play)
-        return ctx->ui->play(ctx, argv[1]);
-    if (ctx->ui && ctx->ui->ui_command)
-        return ctx->ui->ui_command(ctx, argc, argv);
-    if (strcmp(name, "play") == 0) {
-        if (strcmp(argv[1], "stop") == 0)
-            return CMD_OK;
-        if (!ctx->interp)
-            return cmd_fail(ctx, "play: no interpreter to run '%s'", argv[1]);
-        /* a nested macro: pushed on the interpreter's stack, it runs before the next line */
-        if (interp_load_file(ctx->interp, argv[1]) != 0)
-            return cmd_fail(ctx, "%s", ctx->interp->err);
-        return CMD_OK;
-    }
-    if (strcmp(name, "step") == 0) {
-        double n = 1.0;
-        if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
-            return CMD_BAD_INPUT;
-        if (n < 1.0 || n > 1e6 || n != floor(n))
-            return cmd_fail(ctx, "step %g: a whole number of steps from 1 to 1000000", n);
-        ctx->advance = (CmdAdvance){.seconds = n * ctx->sim->cfg.dt};
-        return CMD_ADVANCE;
-    }
-    if (strcmp(name, "record") == 0)
-        return cmd_fail(ctx, "record: only the dashboard records (it writes what is typed and keyed there)");
+    (void)ctx;
+    (void)argc;
+    (void)argv;
     return CMD_OK; /* speed, pause, bind, keys, plot, ...: nothing to do without a screen */
 }
 
@@ -886,17 +912,18 @@ const Command cmd_table[] = {
     {"macro", "NAME ... end", 1, 1, "define NAME as the lines up to 'end'; call it by name", NULL, do_block,
      CMD_F_BLOCK},
     {"end", "", 0, 0, "close a repeat or macro block", NULL, do_block, CMD_F_BLOCK},
-    /* the dashboard's (ui/loop.c); headless, CMD_F_UI rows are accepted and do nothing */
+    /* the dashboard's (ui/commands.c registers their handlers); headless, CMD_F_UI rows are
+     * accepted and do nothing */
     {"play", "FILE|stop", 1, 1, "run a macro file (the dashboard: in real time; Esc stops it)",
-     "  headless: runs FILE as a nested macro, then goes on with the next line", do_ui, CMD_F_FILES},
+     "  headless: runs FILE as a nested macro, then goes on with the next line", do_play, CMD_F_FILES},
     {"record", "FILE|stop", 1, 1, "the dashboard: write what is typed and keyed, with its times, as a macro",
-     "  replay it with --headless FILE or play FILE: it starts from the state recording began in", do_ui,
+     "  replay it with --headless FILE or play FILE: it starts from the state recording began in", do_record,
      CMD_F_FILES | CMD_F_UI},
     {"speed", "[SCALE|up|down]", 0, 1, "the dashboard's time scale, 1/64 to 64 (1 = real time)", NULL, do_ui,
      CMD_F_UI},
     {"pause", "[on|off]", 0, 1, "pause or resume the dashboard's clock (and a macro playing)", NULL, do_ui,
      CMD_F_UI},
-    {"step", "[N]", 0, 1, "N physics steps (the dashboard pauses first); headless: run N steps", NULL, do_ui, 0},
+    {"step", "[N]", 0, 1, "N physics steps (the dashboard pauses first); headless: run N steps", NULL, do_step, 0},
     {"bind", "KEY [COMMAND...]", 1, -1, "the dashboard: bind KEY to a command line ('-' unbinds), or show it",
      "  KEY: a character, ^X, Up Down Left Right Space Tab Enter Esc Backspace Del Ins Home End PgUp PgDn F1..F12",
      do_ui, CMD_F_UI},

@@ -22,15 +22,6 @@ typedef enum OutKind { OUT_INFO, OUT_ERROR } OutKind;
 typedef struct Interp Interp;
 typedef struct CmdCtx CmdCtx;
 
-/// What the front end (headless runner or dashboard) does for commands that need it.  Any hook
-/// may be NULL: the command then says it needs the dashboard, or falls back as documented.
-typedef struct CmdUiHooks {
-    /// `play FILE`: start a macro file in real time.
-    CmdStatus (*play)(CmdCtx *ctx, const char *path);
-    /// Any dashboard-only command: speed, pause, step, bind, record, ... (argv[0] names it).
-    CmdStatus (*ui_command)(CmdCtx *ctx, int argc, char **argv);
-} CmdUiHooks;
-
 /// A request for simulated time to pass, filled by `run` and `wait`.
 typedef struct CmdAdvance {
     double seconds;     ///< how long, s (with `until`: the timeout)
@@ -44,7 +35,7 @@ struct CmdCtx {
     /// Where output goes: stdout/stderr headless, the message area in the dashboard.
     void (*print)(void *user, OutKind kind, const char *text);
     void *print_user;
-    const CmdUiHooks *ui;
+    /// Handed to the handlers a front end registered (cmd_register): the dashboard's Ui.
     void *ui_user;
     char err[1024];        ///< the message of the last CMD_BAD_INPUT / CMD_EXPECT_FAILED
     CmdAdvance advance;    ///< filled when a command returns CMD_ADVANCE
@@ -78,6 +69,13 @@ typedef struct Command {
 
 /// The one table, ended by a row with name == NULL.
 extern const Command cmd_table[];
+
+/// Registers FN as the handler of the table's row NAME (exact name), the jimtcl way: the
+/// dashboard registers its own commands (speed, pause, play, record, ...) at start, and the
+/// dispatcher calls them with the row's arity and flags checked.  Rows nobody registered run
+/// their own handler (headless: what each row's help says).  FN NULL restores the row's own.
+/// Returns 0, or -1 when the table has no row NAME.
+int cmd_register(const char *name, CmdFn fn);
 
 /// Finds NAME exactly or as an unambiguous prefix.  NULL if none; then err says why, with the
 /// closest names.

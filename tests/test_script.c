@@ -267,6 +267,40 @@ static void test_echo_get_set_help(void **state)
     harness_free(h);
 }
 
+/* The dashboard registers its handlers in the one table (cmd_register): the dispatcher then calls
+ * them with the row's arity checked, for the full name and a prefix alike; NULL restores the
+ * row's own (headless) handler. */
+static int registered_calls;
+static CmdStatus registered_speed(CmdCtx *ctx, int argc, char **argv)
+{
+    (void)ctx;
+    (void)argv;
+    registered_calls += argc;
+    return CMD_OK;
+}
+
+static void test_register_handler(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    assert_int_equal(cmd_register("no-such-command", registered_speed), -1);
+    assert_int_equal(cmd_register("speed", registered_speed), 0);
+    registered_calls = 0;
+    assert_int_equal(run(h, "speed 2\nspee up\n"), 0);
+    assert_int_equal(registered_calls, 4);
+    assert_int_equal(run(h, "speed 1 2\n"), 2); /* arity from the table row, before the handler */
+    assert_non_null(strstr(h->in.err, "usage: speed"));
+    assert_int_equal(registered_calls, 4);
+    assert_int_equal(cmd_register("speed", NULL), 0);
+    assert_int_equal(run(h, "speed 2\n"), 0);
+    assert_int_equal(registered_calls, 4);
+    /* headless, the rows do what their help says: step runs N steps, record is refused */
+    assert_int_equal(run(h, "step 3\n"), 0);
+    assert_int_equal(h->sim.steps, 3);
+    assert_int_equal(run(h, "record /tmp/x.rr\n"), 2);
+    harness_free(h);
+}
+
 static void test_log_csv(void **state)
 {
     (void)state;
@@ -322,6 +356,7 @@ int main(void)
         cmocka_unit_test(test_blocks_and_macros),
         cmocka_unit_test(test_expect_and_wait),
         cmocka_unit_test(test_echo_get_set_help),
+        cmocka_unit_test(test_register_handler),
         cmocka_unit_test(test_log_csv),
         cmocka_unit_test(test_model_switch_refused),
     };

@@ -14,15 +14,19 @@
 #include <readline/history.h>
 #include <readline/readline.h>
 
+#include "cmd.h"
 #include "gait.h"
 #include "gait_turn.h"
 #include "keys.h"
+#include "robot.h"
+#include "sim.h"
+#include "telemetry.h"
 
 #define INQ_CAP 64
 #define LINEQ_CAP 32
 #define HISTORY_MAX 1000
 
-static Ui *g_ui;
+static CmdlineHooks hooks;
 static bool is_open;
 static bool installed;
 static unsigned char inq[INQ_CAP];
@@ -119,9 +123,9 @@ static void add_commands(void)
 {
     for (const Command *c = cmd_table; c->name; c++)
         cand_add(c->name);
-    if (g_ui)
-        for (int i = 0; i < g_ui->in.nmacros; i++)
-            cand_add(g_ui->in.macros[i]->name);
+    if (hooks.macro_name)
+        for (int i = 0; hooks.macro_name(hooks.user, i); i++)
+            cand_add(hooks.macro_name(hooks.user, i));
 }
 
 static void add_params(bool settings)
@@ -394,18 +398,18 @@ static char **cl_complete(const char *text, int start, int end)
 static void cl_display_matches(char **matches, int num, int max_len)
 {
     (void)max_len;
-    if (!g_ui)
+    if (!hooks.message)
         return;
-    char line[UI_MSG_LEN];
+    char line[200]; /* a message line holds UI_MSG_LEN - 1 bytes */
     size_t used = 0;
     line[0] = '\0';
     int width = COLS > 20 ? COLS - 2 : 78;
-    if (width >= UI_MSG_LEN)
-        width = UI_MSG_LEN - 1;
+    if (width >= (int)sizeof line)
+        width = (int)sizeof line - 1;
     for (int i = 1; i <= num; i++) {
         size_t n = strlen(matches[i]);
         if (used && used + n + 2 > (size_t)width) {
-            ui_message(g_ui, OUT_INFO, line);
+            hooks.message(hooks.user, line);
             used = 0;
             line[0] = '\0';
         }
@@ -414,7 +418,7 @@ static void cl_display_matches(char **matches, int num, int max_len)
             used = sizeof line - 1;
     }
     if (used)
-        ui_message(g_ui, OUT_INFO, line);
+        hooks.message(hooks.user, line);
 }
 
 /* ---- history ---------------------------------------------------------------------------- */
@@ -461,9 +465,9 @@ static void history_path_find(void)
 
 /* ---- lifecycle ---------------------------------------------------------------------------- */
 
-int cmdline_init(Ui *ui)
+int cmdline_init(const CmdlineHooks *h)
 {
-    g_ui = ui;
+    hooks = h ? *h : (CmdlineHooks){0};
     null_out = fopen("/dev/null", "w");
     rl_readline_name = "rollroller";
     rl_catch_signals = 0;
@@ -506,7 +510,7 @@ void cmdline_free(void)
         fclose(null_out);
         null_out = NULL;
     }
-    g_ui = NULL;
+    hooks = (CmdlineHooks){0};
 }
 
 void cmdline_open(const char *prefill)

@@ -9,10 +9,18 @@
 #include <curses.h>
 #include <stdbool.h>
 
-#include "ui.h"
+/// What the command line needs from its host (the dashboard), as callbacks: it knows no Ui.
+typedef struct CmdlineHooks {
+    /// Shows one line of output (the completion listing) in the message area.
+    void (*message)(void *user, const char *line);
+    /// The Ith macro name defined (for completion), or NULL past the last.
+    const char *(*macro_name)(void *user, int i);
+    void *user;
+} CmdlineHooks;
 
-/// Sets readline up and loads the history.  Returns 0 or -1.
-int cmdline_init(Ui *ui);
+/// Sets readline up and loads the history.  HOOKS is copied; any of its functions may be NULL.
+/// Returns 0 or -1.
+int cmdline_init(const CmdlineHooks *hooks);
 /// Saves the history and removes the handler.
 void cmdline_free(void);
 

@@ -1,6 +1,7 @@
 /* The dashboard's shared state: the simulation it drives, the interpreters that run typed lines,
  * keys and macros, the real-time clock, the message area and the overlays.  The loop (loop.c)
- * owns it; the panels (dash.c) only read it; the command line (cmdline.c) queues lines into it. */
+ * owns it; its commands (commands.c), the message area (messages.c) and recording (record.c)
+ * change it; the panels (dash.c) only read it.  The command line (cmdline.c) does not know it. */
 #ifndef RR_UI_H
 #define RR_UI_H
 
@@ -54,7 +55,6 @@ typedef struct Ui {
     /// keys run in this second interpreter so they cannot cut into the macro's pending wait.
     CmdCtx side_ctx;
     Interp side;
-    CmdUiHooks hooks;
     KeyMap keys;
 
     /* real-time clock */
@@ -103,17 +103,7 @@ typedef struct Ui {
     UiStats stats;
 } Ui;
 
-/// Adds a line (or several, split at '\n') to the message area.
-void ui_message(Ui *ui, OutKind kind, const char *text);
-/// printf into the message area.
-void ui_messagef(Ui *ui, OutKind kind, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-
-/// Runs a command line as the user typed or keyed it.  `from_key` skips history and echo.
+/// Runs a command line as the user typed or keyed it (loop.c).  `from_key` skips history and echo.
 void ui_run_line(Ui *ui, const char *line, bool from_key);
-
-/// Opens the pager with the lines given (copied).
-void ui_pager_open(Ui *ui, const char *title);
-void ui_pager_add(Ui *ui, const char *line);
-void ui_pager_close(Ui *ui);
 
 #endif

@@ -1,0 +1,232 @@
+#include "record.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "messages.h"
+
+/* ---- recording ------------------------------------------------------------------------- */
+
+/* Time since the last recorded line, as a `run` of whole physics steps: replayed, it takes the
+ * same steps, so the replay ends in the same state. */
+void rec_gap(Ui *ui)
+{
+    long gap = ui->steps_total - ui->rec_step;
+    if (gap > 0)
+        fprintf(ui->rec, "run %.17g\n", (double)gap * ui->sim.cfg.dt);
+    ui->rec_step = ui->steps_total;
+}
+
+void rec_write(Ui *ui, const char *line)
+{
+    fprintf(ui->rec, "%s\n", line);
+    fflush(ui->rec);
+}
+
+/* The robot, the settings and the model as macro lines that set them from `reset all`. */
+static void write_setup(const Sim *sim, FILE *fp)
+{
+    Robot def = robot_default();
+    /* shrink the tube before the shell, grow the shell before the tube: every step stays valid */
+    bool shrink = sim->robot.R < def.R;
+    static const char *const order_grow[] = {"R", "Ms", "mc", "r", "rc", "Is", "Ic", "mt", "zeta", "g", NULL};
+    static const char *const order_shrink[] = {"r", "rc", "R", "Ms", "mc", "Is", "Ic", "mt", "zeta", "g", NULL};
+    const char *const *order = shrink ? order_shrink : order_grow;
+    for (int i = 0; order[i]; i++) {
+        const RobotParam *p = robot_param_find(order[i]);
+        if (!p)
+            continue;
+        double v = robot_get(&sim->robot, p), d = robot_get(&def, p);
+        bool explicit_set = p->set_flag && *(const bool *)((const char *)&sim->robot + (p->set_flag - 1));
+        if (p->set_flag ? explicit_set : v != d)
+            fprintf(fp, "set %s %.17g\n", p->name, v);
+    }
+    /* the other robot parameters */
+    for (const RobotParam *p = robot_params; p->name; p++) {
+        bool listed = false;
+        for (int i = 0; order[i]; i++)
+            listed |= strcmp(order[i], p->name) == 0;
+        if (!listed && robot_get(&sim->robot, p) != robot_get(&def, p))
+            fprintf(fp, "set %s %.17g\n", p->name, robot_get(&sim->robot, p));
+    }
+    /* every setting, as `set` reads it back */
+    for (int i = 0; sim_setting_names[i]; i++) {
+        char now_v[64];
+        if (sim_get(sim, sim_setting_names[i], now_v, sizeof now_v) == 0)
+            fprintf(fp, "set %s %s\n", sim_setting_names[i], now_v);
+    }
+    if (strcmp(sim->model->name, "analytic") != 0)
+        fprintf(fp, "model %s\n", sim->model->name);
+}
+
+/* ---- the journal: what a recording replays first --------------------------------- */
+
+void journal_start(Ui *ui)
+{
+    if (ui->jfp)
+        fclose(ui->jfp);
+    free(ui->jbuf);
+    ui->jbuf = NULL;
+    ui->jlen = 0;
+    ui->jfp = open_memstream(&ui->jbuf, &ui->jlen);
+    if (!ui->jfp)
+        return;
+    fprintf(ui->jfp, "reset all\n");
+    write_setup(&ui->sim, ui->jfp);
+    ui->jlast = ui->sim.steps;
+}
+
+void journal_end(Ui *ui)
+{
+    if (ui->jfp)
+        fclose(ui->jfp);
+    ui->jfp = NULL;
+    free(ui->jbuf);
+    ui->jbuf = NULL;
+    ui->jlen = 0;
+}
+
+/* One word as the macro parser reads it back: quoted if it holds a blank, '#' or a quote. */
+static void journal_word(FILE *fp, const char *w)
+{
+    if (*w && !strpbrk(w, " \t#\"\\")) {
+        fputs(w, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (; *w; w++) {
+        if (*w == '"' || *w == '\\')
+            fputc('\\', fp);
+        fputc(*w, fp);
+    }
+    fputc('"', fp);
+}
+
+/* CmdCtx.journal: a command changed the simulation. */
+void journal_command(void *user, const char *name, long steps, double dt, int argc, char **argv)
+{
+    Ui *ui = user;
+    if (strcmp(name, "reset") == 0 && argc == 2) { /* reset all: the journal starts again */
+        journal_start(ui);
+        return;
+    }
+    if (!ui->jfp)
+        return;
+    if (steps > ui->jlast)
+        fprintf(ui->jfp, "run %.17g\n", (double)(steps - ui->jlast) * dt);
+    if (strcmp(name, "config") == 0 || strcmp(name, "preset") == 0) {
+        write_setup(&ui->sim, ui->jfp); /* what it did: the file may change */
+    } else {
+        for (int i = 0; i < argc; i++) {
+            if (i)
+                fputc(' ', ui->jfp);
+            journal_word(ui->jfp, argv[i]);
+        }
+        fputc('\n', ui->jfp);
+    }
+    ui->jlast = ui->sim.steps;
+    if (ftello(ui->jfp) > UI_JOURNAL_MAX)
+        journal_end(ui); /* a recording starts from a snapshot then */
+}
+
+static void rec_header(Ui *ui)
+{
+    const Sim *sim = &ui->sim;
+    FILE *fp = ui->rec;
+    time_t now = time(NULL);
+    char when[64];
+    strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", localtime(&now));
+    fprintf(fp, "# recorded by the rollroller dashboard on %s (t = %.6g s there)\n", when, sim->t);
+    fprintf(fp, "# replay: rollroller --headless FILE, or `play FILE` in the dashboard\n");
+    if (ui->jfp && fflush(ui->jfp) == 0) {
+        /* the session so far: the simulation is deterministic, so replaying it reaches the
+         * state the recording starts from exactly, whatever the model (Box2D's contacts, the
+         * gaits, the turner core and the floor path included) */
+        fprintf(fp, "# the session before the recording, to reach its state exactly (at 64x in the dashboard):\n");
+        fprintf(fp, "speed 64\n");
+        fwrite(ui->jbuf, 1, ui->jlen, fp);
+        if (sim->steps > ui->jlast)
+            fprintf(fp, "run %.17g\n", (double)(sim->steps - ui->jlast) * sim->cfg.dt);
+        fprintf(fp, "speed %.17g\n", ui->speed);
+    } else {
+        fprintf(fp, "# the state the recording started from (a snapshot: the session was too long to replay):\n");
+        fprintf(fp, "reset all\n");
+        write_setup(sim, fp);
+        static const char *const st[] = {"theta", "theta_dot", "gamma", "gamma_dot"};
+        for (int i = 0; i < PL_N; i++)
+            if (sim->q[i] != 0.0)
+                fprintf(fp, "state %s %.17g\n", st[i], sim->q[i]);
+        const Drive *d = &sim->drive;
+        if (d->kind == DRIVE_CONST && d->value != 0.0)
+            fprintf(fp, "torque %.17g\n", d->value);
+        else if (d->kind == DRIVE_PULSE && sim->t < d->t_off)
+            fprintf(fp, "torque %.17g for %.17g\n", d->value, d->t_off - sim->t);
+        else if (d->kind == DRIVE_STEPS)
+            fprintf(fp, "# (a torque step sum was running: not reproduced)\n");
+        fprintf(fp, "# (the 3D model's floor position and heading start again from here)\n");
+    }
+    fprintf(fp, "# what was typed and keyed, each after the time that passed before it:\n");
+    fflush(fp);
+}
+
+int rec_start(Ui *ui, const char *path, char *err, size_t errsz)
+{
+    FILE *fp = fopen(path, "w");
+    if (!fp) {
+        snprintf(err, errsz, "record: cannot write '%s': %s", path, strerror(errno));
+        return -1;
+    }
+    ui->rec = fp;
+    snprintf(ui->rec_path, sizeof ui->rec_path, "%s", path);
+    ui->rec_step = ui->steps_total;
+    rec_header(ui);
+    return 0;
+}
+
+void rec_stop(Ui *ui, bool say)
+{
+    if (!ui->rec)
+        return;
+    rec_gap(ui);
+    fprintf(ui->rec, "# end of the recording (t = %.6g s in the dashboard)\n", ui->sim.t);
+    bool bad = ferror(ui->rec) != 0;
+    bad |= fclose(ui->rec) != 0;
+    ui->rec = NULL;
+    if (say)
+        ui_messagef(ui, bad ? OUT_ERROR : OUT_INFO, bad ? "record: writing %s failed" : "record: %s written",
+                    ui->rec_path);
+}
+
+/* Lines that change the simulation are recorded; time passing is recorded as gaps, and the
+ * dashboard's own commands (speed, pause, keys...) change nothing a replay could see. */
+bool rec_wanted(Ui *ui, const char *line)
+{
+    if (!ui->rec)
+        return false;
+    char copy[1024], *argv[SCRIPT_MAX_WORDS], err[128];
+    snprintf(copy, sizeof copy, "%s", line);
+    int argc = script_split(copy, argv, SCRIPT_MAX_WORDS, err, sizeof err);
+    if (argc <= 0)
+        return false;
+    const Command *c = cmd_find(argv[0], err, sizeof err);
+    if (!c) {
+        if (interp_find_macro(&ui->in, argv[0]))
+            ui_messagef(ui, OUT_ERROR, "record: the macro call '%s' is not recorded (a replay would not know it)",
+                        argv[0]);
+        return false;
+    }
+    static const char *const skip[] = {"run", "wait", "step", "help", "columns", "quit", "record", "play", NULL};
+    for (int i = 0; skip[i]; i++)
+        if (strcmp(c->name, skip[i]) == 0)
+            return false;
+    if (c->flags & CMD_F_UI)
+        return false;
+    if (strcmp(c->name, "set") == 0 && argc < 3)
+        return false;
+    if ((strcmp(c->name, "model") == 0 || strcmp(c->name, "stats") == 0) && argc < 2)
+        return false;
+    return true;
+}
