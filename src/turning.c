@@ -821,6 +821,95 @@ static void check_stops(TurnModel *m, const Robot *rb, const TurnInputs *in, dou
     }
 }
 
+/* Integrates the state from t0 to t1 (local times of the step) with the drilling friction as c
+ * says (stuck, or slipping with c->drill_tau).  Returns 0 or -1 with a message. */
+static int integrate(TurnModel *m, TurnCtx *c, double t0, double t1, char *err, size_t errsz)
+{
+    c->evals = 0;
+    if (m->integrator == TURN_RK4) {
+        ode_rk4_step(turn_deriv, c, TS_N, t0, m->x, t1 - t0);
+    } else if (ode_dopri5(turn_deriv, c, TS_N, t0, t1, m->x, &m->adaptive) != 0) {
+        snprintf(err, errsz, "turning model: the adaptive step fell below %g s", m->adaptive.h_min);
+        return -1;
+    }
+    return 0;
+}
+
+/* From t0 to dt with omega_z = 0 at t0: stuck while the torque the contact must give at t0 is
+ * within the limit, else slipping with the limit in that torque's direction from t0 on.  Returns
+ * the contact's torque over the interval (N m), or NAN on error. */
+static double stick_or_slip(TurnModel *m, TurnCtx *c, double limit, double t0, double dt, char *err, size_t errsz)
+{
+    double x0[TS_N];
+    memcpy(x0, m->x, sizeof x0);
+    OdeAdaptive adaptive0 = m->adaptive;
+    c->stuck = true;
+    if (integrate(m, c, t0, dt, err, errsz) != 0)
+        return NAN;
+    if (fabs(c->stuck_tau0) <= limit)
+        return c->stuck_tau0;
+    memcpy(m->x, x0, sizeof x0); /* breaks loose: the friction gives what it can */
+    m->adaptive = adaptive0;
+    c->stuck = false;
+    c->drill_tau = copysign(limit, c->stuck_tau0);
+    return integrate(m, c, t0, dt, err, errsz) != 0 ? NAN : c->drill_tau;
+}
+
+/* One step with the Coulomb drilling friction at the contact, its torque limit tau_d = mu_drill m g
+ * (docs/turning.md, section 2.7).  A shell not spinning about the vertical at the step's start
+ * stays so if that needs at most tau_d (stuck); a spinning one slips against tau_d.  A slip
+ * that stops the spin within the step is cut there (at the time the spin reaches 0, found by the
+ * secant method on the integrated step), and the rest of the step starts stuck: the friction's
+ * impulse over a step never exceeds tau_d dt, and it never drives a spin it resists. */
+static int drill_step(TurnModel *m, const Robot *rb, TurnCtx *c, double dt, char *err, size_t errsz)
+{
+    double limit = drill_limit(rb), wz0 = m->x[TS_WZ];
+    if (!(limit > 0.0)) {
+        c->stuck = false;
+        c->drill_tau = 0.0;
+        m->drill_torque = 0.0;
+        return integrate(m, c, 0.0, dt, err, errsz);
+    }
+    double tau;
+    if (wz0 == 0.0) {
+        tau = stick_or_slip(m, c, limit, 0.0, dt, err, errsz);
+        m->drill_torque = tau;
+        return isnan(tau) ? -1 : 0;
+    }
+    double x0[TS_N];
+    memcpy(x0, m->x, sizeof x0);
+    OdeAdaptive adaptive0 = m->adaptive;
+    c->stuck = false;
+    c->drill_tau = -copysign(limit, wz0);
+    if (integrate(m, c, 0.0, dt, err, errsz) != 0)
+        return -1;
+    m->drill_torque = c->drill_tau;
+    double w1 = m->x[TS_WZ];
+    if (w1 * wz0 > 0.0)
+        return 0; /* still slipping at the step's end */
+    /* the spin stops within the step: omega_z(t) by secant from (0, wz0), (dt, w1) */
+    double ta = 0.0, fa = wz0, tb = dt, fb = w1, ts = dt;
+    for (int it = 0; it < 8 && fb != 0.0 && fabs(fb) > 1e-14 * fabs(wz0); it++) {
+        ts = fmin(dt, fmax(0.0, tb - fb * (tb - ta) / (fb - fa)));
+        memcpy(m->x, x0, sizeof x0);
+        m->adaptive = adaptive0;
+        if (ts > 0.0 && integrate(m, c, 0.0, ts, err, errsz) != 0)
+            return -1;
+        ta = tb, fa = fb;
+        tb = ts, fb = m->x[TS_WZ];
+        if (ta == tb)
+            break;
+    }
+    m->x[TS_WZ] = 0.0; /* the secant's residual: below 1e-14 of the spin at the start */
+    if (ts >= dt)
+        return 0;
+    tau = stick_or_slip(m, c, limit, ts, dt, err, errsz);
+    if (isnan(tau))
+        return -1;
+    m->drill_torque = (tau * (dt - ts) - copysign(limit, wz0) * ts) / dt; /* the step's mean */
+    return 0;
+}
+
 int turn_step(TurnModel *m, const Robot *rb, double dt, const TurnInputs *in, char *err, size_t errsz)
 {
     arc_refresh(m, rb);
@@ -842,39 +931,8 @@ int turn_step(TurnModel *m, const Robot *rb, double dt, const TurnInputs *in, ch
         c.u_s = sin(m->x[TS_U]), c.u_c = cos(m->x[TS_U]);
     }
     double xi_before = m->x[TS_U];
-    /* Coulomb drilling friction: a shell not spinning about the vertical tries to stay so; if
-     * the torque that needs is beyond the limit, the step is taken again slipping. */
-    double limit = drill_limit(rb), x0[TS_N];
-    /* a spin the limit stops within this step (on the smallest inertia about the vertical) is
-     * stopped now: slipping for a whole step against it would kick the shell the other way */
-    if (limit > 0.0 && fabs(m->x[TS_WZ]) <= limit * dt / (rb->Is + rb->Ic))
-        m->x[TS_WZ] = 0.0;
-    double wz0 = m->x[TS_WZ];
-    c.stuck = limit > 0.0 && wz0 == 0.0;
-    c.drill_tau = -copysign(limit, wz0);
-    if (c.stuck)
-        memcpy(x0, m->x, sizeof x0);
-    OdeAdaptive adaptive0 = m->adaptive;
-    for (int attempt = 0;; attempt++) {
-        c.evals = 0;
-        if (m->integrator == TURN_RK4) {
-            ode_rk4_step(turn_deriv, &c, TS_N, 0.0, m->x, dt);
-        } else if (ode_dopri5(turn_deriv, &c, TS_N, 0.0, dt, m->x, &m->adaptive) != 0) {
-            snprintf(err, errsz, "turning model: the adaptive step fell below %g s", m->adaptive.h_min);
-            return -1;
-        }
-        if (!c.stuck || fabs(c.stuck_tau0) <= limit || attempt > 0)
-            break;
-        memcpy(m->x, x0, sizeof x0); /* breaks loose: the friction gives what it can */
-        m->adaptive = adaptive0;
-        c.stuck = false;
-        c.drill_tau = copysign(limit, c.stuck_tau0);
-        c.g_val = NAN;
-    }
-    /* slipping until the spin would reverse: it stops there and sticks from the next step */
-    if (!c.stuck && limit > 0.0 && m->x[TS_WZ] * c.drill_tau >= 0.0)
-        m->x[TS_WZ] = 0.0;
-    m->drill_torque = c.stuck ? c.stuck_tau0 : c.drill_tau;
+    if (drill_step(m, rb, &c, dt, err, errsz) != 0)
+        return -1;
     for (int i = 0; i < TS_N; i++) {
         if (!isfinite(m->x[i])) {
             snprintf(err, errsz, "the turning model diverged (try a smaller dt)");

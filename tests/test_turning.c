@@ -245,6 +245,82 @@ static void test_coulomb_drilling(void **state)
     assert_true(m.x[TS_WZ] * m.drill_torque < 0.0);
 }
 
+/* A coupled turn (model analytic, 3 rad/s, turner core held at d = 0.1 m, no rolling resistance,
+ * from an upright start) with the contact always stuck (mu_drill 0.1) records the torque the
+ * contact must hold, step by step; its largest is H.  Then with the limit mu_drill m g set a
+ * little above H the contact never slips and the run is the stuck one; set at a fraction of H it
+ * slips first in the step the stuck run needed more than the limit (not later), gives exactly the
+ * limit while it slips, and really spins (mrad/s to 0.1 rad/s). */
+static void coupled_turn_drill(double mu_drill, long n, double *held, double *wz, double *lean)
+{
+    Sim sim;
+    char err[256], buf[32];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+    snprintf(buf, sizeof buf, "%.17g", mu_drill);
+    assert_int_equal(sim_set(&sim, "mu_drill", buf, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "theta_dot", 3.0, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "gamma_dot", -3.0, err, sizeof err), 0);
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, 0.1, NAN, err, sizeof err), 0);
+    for (long i = 0; i < n; i++) {
+        assert_int_equal(sim_step(&sim, err, sizeof err), SIM_OK);
+        held[i] = sim.turn.drill_torque;
+        wz[i] = sim.turn.x[TS_WZ];
+        TurnOutputs o;
+        turn_outputs(&sim.turn, &sim.robot, &o);
+        lean[i] = o.lean;
+    }
+    sim_free(&sim);
+}
+
+static void test_drilling_slips_at_its_limit(void **state)
+{
+    (void)state;
+    enum { N = 20000 }; /* 20 s */
+    static double held[N], wz[N], lean[N], h2[N], w2[N], l2[N];
+    Robot rb = robot_default();
+    const double W = (rb.Ms + rb.mc + rb.mt) * rb.g;
+    coupled_turn_drill(0.1, N, held, wz, lean);
+    double H = 0.0;
+    for (int i = 0; i < N; i++) {
+        assert_true(wz[i] == 0.0);
+        H = fmax(H, fabs(held[i]));
+    }
+    print_message("coupled turn, d = 0.1 m, 3 rad/s, always stuck: the contact holds up to H = %.5f N m (the default "
+                  "limit %.5f N m)\n", H, rb.mu_drill * W);
+    assert_true(H > rb.mu_drill * W); /* the default limit lets it slip in this turn */
+    /* just above H: never slips, the same run to the last bit */
+    coupled_turn_drill(1.001 * H / W, N, h2, w2, l2);
+    for (int i = 0; i < N; i++)
+        assert_true(w2[i] == 0.0 && l2[i] == lean[i]);
+    const double fr[] = {0.9, 0.5};
+    for (int j = 0; j < 2; j++) {
+        double limit = fr[j] * H / W * W;
+        coupled_turn_drill(fr[j] * H / W, N, h2, w2, l2);
+        int first_need = -1, first_slip = -1, slipping = 0, at_limit = 0;
+        double most = 0.0;
+        for (int i = 0; i < N; i++) {
+            if (first_need < 0 && fabs(held[i]) > limit)
+                first_need = i;
+            if (first_slip < 0 && w2[i] != 0.0)
+                first_slip = i;
+            if (w2[i] != 0.0) {
+                slipping++;
+                at_limit += fabs(fabs(h2[i]) - limit) < 1e-12 * limit;
+            }
+            assert_true(fabs(h2[i]) <= limit * (1.0 + 1e-12)); /* never beyond the Coulomb bound */
+            most = fmax(most, fabs(w2[i]));
+        }
+        print_message("  limit %.2f H: the stuck run needs more first at step %d, this one slips first at step %d; "
+                      "slipping %.1f %% of the steps (%.1f %% of them at exactly the limit), spin up to %.4f rad/s\n",
+                      fr[j], first_need, first_slip, 100.0 * slipping / N, 100.0 * at_limit / (slipping ? slipping : 1),
+                      most);
+        assert_int_equal(first_slip, first_need);
+        assert_true(most > 1e-3); /* the old snap to 0 of any spin below tau_d dt / J held it under 2e-4 */
+    }
+}
+
 /* ---- symmetry ---------------------------------------------------------------------------- */
 
 /* Turner core centred (parked on the GB's centre, or on the MM's front point, held or free):
@@ -864,6 +940,7 @@ int main(void)
         cmocka_unit_test(test_energy_conserved),
         cmocka_unit_test(test_power_balance),
         cmocka_unit_test(test_coulomb_drilling),
+        cmocka_unit_test(test_drilling_slips_at_its_limit),
         cmocka_unit_test(test_straight_when_centred),
         cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_closed_form_reference),
