@@ -70,6 +70,7 @@ run: deps
 check: $(BIN) $(TESTS)
 	@tests/run_unit.sh $(BUILD) $(TESTS)
 	@tests/run_macros.sh $(BIN)
+	@tests/sweep_check.sh $(BIN)
 	@if [ -x tests/e2e.sh ]; then tests/e2e.sh $(BIN); fi
 
 test: deps
@@ -106,6 +107,7 @@ $(BUILD)/bench/%: bench/%.c $(LIB)
 
 bench: deps $(BIN) $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b $(BIN) || exit 1; done
+	@bench/bench_sweep.sh $(BIN)
 
 figures: deps $(BIN)
 	scripts/figures.sh $(BIN) $(BUILD)/figures

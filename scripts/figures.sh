@@ -34,6 +34,8 @@
 #   fig4_22.png  a 3D view of the path: X, Y and t, coloured by the lean
 # Angular locomotion (ch. 2.2.3) runs three times (scripts/angular.rr), `# figure-log RUN` lines:
 #   fig2_6.png   heading, the turner core's position and the floor path against time
+# The sweep of README "Sweeps" (scripts/sweep.sh over scripts/sweep_jump.rr, every core):
+#   sweep_jump.png  the jump's rise against the push, one line per core mass (sweep_jump.csv)
 set -eu
 
 die() { echo "figures.sh: $*" >&2; exit 1; }
@@ -179,3 +181,9 @@ done
 gp "$here/fig4_18.gp" "$term" "$out/fig4_18.png" "$out/fig4_18_forward.csv"
 gp "$here/fig4_19.gp" "$term" "$out/fig4_19.png" "$out/fig4_19_forward.csv" "$out/fig4_19_circulate.csv"
 gp "$here/fig4_20.gp" "$term" "$out/fig4_20.png" "$out/fig4_20_forward.csv" "$out/fig4_20_circulate.csv"
+
+# README "Sweeps": the jump's rise against the push and the core's mass.
+"$here/sweep.sh" -b "$bin" -o "$out/sweep_jump.csv" "$here/sweep_jump.rr" \
+    p_supply+p_suction=6000:16000:1000 mc=0.5,0.75,1,1.25,1.5 || die "the jump sweep failed"
+echo "$out/sweep_jump.csv"
+gp "$here/sweep_jump.gp" "$term" "$out/sweep_jump.png" "$out/sweep_jump.csv"

@@ -426,6 +426,33 @@ int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz)
     return 0;
 }
 
+int cmd_session_start(CmdCtx *ctx, const char *config, const char *const *sets, int nsets, char *err,
+                      size_t errsz)
+{
+    Sim *sim = ctx->sim;
+    if (config && cmd_load_config(sim, config, err, errsz) != 0)
+        return -1;
+    for (int i = 0; i < nsets; i++) {
+        const char *eq = strchr(sets[i], '=');
+        char name[64], msg[600];
+        size_t n = eq ? (size_t)(eq - sets[i]) : 0;
+        if (!eq || n == 0 || n >= sizeof name || !eq[1]) {
+            snprintf(err, errsz, "--set %s: expected NAME=VALUE (e.g. --set mc=0.5)", sets[i]);
+            return -1;
+        }
+        memcpy(name, sets[i], n);
+        name[n] = '\0';
+        if (sim_set(sim, name, eq + 1, msg, sizeof msg) != 0) {
+            snprintf(err, errsz, "--set %s: %s", sets[i], msg);
+            return -1;
+        }
+    }
+    ctx->has_base = true;
+    ctx->base_robot = sim->robot;
+    ctx->base_cfg = sim->cfg;
+    return 0;
+}
+
 static CmdStatus do_config(CmdCtx *ctx, int argc, char **argv)
 {
     (void)argc;
@@ -689,10 +716,11 @@ static CmdStatus do_reset(CmdCtx *ctx, int argc, char **argv)
     if (argc == 2) {
         if (strcmp(argv[1], "all") != 0)
             return cmd_fail(ctx, "usage: reset [all]");
-        Robot robot = robot_default();
+        /* the session's start: the defaults, then --config and --set */
+        Robot robot = ctx->has_base ? ctx->base_robot : robot_default();
         if (sim_set_robot(sim, &robot, ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
-        SimConfig cfg = sim_config_default();
+        SimConfig cfg = ctx->has_base ? ctx->base_cfg : sim_config_default();
         sim_apply_config(sim, &cfg);
         if (sim_set_model(sim, "analytic", ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;

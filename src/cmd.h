@@ -46,6 +46,11 @@ struct CmdCtx {
     /// replay exactly.  NULL: none.
     void (*journal)(void *user, const char *name, long steps_before, double dt_before, int argc, char **argv);
     void *journal_user;
+    /// What `reset all` returns to: the robot and settings the session started with (the
+    /// defaults, then --config and --set).  has_base false: the defaults.
+    bool has_base;
+    Robot base_robot;
+    SimConfig base_cfg;
 };
 
 typedef CmdStatus (*CmdFn)(CmdCtx *ctx, int argc, char **argv);
@@ -109,6 +114,11 @@ int cmd_edit_distance(const char *a, const char *b);
 int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out);
 
 /// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
+/// The start of a session: loads CONFIG (or NULL), then applies each "NAME=VALUE" of SETS as
+/// `set NAME VALUE` would, in order; then records the result as what `reset all` returns to.
+/// On error returns -1 with "--set NAME=VALUE: ..." or the config file's message.
+int cmd_session_start(CmdCtx *ctx, const char *config, const char *const *sets, int nsets, char *err,
+                      size_t errsz);
 int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz);
 
 #endif

@@ -6,6 +6,7 @@
 #        # stderr: TEXT         a line of stderr must contain TEXT (may repeat)
 #        # stdout: TEXT         a line of stdout must contain TEXT (may repeat)
 #        # creates: PATH        a file the run must leave behind (relative to a scratch dir)
+#        # args: WORDS          options given before --headless (e.g. --set mc=0.5)
 #    and runs with a scratch directory as its working directory.
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 top=$(pwd)
@@ -26,8 +27,10 @@ for f in tests/macros/*.rr; do
     n=$((n + 1))
     want=$(sed -n 's/^# exit: *//p' "$f" | head -1)
     [ -n "$want" ] || want=0
+    args=$(sed -n 's/^# args: *//p' "$f" | head -1)
     dir="$scratch/$(basename "$f" .rr)"; mkdir -p "$dir"
-    (cd "$dir" && "$bin" --headless "$top/$f" >stdout 2>stderr); got=$?
+    # shellcheck disable=SC2086
+    (cd "$dir" && "$bin" $args --headless "$top/$f" >stdout 2>stderr); got=$?
     bad=""
     [ "$got" = "$want" ] || bad="exit $got, wanted $want"
     while IFS= read -r pat; do

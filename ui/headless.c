@@ -25,7 +25,7 @@ static void print_line(void *user, OutKind kind, const char *text)
         fflush(stdout);
 }
 
-int headless_run(const char *path, const char *config)
+int headless_run(const char *path, const char *config, const char *const *sets, int nsets)
 {
     Sim sim;
     char err[1024];
@@ -45,7 +45,7 @@ int headless_run(const char *path, const char *config)
     Interp in;
     interp_init(&in, &ctx);
     int status = 0;
-    if (config && cmd_load_config(&sim, config, err, sizeof err) != 0) {
+    if (cmd_session_start(&ctx, config, sets, nsets, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         status = 2;
     } else if (interp_load_file(&in, path) != 0) {

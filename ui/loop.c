@@ -352,18 +352,18 @@ static const char *cmdline_macro_name(void *user, int i)
     return i >= 0 && i < ui->in.nmacros ? ui->in.macros[i]->name : NULL;
 }
 
-static int ui_setup(Ui *ui, const char *config, char *err, size_t errsz)
+static int ui_setup(Ui *ui, const char *config, const char *const *sets, int nsets, char *err, size_t errsz)
 {
     memset(ui, 0, sizeof *ui);
     if (ui_commands_register(err, errsz) != 0)
         return -1;
     if (sim_init(&ui->sim, err, errsz) != 0)
         return -1;
-    if (config && cmd_load_config(&ui->sim, config, err, errsz) != 0) {
+    ui->ctx = (CmdCtx){.sim = &ui->sim, .print = ui_print, .print_user = ui, .ui_user = ui, .max_run_s = 1e5};
+    if (cmd_session_start(&ui->ctx, config, sets, nsets, err, errsz) != 0) {
         sim_free(&ui->sim);
         return -1;
     }
-    ui->ctx = (CmdCtx){.sim = &ui->sim, .print = ui_print, .print_user = ui, .ui_user = ui, .max_run_s = 1e5};
     ui->ctx.journal = journal_command;
     ui->ctx.journal_user = ui;
     ui->side_ctx = ui->ctx;
@@ -387,7 +387,7 @@ static void ui_teardown(Ui *ui)
     sim_free(&ui->sim);
 }
 
-int ui_run(const char *config, double bench_s)
+int ui_run(const char *config, const char *const *sets, int nsets, double bench_s)
 {
     static Ui ui; /* large; and the crash path may look at it */
     char err[1024];
@@ -395,7 +395,7 @@ int ui_run(const char *config, double bench_s)
         fprintf(stderr, "rollroller: %s: the dashboard cannot run here; use --headless FILE to run a macro\n", err);
         return 2;
     }
-    if (ui_setup(&ui, config, err, sizeof err) != 0) {
+    if (ui_setup(&ui, config, sets, nsets, err, sizeof err) != 0) {
         fprintf(stderr, "rollroller: %s\n", err);
         return 2;
     }

@@ -6,6 +6,6 @@
 /// Opens the dashboard (after loading CONFIG, or NULL) and runs until `quit`.  BENCH_S > 0:
 /// drive forward for that many seconds, quit, and print the frame rate and CPU shares on stdout.
 /// Returns the process exit status.
-int ui_run(const char *config, double bench_s);
+int ui_run(const char *config, const char *const *sets, int nsets, double bench_s);
 
 #endif

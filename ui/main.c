@@ -10,17 +10,20 @@
 
 static void usage(FILE *fp)
 {
-    fputs("usage: rollroller [--config FILE]                 open the dashboard\n"
-          "       rollroller [--config FILE] --headless FILE  run a macro file (- for stdin)\n"
+    fputs("usage: rollroller [--config FILE] [--set NAME=VALUE]...                 open the dashboard\n"
+          "       rollroller [--config FILE] [--set NAME=VALUE]... --headless FILE  run a macro file (- for stdin)\n"
+          "--set: a robot parameter or setting, as `set NAME VALUE`, before the first line; `reset all`\n"
+          "       returns to it (with --config)\n"
           "       rollroller --help | --version\n"
           "exit status: 0 ok, 1 an expect failed, 2 bad input\n",
           fp);
 }
 
-int main(int argc, char **argv)
+/* The options, then the dashboard or the headless run; SETS has room for argc entries. */
+static int run(int argc, char **argv, const char **sets)
 {
     const char *config = NULL, *macro = NULL;
-    int headless = 0;
+    int headless = 0, nsets = 0;
     double bench_s = 0.0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
@@ -39,6 +42,10 @@ int main(int argc, char **argv)
                 fprintf(stderr, "rollroller: --bench-draw SECONDS: from 0 to 600\n");
                 return 2;
             }
+        } else if (strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
+            sets[nsets++] = argv[++i];
+        } else if (strncmp(argv[i], "--set=", 6) == 0) {
+            sets[nsets++] = argv[i] + 6;
         } else if (strcmp(argv[i], "--config") == 0 && i + 1 < argc) {
             config = argv[++i];
         } else {
@@ -48,11 +55,23 @@ int main(int argc, char **argv)
         }
     }
     if (headless)
-        return headless_run(macro, config);
+        return headless_run(macro, config, sets, nsets);
     if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
         fputs("rollroller: the dashboard needs a terminal; use --headless FILE to run a macro without one\n",
               stderr);
         return 2;
     }
-    return ui_run(config, bench_s);
+    return ui_run(config, sets, nsets, bench_s);
+}
+
+int main(int argc, char **argv)
+{
+    const char **sets = calloc((size_t)argc, sizeof *sets); /* --set NAME=VALUE, in order */
+    if (!sets) {
+        fputs("rollroller: out of memory\n", stderr);
+        return 2;
+    }
+    int status = run(argc, argv, sets);
+    free(sets);
+    return status;
 }
