@@ -8,8 +8,7 @@
 #include <string.h>
 
 #include "expr.h"
-#include "gait.h"
-#include "gait_turn.h"
+#include "gaits.h"
 #include "script.h"
 #include "tubes.h"
 
@@ -545,63 +544,25 @@ static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_BAD_INPUT;
 }
 
-/* gait [NAME [cycles N] [speed S] [push P] | stop | explain NAME]: the gait engine (src/gait.c, docs/gaits.md). */
+/* gait [NAME [cycles N] [speed S] [push P] | stop | explain NAME]: the gaits layer (src/gaits.h, docs/gaits.md). */
 static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
 {
     char buf[8192];
     if (argc == 1) {
-        if (gait_turn_describe(ctx->sim, buf, sizeof buf)) /* the turning gaits (gait_turn.c) */
-            cmd_printf(ctx, OUT_INFO, "%s", buf);
-        gait_describe(ctx->sim, buf, sizeof buf);
-        cmd_printf(ctx, OUT_INFO, "%s", buf);
+        gaits_describe(ctx->sim, buf, sizeof buf);
+        for (char *line = strtok(buf, "\n"); line; line = strtok(NULL, "\n"))
+            cmd_printf(ctx, OUT_INFO, "%s", line);
         return CMD_OK;
     }
-    if (gait_turn_is(argv[1]))
-        return gait_turn_start(ctx->sim, argc - 1, argv + 1, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
     if (strcmp(argv[1], "explain") == 0) {
         if (argc != 3)
             return cmd_fail(ctx, "usage: gait explain NAME");
-        if (gait_turn_is(argv[2])) {
-            if (gait_turn_explain(argv[2], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
-                return CMD_BAD_INPUT;
-            cmd_printf(ctx, OUT_INFO, "%s", buf);
-            return CMD_OK;
-        }
-        if (gait_explain(argv[2], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
+        if (gaits_explain(argv[2], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
         cmd_printf(ctx, OUT_INFO, "%s", buf);
         return CMD_OK;
     }
-    if (strcmp(argv[1], "stop") == 0) {
-        if (argc != 2)
-            return cmd_fail(ctx, "usage: gait stop");
-        gait_turn_cancel(ctx->sim);
-        return gait_stop(ctx->sim, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
-    }
-    gait_turn_cancel(ctx->sim); /* a planar gait or stop ends a turning gait */
-    GaitOptions opt = {0};
-    for (int i = 2; i < argc; i += 2) {
-        double v;
-        if (i + 1 >= argc ||
-            (strcmp(argv[i], "cycles") != 0 && strcmp(argv[i], "speed") != 0 && strcmp(argv[i], "push") != 0))
-            return cmd_fail(ctx, "usage: gait NAME [cycles N] [speed S] [push P]  ('%s' is not an option)", argv[i]);
-        if (cmd_number(ctx, argv[i], argv[i + 1], &v) != 0)
-            return CMD_BAD_INPUT;
-        if (strcmp(argv[i], "cycles") == 0) {
-            if (v < 0.0 || v > 1e6 || v != floor(v))
-                return cmd_fail(ctx, "gait: cycles %s is not a whole number in [0, 1e6]", argv[i + 1]);
-            opt.cycles = (int)v;
-        } else if (strcmp(argv[i], "push") == 0) {
-            if (!(v > 0.0 && v <= 1.0))
-                return cmd_fail(ctx, "gait: push %s is outside (0, 1] (a fraction of the supply)", argv[i + 1]);
-            opt.push = v;
-        } else {
-            if (v < 0.0 || v > 100.0)
-                return cmd_fail(ctx, "gait: speed %s is outside [0, 100] rad/s", argv[i + 1]);
-            opt.speed = v;
-        }
-    }
-    return gait_start(ctx->sim, argv[1], &opt, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
+    return gaits_run(ctx->sim, argc - 1, argv + 1, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
 }
 
 static CmdStatus do_run(CmdCtx *ctx, int argc, char **argv)

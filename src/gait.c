@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "drive.h"
-#include "gait_turn.h"
 #include "tubes.h"
 
 /* Gate functions and port modes in the tables (tubenet.h's TnGate / TnPort values). */
@@ -246,7 +245,7 @@ typedef struct GaitRun {
     int state;
     double t_enter;           ///< s, sim time the state began
     double t_last;            ///< s, sim time of the last tick (a reset goes back)
-    const void *model_data;   ///< the scene the settings went to (a rebuild re-applies them)
+    unsigned long model_gen;  ///< the scene the settings went to (sim->model_gen; a rebuild re-applies them)
     bool seen_off;            ///< the awaited sensor read 0 since the state began
     double t_cond;            ///< s, since when a held condition (rest) has held, or -1
     int cycles, retries;
@@ -270,18 +269,19 @@ typedef struct GaitRun {
 static const int mirror_gate[GAIT_NJ] = {0, 3, 2, 1};
 static const int mirror_port[GAIT_NJ] = {3, 2, 1, 0};
 
-static GaitRun *run_of(Sim *sim)
+GaitRun *gait_run_new(void)
 {
-    if (!sim->gait)
-        sim->gait = calloc(1, sizeof(GaitRun));
-    return sim->gait;
+    return calloc(1, sizeof(GaitRun));
 }
 
-void gait_free(Sim *sim)
+void gait_run_free(GaitRun *r)
 {
-    gait_turn_free(sim);
-    free(sim->gait);
-    sim->gait = NULL;
+    free(r);
+}
+
+void gait_reset(GaitRun *r)
+{
+    memset(r, 0, sizeof *r);
 }
 
 bool gait_sensor_view(const Sim *sim, SensorView *v)
@@ -300,7 +300,7 @@ bool gait_sensor_view(const Sim *sim, SensorView *v)
     v->acc[1] = s->acc[1];
     v->grav[0] = s->grav[0];
     v->grav[1] = s->grav[1];
-    v->yaw_rate = gait_turn_gyro(sim);
+    v->yaw_rate = sensors_yaw_gyro(&sim->turn, &sim->robot, sim->cfg.turning);
     return true;
 }
 
@@ -321,7 +321,7 @@ static void apply_state(Sim *sim, GaitRun *r, bool coast)
         if (st->port[j] != KP)
             tubes_port_command(sim, port_name[pj], port_text[coast ? PO : st->port[j]], err, sizeof err);
     }
-    r->model_data = sim->model_data;
+    r->model_gen = sim->model_gen;
 }
 
 /* Only the ports of the state (off when `off`): the valve pulses of the push level. */
@@ -461,10 +461,8 @@ static bool jump_throw(Sim *sim, GaitRun *r, const SensorView *v)
     return true;
 }
 
-void gait_tick(Sim *sim)
+void gait_tick(GaitRun *r, Sim *sim)
 {
-    gait_turn_tick(sim); /* the turning gaits (gait_turn.c): the turner core, then the forwarder below */
-    GaitRun *r = sim->gait;
     if (!r || !r->def)
         return;
     if (!tubes_active(sim) || sim->t < r->t_last - 1e-12) {
@@ -472,7 +470,7 @@ void gait_tick(Sim *sim)
         return;
     }
     r->t_last = sim->t;
-    if (sim->model_data != r->model_data) /* the scene was rebuilt: gates II, ports O again */
+    if (sim->model_gen != r->model_gen) /* the scene was rebuilt: gates II, ports O again */
     {
         apply_state(sim, r, false);
         r->coasting = false; /* the push level re-pulses from here */
@@ -583,15 +581,13 @@ void gait_tick(Sim *sim)
     }
 }
 
-int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz)
+int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz)
 {
     const GaitDef *d = gait_find(name);
     if (!d) {
         size_t n = (size_t)snprintf(err, errsz, "gait: unknown gait '%s' (gaits:", name);
         for (const GaitDef *e = gait_defs; e->name && n < errsz; e++)
             n += (size_t)snprintf(err + n, errsz - n, " %s", e->name);
-        for (int i = 0; gait_turn_name(i) && n < errsz; i++)
-            n += (size_t)snprintf(err + n, errsz - n, " %s", gait_turn_name(i));
         if (n < errsz)
             snprintf(err + n, errsz - n, ")");
         return -1;
@@ -604,11 +600,6 @@ int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, si
     if (opt && (opt->cycles < 0 || !(opt->speed >= 0.0) || opt->speed > 100.0 || !(opt->push >= 0.0) ||
                 opt->push > 1.0)) {
         snprintf(err, errsz, "gait %s: cycles must be >= 0, speed in [0, 100] rad/s and push in (0, 1]", name);
-        return -1;
-    }
-    GaitRun *r = run_of(sim);
-    if (!r) {
-        snprintf(err, errsz, "gait: out of memory");
         return -1;
     }
     r->def = d;
@@ -632,23 +623,59 @@ int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, si
     return 0;
 }
 
-int gait_stop(Sim *sim, char *err, size_t errsz)
+int gait_start_args(GaitRun *r, Sim *sim, int argc, char **argv, char *err, size_t errsz)
 {
-    return gait_start(sim, "stop", NULL, err, errsz);
+    GaitOptions opt = {0};
+    for (int i = 1; i < argc; i += 2) {
+        if (i + 1 >= argc ||
+            (strcmp(argv[i], "cycles") != 0 && strcmp(argv[i], "speed") != 0 && strcmp(argv[i], "push") != 0)) {
+            snprintf(err, errsz, "usage: gait NAME [cycles N] [speed S] [push P]  ('%s' is not an option)", argv[i]);
+            return -1;
+        }
+        char *end;
+        double v = strtod(argv[i + 1], &end);
+        if (end == argv[i + 1] || *end != '\0' || !isfinite(v)) {
+            snprintf(err, errsz, "%s: '%s' is not a finite number", argv[i], argv[i + 1]);
+            return -1;
+        }
+        if (strcmp(argv[i], "cycles") == 0) {
+            if (v < 0.0 || v > 1e6 || v != floor(v)) {
+                snprintf(err, errsz, "gait: cycles %s is not a whole number in [0, 1e6]", argv[i + 1]);
+                return -1;
+            }
+            opt.cycles = (int)v;
+        } else if (strcmp(argv[i], "push") == 0) {
+            if (!(v > 0.0 && v <= 1.0)) {
+                snprintf(err, errsz, "gait: push %s is outside (0, 1] (a fraction of the supply)", argv[i + 1]);
+                return -1;
+            }
+            opt.push = v;
+        } else {
+            if (v < 0.0 || v > 100.0) {
+                snprintf(err, errsz, "gait: speed %s is outside [0, 100] rad/s", argv[i + 1]);
+                return -1;
+            }
+            opt.speed = v;
+        }
+    }
+    return gait_start(r, sim, argv[0], &opt, err, errsz);
 }
 
-void gait_cancel(Sim *sim)
+int gait_stop(GaitRun *r, Sim *sim, char *err, size_t errsz)
 {
-    GaitRun *r = sim->gait;
+    return gait_start(r, sim, "stop", NULL, err, errsz);
+}
+
+void gait_cancel(GaitRun *r)
+{
     if (r)
         r->def = NULL;
 }
 
-void gait_status(const Sim *sim, GaitStatus *st)
+void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st)
 {
     memset(st, 0, sizeof *st);
     st->last = "";
-    const GaitRun *r = sim->gait;
     if (!r)
         return;
     st->last = r->last;
@@ -667,10 +694,10 @@ void gait_status(const Sim *sim, GaitStatus *st)
     st->push = fmin(r->duty, r->lead_cap);
 }
 
-void gait_describe(const Sim *sim, char *buf, size_t bufsz)
+void gait_describe(const GaitRun *r, const Sim *sim, char *buf, size_t bufsz)
 {
     GaitStatus st;
-    gait_status(sim, &st);
+    gait_status(r, sim, &st);
     if (!st.def) {
         snprintf(buf, bufsz, "no gait runs%s%s", st.last[0] ? "; last: " : "", st.last);
         return;
@@ -685,19 +712,6 @@ void gait_describe(const Sim *sim, char *buf, size_t bufsz)
     snprintf(buf, bufsz, "gait %s: %s (%.2f s in it%s), %d cycle%s done%s%s%s%s", st.def->name, s->name, st.t_state,
              mode, st.cycles, st.cycles == 1 ? "" : "s", st.retries ? ", repeating" : "", push,
              st.last[0] ? "; last: " : "", st.last);
-}
-
-void gait_fill(const Sim *sim, TmSample *s)
-{
-    GaitStatus st;
-    gait_status(sim, &st);
-    s->v[TM_GAIT] = st.index;
-    s->v[TM_GAIT_STEP] = st.def ? st.state + 1 : 0;
-    s->v[TM_MODE] = st.mode;
-    GaitTurnStatus ts;
-    gait_turn_status(sim, &ts);
-    s->v[TM_TGAIT] = ts.index;
-    s->v[TM_TGAIT_STEP] = ts.name ? ts.step_index + 1 : 0;
 }
 
 static const char *exit_text(const GaitState *st, bool mirror, char *buf, size_t bufsz)

@@ -7,27 +7,19 @@
  * conditions read ONLY a SensorView: the circular sensor bits, the IMU and the gravity sensor,
  * never the true state.  The open-loop gait (`forward-timed`) reads only the clock.
  *
- * The engine is stepped once per physics step from sim_step (gait_tick), before the model. */
+ * The engine's state is a GaitRun, owned by the gaits layer (gaits.h), which ticks it once per
+ * physics step before the model from the simulation's control hook.  Nothing here knows the
+ * turning gaits (gait_turn.h uses this engine for its forwarder core, not the other way). */
 #ifndef RR_GAIT_H
 #define RR_GAIT_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "sensors.h"
 #include "sim.h"
 
-#define GAIT_NJ 4 ///< gates, ports, junction and port sensors
-
-/// What a closed-loop controller may read: filled from the tube model's sensors, never the state.
-typedef struct SensorView {
-    bool junction[GAIT_NJ]; ///< circular sensors at J1..J4
-    bool port[GAIT_NJ];     ///< circular sensors at P1..P4
-    double att;             ///< rad, IMU attitude (thesis sense)
-    double rate;            ///< rad/s, IMU rolling rate
-    double acc[2];          ///< m/s^2, IMU specific force in the shell frame
-    double grav[2];         ///< gravity sensor: unit vector of gravity in the shell frame
-    double yaw_rate;        ///< rad/s, IMU yaw-rate gyro: the heading's rate (0 without the 3D model)
-} SensorView;
+#define GAIT_NJ SENSOR_NJ ///< gates, ports, junction and port sensors
 
 /// How a state ends.
 typedef enum GaitExit {
@@ -103,17 +95,24 @@ typedef struct GaitOptions {
     double push;    ///< push level of the pushing states' ports, a duty in (0, 1] of the valves (0: 1)
 } GaitOptions;
 
+/// The engine's state: one gait at a time (or none).
+typedef struct GaitRun GaitRun;
+GaitRun *gait_run_new(void);
+void gait_run_free(GaitRun *r);
+
 /// Starts gait NAME now (replacing any that runs).  Needs `model tubes`.  Returns 0, or -1 with a
 /// message and nothing changed.
-int gait_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
+int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
+/// `gait NAME [cycles N] [speed S] [push P]`: argv[0] the name, then the options.  As gait_start.
+int gait_start_args(GaitRun *r, Sim *sim, int argc, char **argv, char *err, size_t errsz);
 /// `gait stop`: starts the stop gait (ball to rest, core to its equilibrium point).
-int gait_stop(Sim *sim, char *err, size_t errsz);
+int gait_stop(GaitRun *r, Sim *sim, char *err, size_t errsz);
 /// Ends any gait at once, leaving gates and ports as they are (model rebuilt, tests).
-void gait_cancel(Sim *sim);
+void gait_cancel(GaitRun *r);
+/// Back to no gait and no history (sim_reset).
+void gait_reset(GaitRun *r);
 /// One physics step of the engine: reads the sensors, advances the state, sets gates and ports.
-void gait_tick(Sim *sim);
-/// Frees the engine's state (sim_free).
-void gait_free(Sim *sim);
+void gait_tick(GaitRun *r, Sim *sim);
 
 /// What runs now, for telemetry and the dashboard.
 typedef struct GaitStatus {
@@ -132,14 +131,12 @@ typedef struct GaitStatus {
     const char *last;   ///< the last message (gave up, finished), or ""
 } GaitStatus;
 
-void gait_status(const Sim *sim, GaitStatus *st);
+/// What r runs now (r may be NULL: none).
+void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st);
 /// A status line for `gait` alone.
-void gait_describe(const Sim *sim, char *buf, size_t bufsz);
+void gait_describe(const GaitRun *r, const Sim *sim, char *buf, size_t bufsz);
 /// `gait explain NAME` text.  Returns 0, or -1 with a message.
 int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz);
-
-/// Fills the telemetry columns gait, gait_step, mode.
-void gait_fill(const Sim *sim, TmSample *s);
 
 /// The sensors as a controller sees them (false when the tube model does not run).
 bool gait_sensor_view(const Sim *sim, SensorView *v);

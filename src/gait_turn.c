@@ -176,17 +176,19 @@ typedef struct TgRun {
     char last[256];
 } TgRun;
 
-static TgRun *tg_of(Sim *sim)
+GaitTurnRun *gait_turn_new(void)
 {
-    if (!sim->gait_turn)
-        sim->gait_turn = calloc(1, sizeof(TgRun));
-    return sim->gait_turn;
+    return calloc(1, sizeof(TgRun));
 }
 
-void gait_turn_free(Sim *sim)
+void gait_turn_free(GaitTurnRun *r)
 {
-    free(sim->gait_turn);
-    sim->gait_turn = NULL;
+    free(r);
+}
+
+void gait_turn_reset(GaitTurnRun *r)
+{
+    memset(r, 0, sizeof *r);
 }
 
 static const TgDef *tg_find(const char *name)
@@ -214,13 +216,9 @@ const char *gait_turn_step_name(int index, int step)
     return tg_defs[index - 1].steps[step].name;
 }
 
-double gait_turn_gyro(const Sim *sim)
+static double yaw_gyro(const Sim *sim)
 {
-    if (!sim->cfg.turning)
-        return 0.0;
-    TurnOutputs o;
-    turn_outputs(&sim->turn, &sim->robot, &o);
-    return o.yaw_rate;
+    return sensors_yaw_gyro(&sim->turn, &sim->robot, sim->cfg.turning);
 }
 
 /* The IMU's three gyros: how fast the shell turns, whatever the axis, rad/s. */
@@ -280,14 +278,14 @@ static void enter(Sim *sim, TgRun *r, int step)
     r->t_ok = -1.0;
 }
 
-static bool forward_runs(const Sim *sim)
+static bool forward_runs(const GaitRun *fwd, const Sim *sim)
 {
     GaitStatus st;
-    gait_status(sim, &st);
+    gait_status(fwd, sim, &st);
     return st.def && strcmp(st.def->name, "forward") == 0;
 }
 
-int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
+int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char **argv, char *err, size_t errsz)
 {
     const TgDef *d = tg_find(argv[0]);
     if (!d) {
@@ -338,25 +336,20 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
     bool fwd = d->kind == TG_TURN_L || d->kind == TG_TURN_R || d->kind == TG_HEADING;
     SensorView sv;
     bool rolling = gait_sensor_view(sim, &sv) && fabs(sv.rate) > 1.0; /* (a reset leaves a stale gait) */
-    if (fwd && !(forward_runs(sim) && rolling)) {
+    if (fwd && !(forward_runs(fwd_run, sim) && rolling)) {
         GaitOptions opt = {0};
-        if (gait_start(sim, "forward", &opt, err, errsz) != 0)
+        if (gait_start(fwd_run, sim, "forward", &opt, err, errsz) != 0)
             return -1;
     } else if (!fwd) {
         if (!tubes_active(sim)) {
             snprintf(err, errsz, "gait %s: needs `model tubes`", d->name);
             return -1;
         }
-        gait_cancel(sim);
-    }
-    TgRun *r = tg_of(sim);
-    if (!r) {
-        snprintf(err, errsz, "gait: out of memory");
-        return -1;
+        gait_cancel(fwd_run);
     }
     /* a reset since the last tick zeroes the IMU heading now (the tick would take the new gait for
      * the victim of that reset) */
-    double gyro = gait_turn_gyro(sim);
+    double gyro = yaw_gyro(sim);
     if (!r->have_gyro || sim->t < r->t_last - 1e-12)
         r->psi = 0.0;
     r->have_gyro = true;
@@ -380,9 +373,8 @@ int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz)
     return 0;
 }
 
-void gait_turn_cancel(Sim *sim)
+void gait_turn_cancel(GaitTurnRun *r, Sim *sim)
 {
-    TgRun *r = sim->gait_turn;
     if (r && r->def) {
         snprintf(r->last, sizeof r->last, "gait %s: ended", r->def->name);
         r->def = NULL;
@@ -644,18 +636,10 @@ static void angular_tick(Sim *sim, TgRun *r, const SensorView *v, double ts)
     }
 }
 
-void gait_turn_tick(Sim *sim)
+void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
 {
-    TgRun *r = sim->gait_turn;
-    if (!r) {
-        if (!sim->cfg.turning)
-            return;
-        r = tg_of(sim);
-        if (!r)
-            return;
-    }
     /* the IMU heading: the gyro integrated; a reset (time going back) zeroes it */
-    double gyro = gait_turn_gyro(sim);
+    double gyro = yaw_gyro(sim);
     if (!r->have_gyro || sim->t < r->t_last - 1e-12) {
         r->psi = 0.0;
         r->have_gyro = true;
@@ -678,7 +662,7 @@ void gait_turn_tick(Sim *sim)
     }
     double ts = sim->t - r->t_enter, a = sim->robot.ht_a;
     TgKind k = r->def->kind;
-    if ((k == TG_TURN_L || k == TG_TURN_R || k == TG_HEADING) && !forward_runs(sim)) {
+    if ((k == TG_TURN_L || k == TG_TURN_R || k == TG_HEADING) && !forward_runs(fwd, sim)) {
         snprintf(r->last, sizeof r->last, "gait %s: stopped (the forward gait ended)", r->def->name);
         r->def = NULL;
         return;
@@ -764,11 +748,10 @@ void gait_turn_tick(Sim *sim)
     }
 }
 
-void gait_turn_status(const Sim *sim, GaitTurnStatus *st)
+void gait_turn_status(const GaitTurnRun *r, GaitTurnStatus *st)
 {
     memset(st, 0, sizeof *st);
     st->last = "";
-    const TgRun *r = sim->gait_turn;
     if (!r)
         return;
     st->heading_imu = r->psi;
@@ -785,10 +768,10 @@ void gait_turn_status(const Sim *sim, GaitTurnStatus *st)
     st->step = r->def->steps[r->step].name;
 }
 
-bool gait_turn_describe(const Sim *sim, char *buf, size_t bufsz)
+bool gait_turn_describe(const GaitTurnRun *r, char *buf, size_t bufsz)
 {
     GaitTurnStatus st;
-    gait_turn_status(sim, &st);
+    gait_turn_status(r, &st);
     if (!st.name && !st.last[0])
         return false;
     if (!st.name)

@@ -6,14 +6,15 @@
  * integrated by the gait into a heading), the IMU rolling rate, the HT's circular sensors and the
  * dams' contact switches; never the true floor position or heading.
  *
- * Hooks: gait.c's gait_tick calls gait_turn_tick every physics step; cmd.c's `gait` routes
- * the names below here. */
+ * The gaits layer (gaits.h) owns the state (a GaitTurnRun) and ticks it every physics step before
+ * the forward engine; it routes the names below here. */
 #ifndef RR_GAIT_TURN_H
 #define RR_GAIT_TURN_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "gait.h"
 #include "sim.h"
 
 /// Is NAME one of the turning gaits (turn-left turn-right heading angular slide-left slide-right)?
@@ -23,16 +24,20 @@ const char *gait_turn_name(int i);
 /// Step `step` (0-based) of the turning gait with 1-based index `index` (the `tgait` column), or
 /// NULL past its last step.
 const char *gait_turn_step_name(int index, int step);
+/// The turning gaits' state: one at a time (or none), and the IMU heading they integrate.
+typedef struct TgRun GaitTurnRun;
+GaitTurnRun *gait_turn_new(void);
+void gait_turn_free(GaitTurnRun *r);
+/// Back to no gait, IMU heading 0 (sim_reset).
+void gait_turn_reset(GaitTurnRun *r);
 /// Starts a turning gait: argv[0] its name, then its arguments (`radius R`, DEG).  Replaces any
-/// gait that runs, but keeps a running forward gait going.  Returns 0, or -1 with a message.
-int gait_turn_start(Sim *sim, int argc, char **argv, char *err, size_t errsz);
+/// gait that runs in fwd (the forwarder core's engine), but keeps a running forward gait going.
+/// Returns 0, or -1 with a message.
+int gait_turn_start(GaitTurnRun *r, GaitRun *fwd, Sim *sim, int argc, char **argv, char *err, size_t errsz);
 /// Ends a turning gait (the turner core stays where it is); any planar gait keeps running.
-void gait_turn_cancel(Sim *sim);
-/// One physics step of the turning gaits (called from gait_tick before the planar engine).
-void gait_turn_tick(Sim *sim);
-void gait_turn_free(Sim *sim);
-/// The IMU's yaw-rate gyro: the rate of the heading, rad/s (0 while the 3D model is off).
-double gait_turn_gyro(const Sim *sim);
+void gait_turn_cancel(GaitTurnRun *r, Sim *sim);
+/// One physics step of the turning gaits (before the forwarder's engine fwd).
+void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim);
 
 typedef struct GaitTurnStatus {
     const char *name;   ///< the turning gait that runs, or NULL
@@ -46,9 +51,10 @@ typedef struct GaitTurnStatus {
     bool done;          ///< the gait reached its aim
     const char *last;   ///< last message
 } GaitTurnStatus;
-void gait_turn_status(const Sim *sim, GaitTurnStatus *st);
+/// What r runs now (r may be NULL: none).
+void gait_turn_status(const GaitTurnRun *r, GaitTurnStatus *st);
 /// A status line; returns false (buf untouched) when no turning gait runs and none has.
-bool gait_turn_describe(const Sim *sim, char *buf, size_t bufsz);
+bool gait_turn_describe(const GaitTurnRun *r, char *buf, size_t bufsz);
 /// `gait explain NAME` for a turning gait.  Returns 0 or -1.
 int gait_turn_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz);
 

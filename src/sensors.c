@@ -73,3 +73,12 @@ void sensors_update_imu(Sensors *s, double dt, double theta, double theta_dot, d
         s->acc[1] += noise * 9.8 * sensors_gauss(&s->rng);
     }
 }
+
+double sensors_yaw_gyro(const TurnModel *turn, const Robot *rb, bool on)
+{
+    if (!on)
+        return 0.0;
+    TurnOutputs o;
+    turn_outputs(turn, rb, &o);
+    return o.yaw_rate;
+}

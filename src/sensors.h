@@ -13,11 +13,27 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "robot.h"
 #include "tubenet.h"
+#include "turning.h"
 
 #define SENSOR_HALF_WIDTH 0.01  ///< m: half the width of a circular sensor ring, along the tube
 #define SENSOR_SEED 0x5eed2024u ///< the noise generator's seed at every model build
 
+#define SENSOR_NJ TN_NJ ///< junction and port rings: 4 of each
+
+/// What a closed-loop controller may read: filled from the tube model's sensors, never the state.
+typedef struct SensorView {
+    bool junction[SENSOR_NJ]; ///< circular sensors at J1..J4
+    bool port[SENSOR_NJ];     ///< circular sensors at P1..P4
+    double att;             ///< rad, IMU attitude (thesis sense)
+    double rate;            ///< rad/s, IMU rolling rate
+    double acc[2];          ///< m/s^2, IMU specific force in the shell frame
+    double grav[2];         ///< gravity sensor: unit vector of gravity in the shell frame
+    double yaw_rate;        ///< rad/s, IMU yaw-rate gyro: the heading's rate (0 without the 3D model)
+} SensorView;
+
+/// The tube model's sensor state.
 typedef struct Sensors {
     bool junction[TN_NJ]; ///< rings at J1..J4
     bool port[TN_NJ];     ///< rings at P1..P4
@@ -39,6 +55,10 @@ void sensors_update_rings(Sensors *s, const TnGeom *g, const TnPos *pos);
 /// angle in Box2D's sense (ccw, rad), centre velocity (m/s, world) after a step of dt, gravity g.
 void sensors_update_imu(Sensors *s, double dt, double theta, double theta_dot, double shell_angle,
                         const double v[2], double g, double noise);
+
+/// The IMU's yaw-rate gyro: the rate of the heading, rad/s, from the 3D turning model (0 while
+/// it is off, `on` false).
+double sensors_yaw_gyro(const TurnModel *turn, const Robot *rb, bool on);
 
 /// One standard normal deviate from the generator (Box-Muller on a xorshift64*).
 double sensors_gauss(uint64_t *state);

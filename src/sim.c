@@ -1,7 +1,6 @@
 #include "sim.h"
 
 #include "arm.h"
-#include "gait.h"
 #include "tubes.h"
 
 #include <math.h>
@@ -72,6 +71,14 @@ const ModelOps *sim_model_find(const char *name)
         if (strcmp(sim_models[i]->name, name) == 0)
             return sim_models[i];
     return NULL;
+}
+
+/* Every (re)build of a model's scene goes through here: a new generation, even when it fails
+ * (the old scene is gone either way). */
+static int build_model(Sim *sim, const ModelOps *m, char *err, size_t errsz)
+{
+    sim->model_gen++;
+    return m->init(sim, err, errsz);
 }
 
 /* ---- settings -------------------------------------------------------------------------- */
@@ -251,10 +258,10 @@ int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
     /* A Box2D model rebuilds its scene from the robot; the analytic one just re-reads it. */
     if (sim->model->destroy) {
         sim->model->destroy(sim);
-        if (sim->model->init(sim, err, errsz) != 0) {
+        if (build_model(sim, sim->model, err, errsz) != 0) {
             sim->robot = old;
             char ignore[64];
-            sim->model->init(sim, ignore, sizeof ignore);
+            build_model(sim, sim->model, ignore, sizeof ignore);
             return -1;
         }
     }
@@ -277,13 +284,13 @@ int sim_init(Sim *sim, char *err, size_t errsz)
         return -1;
     }
     sim_refresh(sim);
-    return sim->model->init(sim, err, errsz);
+    return build_model(sim, sim->model, err, errsz);
 }
 
 void sim_free(Sim *sim)
 {
     sim_log_stop(sim);
-    gait_free(sim);
+    sim_set_control(sim, NULL);
     if (sim->model && sim->model->destroy)
         sim->model->destroy(sim);
     tm_ring_free(&sim->ring);
@@ -305,7 +312,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     turning_reset(sim);
     if (sim->model->destroy) {
         sim->model->destroy(sim);
-        if (sim->model->init(sim, err, errsz) != 0)
+        if (build_model(sim, sim->model, err, errsz) != 0)
             return -1;
     }
     return 0;
@@ -328,7 +335,7 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
     void *old_data = sim->model_data;
     sim->model = m;
     sim->model_data = NULL;
-    if (m->init(sim, err, errsz) != 0) {
+    if (build_model(sim, m, err, errsz) != 0) {
         sim->model = old;
         sim->model_data = old_data;
         return -1;
@@ -489,14 +496,22 @@ void sim_sample(const Sim *sim, TmSample *s)
     turning_fill(sim, s);
     if (sim->model->fill)
         sim->model->fill(sim, s);
-    gait_fill(sim, s);
+    if (sim->control.fill)
+        sim->control.fill(sim, sim->control.user, s);
+}
+
+void sim_set_control(Sim *sim, const SimControl *control)
+{
+    if (sim->control.free)
+        sim->control.free(sim->control.user);
+    sim->control = control ? *control : (SimControl){0};
 }
 
 SimStatus sim_step(Sim *sim, char *err, size_t errsz)
 {
     double dt = sim->cfg.dt;
-    if (sim->gait || sim->gait_turn)
-        gait_tick(sim); /* the gait reads the sensors of the last step and sets gates and ports */
+    if (sim->control.before_step) /* e.g. a gait: reads the sensors of the last step, sets gates and ports */
+        sim->control.before_step(sim, sim->control.user);
     /* Held over the step, evaluated at its midpoint: a pulse whose ends fall on step boundaries
      * is met exactly, whatever rounding t carries. */
     sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);

@@ -18,6 +18,17 @@ typedef struct Sim Sim;
 
 typedef enum { SIM_RK4 = 0, SIM_DOPRI5 = 1 } SimIntegrator;
 
+/// A controller above the step (MuJoCo's mjcb_control): sim_step calls `before_step` before each
+/// physics step, sim_sample lets it fill its telemetry columns.  The simulation knows this hook,
+/// not the controllers (the gaits layer, gaits.h, installs itself here).  Every field may be NULL.
+typedef struct SimControl {
+    void (*before_step)(Sim *sim, void *user);                   ///< reads sensors, sets actuators
+    void (*fill)(const Sim *sim, const void *user, TmSample *s); ///< its telemetry columns
+    void (*reset)(Sim *sim, void *user);                         ///< sim_reset: back to its start
+    void (*free)(void *user);                                    ///< sim_free / replaced
+    void *user;                                                  ///< the controller's state
+} SimControl;
+
 /// A physics model: the analytic planar model, and later the Box2D rigs.  Every model keeps the
 /// planar state sim->q = [theta, theta_dot, gamma, gamma_dot] current after each step.
 typedef struct ModelOps {
@@ -76,10 +87,11 @@ struct Sim {
     /// Its inputs: sim fills the forwarder core's part each step; `turner` and gaits set the
     /// turner core's mode (turn_in.turner, hold_s, push_N, catch_s).
     TurnInputs turn_in;
-    /// The gait engine's state (gait.h), owned by it; NULL while no gait has run.
-    void *gait;
-    /// The turning gaits' state (gait_turn.h), owned by them; NULL until the first tick.
-    void *gait_turn;
+    /// The controller called before each step (the gaits layer, gaits.h); all NULL: none.
+    SimControl control;
+    /// Bumped each time the model (re)builds its scene (model switch, `set`, preset, reset): what
+    /// holds on to a scene compares this, never an address (malloc hands back the same block).
+    unsigned long model_gen;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };
@@ -121,6 +133,9 @@ int sim_turner(Sim *sim, TurnerMode mode, TurnPath path, double value, double ca
 /// The `turner` command line that restores the turner core's mode (for recordings).  Returns 1 when
 /// it differs from the default (parked: `turner hold centre`), else 0; buf always gets the line.
 int sim_turner_command(const Sim *sim, char *buf, size_t bufsz);
+
+/// Installs a controller (freeing the one installed before, if any).
+void sim_set_control(Sim *sim, const SimControl *control);
 
 /// One physics step.
 SimStatus sim_step(Sim *sim, char *err, size_t errsz);

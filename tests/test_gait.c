@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "gait.h"
+#include "gaits.h"
 #include "sim.h"
 #include "tubes.h"
 
@@ -36,7 +36,7 @@ static void gait(Sim *sim, const char *name)
 {
     char err[256];
     GaitOptions opt = {0};
-    must(gait_start(sim, name, &opt, err, sizeof err), "gait", err);
+    must(gaits_start(sim, name, &opt, err, sizeof err), "gait", err);
 }
 
 static void run(Sim *sim, double seconds)
@@ -160,7 +160,7 @@ static void test_weak_push_repeats_then_gives_up(void **state)
     GaitStatus st;
     for (int i = 0; i < 400; i++) {
         run(&sim, 0.1);
-        gait_status(&sim, &st);
+        gaits_status(&sim, &st);
         if (st.retries > 0)
             repeated = true;
         if (strstr(st.last, "gave up"))
@@ -192,7 +192,7 @@ static void test_jump_lifts_the_shell(void **state)
         gap = fmin(gap, tubes_wall_gap(&sim));
     }
     GaitStatus st;
-    gait_status(&sim, &st);
+    gaits_status(&sim, &st);
     if (!(hmax > 4e-3 && hmax < 5.6e-3)) /* measured 4.8 mm */
         fail_msg("jump at 10 kPa: the shell rose %g m (%s)", hmax, st.last);
     if (!(fabs(st.jump_h - hmax) < 0.25 * hmax))
@@ -209,13 +209,13 @@ static void test_bad_gait_commands_change_nothing(void **state)
     char err[256];
     must(sim_init(&sim, err, sizeof err), "sim_init", err);
     GaitOptions opt = {0};
-    assert_int_equal(gait_start(&sim, "forward", &opt, err, sizeof err), -1); /* analytic model */
+    assert_int_equal(gaits_start(&sim, "forward", &opt, err, sizeof err), -1); /* analytic model */
     assert_non_null(strstr(err, "model tubes"));
     must(sim_set_model(&sim, "tubes", err, sizeof err), "model", err);
-    assert_int_equal(gait_start(&sim, "sideways", &opt, err, sizeof err), -1);
+    assert_int_equal(gaits_start(&sim, "sideways", &opt, err, sizeof err), -1);
     assert_non_null(strstr(err, "forward"));
     GaitStatus st;
-    gait_status(&sim, &st);
+    gaits_status(&sim, &st);
     assert_null(st.def);
     char buf[8192];
     must(gait_explain("forward", buf, sizeof buf, err, sizeof err), "explain", err);

@@ -16,8 +16,7 @@
 #include <string.h>
 
 #include "cmd.h"
-#include "gait.h"
-#include "gait_turn.h"
+#include "gaits.h"
 #include "script.h"
 #include "sim.h"
 
@@ -48,14 +47,14 @@ static void tgait(Sim *sim, const char *a0, const char *a1, const char *a2)
     char err[256];
     char *argv[3] = {(char *)a0, (char *)a1, (char *)a2};
     int argc = a2 ? 3 : a1 ? 2 : 1;
-    must(gait_turn_start(sim, argc, argv, err, sizeof err), "gait_turn_start", err);
+    must(gaits_run(sim, argc, argv, err, sizeof err), "gait_turn_start", err);
 }
 
 static void forward(Sim *sim)
 {
     char err[256];
     GaitOptions opt = {0};
-    must(gait_start(sim, "forward", &opt, err, sizeof err), "gait forward", err);
+    must(gaits_start(sim, "forward", &opt, err, sizeof err), "gait forward", err);
 }
 
 static TurnOutputs out(const Sim *sim)
@@ -70,7 +69,7 @@ static void advance(Sim *sim, double dt, double *t, GaitTurnStatus *st)
 {
     run(sim, dt);
     *t += dt;
-    gait_turn_status(sim, st);
+    gaits_turn_status(sim, st);
 }
 
 /* 6 s forward, then `gait heading DEG` for 34 s: the final error and the worst over the last 10 s. */
@@ -91,12 +90,12 @@ static void heading_run(double target_deg, double *final_err, double *worst_late
     }
     *final_err = out(&sim).heading * DEG - target_deg;
     GaitTurnStatus st;
-    gait_turn_status(&sim, &st);
+    gaits_turn_status(&sim, &st);
     assert_non_null(st.name);
     assert_string_equal(st.name, "heading");
     *imu_err = (st.heading_imu - out(&sim).heading) * DEG;
     GaitStatus gs;
-    gait_status(&sim, &gs);
+    gaits_status(&sim, &gs);
     assert_non_null(gs.def); /* the forward gait drives on */
     assert_string_equal(gs.def->name, "forward");
     sim_free(&sim);
@@ -154,7 +153,7 @@ static void test_turn_left_right_mirror(void **state)
         tgait(&sim, k == 0 ? "turn-left" : "turn-right", NULL, NULL);
         run(&sim, 8.0);
         GaitTurnStatus st;
-        gait_turn_status(&sim, &st);
+        gaits_turn_status(&sim, &st);
         assert_non_null(st.name);
         assert_int_equal(st.step_index, 2); /* circular turning */
         assert_true(fabs(fabs(st.offset) - sim.robot.ht_a) < 1e-12);
@@ -181,7 +180,7 @@ static void test_turn_radius_offset(void **state)
         tgait(&sim, "turn-left", "radius", radii[k]);
         run(&sim, 6.0);
         GaitTurnStatus st;
-        gait_turn_status(&sim, &st);
+        gaits_turn_status(&sim, &st);
         assert_int_equal(st.step_index, 2);
         double d6 = st.offset;
         run(&sim, 8.0);
@@ -192,7 +191,7 @@ static void test_turn_radius_offset(void **state)
             x0 = out(&sim).X, y0 = out(&sim).Y;
         }
         double rho = len / fabs(out(&sim).heading - h0), want = atof(radii[k]);
-        gait_turn_status(&sim, &st);
+        gaits_turn_status(&sim, &st);
         print_message("radius %4s: offset %.3f m at 6 s, %.3f m at 30 s; the path's radius over 14-30 s %.3f m (%+.1f %%), "
                       "turning left %d\n", radii[k], d6, st.offset, rho, 100.0 * (rho / want - 1.0),
                       out(&sim).heading > 0.0);
@@ -304,7 +303,7 @@ static void test_angular_interrupted(void **state)
         while (st.name && st.step_index != step && t < 20.0);
         assert_true(st.name && st.step_index == step);
         run(&sim, 0.03); /* into the step */
-        gait_turn_cancel(&sim);
+        gaits_cancel(&sim);
         TurnOutputs o0 = out(&sim);
         assert_int_equal(sim.turn_in.turner, TURNER_HOLD);
         run(&sim, 30.0);
@@ -314,7 +313,7 @@ static void test_angular_interrupted(void **state)
                       o0.ht_s, o.heading * DEG, hypot(o.X, o.Y), o.lean * DEG, o.yaw_rate);
         assert_true(o.ht_path == o0.ht_path && fabs(o.ht_s - o0.ht_s) < 1e-12);
         assert_true(fabs(o.yaw_rate) < 1e-3 && isfinite(o.X) && isfinite(o.heading));
-        gait_turn_status(&sim, &st);
+        gaits_turn_status(&sim, &st);
         assert_null(st.name);
         sim_free(&sim);
     }
@@ -333,7 +332,7 @@ static void test_angular_push(void **state)
         start(&sim);
         char *argv[4] = {"angular", "40", "push", (char *)kpa[i]};
         char err[256];
-        must(gait_turn_start(&sim, 4, argv, err, sizeof err), "gait angular push", err);
+        must(gaits_run(&sim, 4, argv, err, sizeof err), "gait angular push", err);
         GaitTurnStatus st;
         double t = 0.0;
         do
@@ -363,9 +362,9 @@ static void test_syntax(void **state)
     start(&sim);
     char err[256];
     char *bad1[] = {"angular"}, *bad2[] = {"turn-left", "radius", "-1"}, *bad3[] = {"heading", "x"};
-    assert_int_equal(gait_turn_start(&sim, 1, bad1, err, sizeof err), -1);
-    assert_int_equal(gait_turn_start(&sim, 3, bad2, err, sizeof err), -1);
-    assert_int_equal(gait_turn_start(&sim, 2, bad3, err, sizeof err), -1);
+    assert_int_equal(gaits_run(&sim, 1, bad1, err, sizeof err), -1);
+    assert_int_equal(gaits_run(&sim, 3, bad2, err, sizeof err), -1);
+    assert_int_equal(gaits_run(&sim, 2, bad3, err, sizeof err), -1);
     assert_true(gait_turn_is("turn-left") && gait_turn_is("turn-right") && gait_turn_is("slide-left") &&
                 gait_turn_is("slide-right") && gait_turn_is("angular") && gait_turn_is("heading"));
     assert_false(gait_turn_is("forward"));
@@ -385,7 +384,7 @@ static void test_syntax(void **state)
             fail_msg("%s: %s", rows[i], ctx.err);
     }
     GaitTurnStatus st;
-    gait_turn_status(&sim, &st);
+    gaits_turn_status(&sim, &st);
     assert_null(st.name); /* gait stop ended the turning gait */
     sim_free(&sim);
 }

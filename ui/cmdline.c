@@ -15,8 +15,7 @@
 #include <readline/readline.h>
 
 #include "cmd.h"
-#include "gait.h"
-#include "gait_turn.h"
+#include "gaits.h"
 #include "keys.h"
 #include "robot.h"
 #include "sim.h"
@@ -242,10 +241,8 @@ static bool arg_candidates(char **words, int nwords, int argpos)
     }
     if (strcmp(name, "gait") == 0) {
         if (argpos == 1 || (argpos == 2 && strcmp(prev, "explain") == 0)) {
-            for (const GaitDef *d = gait_defs; d->name; d++)
-                cand_add(d->name);
-            for (int i = 0; gait_turn_name(i); i++)
-                cand_add(gait_turn_name(i));
+            for (int i = 0; gaits_name(i); i++)
+                cand_add(gaits_name(i));
             if (argpos == 1) {
                 cand_add("explain");
                 cand_add("stop");

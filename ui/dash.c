@@ -10,8 +10,7 @@
 #include <string.h>
 
 #include "cmdline.h"
-#include "gait.h"
-#include "gait_turn.h"
+#include "gaits.h"
 #include "plot.h"
 #include "tubenet.h"
 #include "turning.h"
@@ -601,7 +600,7 @@ static void draw_floor(Ui *ui, const TmSample *now, Rect r)
 static void draw_turning_gait(Ui *ui, const TmSample *s, Rect r)
 {
     GaitTurnStatus st;
-    gait_turn_status(&ui->sim, &st);
+    gaits_turn_status(&ui->sim, &st);
     int y = r.y + 1, x = r.x + 1, w = r.w - 2, bottom = r.y + r.h - 1;
     char buf[200];
     int ti = ival(s->v[TM_TGAIT]), si = ival(s->v[TM_TGAIT_STEP]);
