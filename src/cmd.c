@@ -16,13 +16,20 @@
 
 void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...)
 {
-    char buf[4096];
+    char buf[4096], *text = buf;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
+    int n = vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    if (n >= (int)sizeof buf && (text = malloc((size_t)n + 1)) != NULL) { /* long output: whole */
+        va_start(ap, fmt);
+        vsnprintf(text, (size_t)n + 1, fmt, ap);
+        va_end(ap);
+    }
     if (ctx->print)
-        ctx->print(ctx->print_user, kind, buf);
+        ctx->print(ctx->print_user, kind, text ? text : buf);
+    if (text != buf)
+        free(text);
 }
 
 CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...)
@@ -50,10 +57,23 @@ int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out)
 size_t cmd_join(char *buf, size_t bufsz, char *const *words, int n)
 {
     size_t len = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < n && len + 1 < bufsz; i++)
-        len += (size_t)snprintf(buf + len, bufsz - len, "%s%s", i ? " " : "", words[i]);
-    return len < bufsz ? len : bufsz - 1;
+    if (bufsz)
+        buf[0] = '\0';
+    for (int i = 0; i < n; i++) {
+        bool fits = len < bufsz;
+        len += (size_t)snprintf(fits ? buf + len : NULL, fits ? bufsz - len : 0, "%s%s", i ? " " : "", words[i]);
+    }
+    return len;
+}
+
+/* Joins the words of an expression or a text whole into buf, or refuses it with its length. */
+static int join_whole(char *buf, size_t bufsz, char *const *words, int n, const char *what, char *err, size_t errsz)
+{
+    size_t len = cmd_join(buf, bufsz, words, n);
+    if (len < bufsz)
+        return 0;
+    snprintf(err, errsz, "%s: the text is %zu characters long (the limit is %zu)", what, len, bufsz - 1);
+    return -1;
 }
 
 int cmd_wait_expr_end(int argc, char *const *argv)
@@ -249,38 +269,80 @@ static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
     return CMD_OK;
 }
 
-/* Replaces each {EXPR} in the words by its value. */
-static CmdStatus do_echo(CmdCtx *ctx, int argc, char **argv)
+/* Replaces each {EXPR} of TEXT by its value into OUT (big enough: 5 x TEXT); with sim NULL only
+ * checks each expression. */
+static int echo_expand(const char *text, const Sim *sim, char *out, size_t outsz, char *err, size_t errsz)
 {
-    char text[2048], out[4096] = "";
-    cmd_join(text, sizeof text, argv + 1, argc - 1);
     size_t o = 0;
-    for (const char *p = text; *p && o + 1 < sizeof out;) {
-        if (*p == '{') {
-            const char *close = strchr(p, '}');
-            if (!close)
-                return cmd_fail(ctx, "echo: '{' without '}'");
-            char expr[1024];
-            size_t n = (size_t)(close - p - 1);
-            if (n >= sizeof expr)
-                return cmd_fail(ctx, "echo: expression too long");
-            memcpy(expr, p + 1, n);
-            expr[n] = '\0';
-            ExprResult r;
-            char why[512];
-            if (expr_eval(expr, ctx->sim, &r, why, sizeof why) != 0)
-                return cmd_fail(ctx, "echo: %s", why);
-            o += (size_t)snprintf(out + o, sizeof out - o, "%.6g", r.value);
-            if (o >= sizeof out)
-                o = sizeof out - 1;
-            p = close + 1;
-        } else {
-            out[o++] = *p++;
+    out[0] = '\0';
+    for (const char *p = text; *p;) {
+        if (*p != '{') {
+            if (o + 1 < outsz)
+                out[o++] = *p;
+            p++;
+            continue;
         }
+        const char *close = strchr(p, '}');
+        if (!close) {
+            snprintf(err, errsz, "echo: '{' without '}'");
+            return -1;
+        }
+        char expr[CMD_MAX_LINE + 1];
+        size_t n = (size_t)(close - p - 1);
+        if (n >= sizeof expr) {
+            snprintf(err, errsz, "echo: {EXPR} is %zu characters long (the limit is %d)", n, CMD_MAX_LINE);
+            return -1;
+        }
+        memcpy(expr, p + 1, n);
+        expr[n] = '\0';
+        ExprResult r;
+        char why[512];
+        if ((sim ? expr_eval(expr, sim, &r, why, sizeof why) : expr_check(expr, why, sizeof why)) != 0) {
+            snprintf(err, errsz, "echo: %s", why);
+            return -1;
+        }
+        if (sim && o < outsz)
+            o += (size_t)snprintf(out + o, outsz - o, "%.6g", r.value);
+        if (o >= outsz)
+            o = outsz - 1;
+        p = close + 1;
     }
     out[o] = '\0';
+    return 0;
+}
+
+static CmdStatus do_echo(CmdCtx *ctx, int argc, char **argv)
+{
+    /* a value prints in at most 13 characters, its braces and name take at least 3 */
+    char text[CMD_MAX_LINE + 1], out[5 * (CMD_MAX_LINE + 1)];
+    if (join_whole(text, sizeof text, argv + 1, argc - 1, "echo", ctx->err, sizeof ctx->err) != 0 ||
+        echo_expand(text, ctx->sim, out, sizeof out, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
     cmd_printf(ctx, OUT_INFO, "%s", out);
     return CMD_OK;
+}
+
+int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errsz)
+{
+    char text[CMD_MAX_LINE + 1], why[600];
+    bool wait_until = strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0;
+    if (strcmp(c->name, "echo") == 0) {
+        char out[1];
+        return join_whole(text, sizeof text, argv + 1, argc - 1, "echo", err, errsz) != 0 ||
+                       echo_expand(text, NULL, out, sizeof out, err, errsz) != 0
+                   ? -1
+                   : 0;
+    }
+    if (strcmp(c->name, "expect") != 0 && !wait_until)
+        return 0;
+    int first = wait_until ? 2 : 1, last = wait_until ? cmd_wait_expr_end(argc, argv) : argc;
+    if (join_whole(text, sizeof text, argv + first, last - first, c->name, err, errsz) != 0)
+        return -1;
+    if (expr_check(text, why, sizeof why) != 0) {
+        snprintf(err, errsz, "%s", why);
+        return -1;
+    }
+    return 0;
 }
 
 static CmdStatus do_model(CmdCtx *ctx, int argc, char **argv)
@@ -592,7 +654,8 @@ static CmdStatus do_wait(CmdCtx *ctx, int argc, char **argv)
         if (adv.seconds < 0.0 || adv.seconds > ctx->max_run_s)
             return cmd_fail(ctx, "wait: timeout must be in [0, %g] s", ctx->max_run_s);
     }
-    cmd_join(adv.cond, sizeof adv.cond, argv + 2, last - 2);
+    if (join_whole(adv.cond, sizeof adv.cond, argv + 2, last - 2, "wait until", ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
     char why[512];
     if (expr_check(adv.cond, why, sizeof why) != 0)
         return cmd_fail(ctx, "wait until: %s", why);
@@ -623,8 +686,9 @@ static CmdStatus do_log(CmdCtx *ctx, int argc, char **argv)
 
 static CmdStatus do_expect(CmdCtx *ctx, int argc, char **argv)
 {
-    char text[2048];
-    cmd_join(text, sizeof text, argv + 1, argc - 1);
+    char text[CMD_MAX_LINE + 1];
+    if (join_whole(text, sizeof text, argv + 1, argc - 1, "expect", ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
     ExprResult r;
     char why[512];
     if (expr_eval(text, ctx->sim, &r, why, sizeof why) != 0)

@@ -19,6 +19,10 @@ typedef enum CmdStatus {
 
 typedef enum OutKind { OUT_INFO, OUT_ERROR } OutKind;
 
+/// The longest command line (and macro file line), in characters.  A longer one is refused with
+/// its length; every text a command keeps (an expression, echo's text) fits whole.
+#define CMD_MAX_LINE 4000
+
 typedef struct Interp Interp;
 typedef struct CmdCtx CmdCtx;
 
@@ -26,7 +30,7 @@ typedef struct CmdCtx CmdCtx;
 typedef struct CmdAdvance {
     double seconds;     ///< how long, s (with `until`: the timeout)
     bool until;         ///< stop early when `cond` holds
-    char cond[512];     ///< the condition, an expression
+    char cond[CMD_MAX_LINE + 1]; ///< the condition, an expression (whole: never cut)
 } CmdAdvance;
 
 struct CmdCtx {
@@ -101,8 +105,13 @@ void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...) __attribute__((
 /// Sets ctx->err (printf style) and returns CMD_BAD_INPUT.
 CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/// Joins N words with single blanks into buf (truncated to fit).  Returns the length.
+/// Joins N words with single blanks into buf (cut to fit).  Returns the length of the whole text:
+/// >= bufsz when it was cut.
 size_t cmd_join(char *buf, size_t bufsz, char *const *words, int n);
+
+/// What can be checked of a command line before anything runs: every expression it holds
+/// (`expect`, `wait until`, each `{EXPR}` of `echo`) parses and fits whole.  0, or -1 with err.
+int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errsz);
 
 /// `wait until EXPR [timeout S]`: the index one past EXPR's last word.
 int cmd_wait_expr_end(int argc, char *const *argv);

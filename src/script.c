@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "expr.h"
+#include "infile.h"
 
 /* ---- lexer ------------------------------------------------------------------------------ */
 
@@ -72,6 +73,9 @@ struct Program {
     int nargvs, capargvs;
     Macro **macros;   ///< macros this file defines, owned here, registered on success
     int nmacros, capmacros;
+    char *orig;       ///< programs that define macros: the text as loaded, to know it again
+    size_t orig_len;
+    unsigned long gen; ///< the interpreter's macro_gen when this program's bindings were last valid
 };
 
 static int grow(void **items, int *cap, int n, size_t size)
@@ -117,6 +121,7 @@ static void program_free(Program *p)
     free(p->argvs);
     free(p->macros);
     free(p->text);
+    free(p->orig);
     free(p->file);
     free(p);
 }
@@ -197,15 +202,8 @@ static int parse_command(Parser *ps, int line, int argc, char **argv, Block *int
             return perr(ps, line, "'%s' must start its own line", c->name);
         if (cmd_check_arity(c, argc - 1, why, sizeof why) != 0)
             return perr(ps, line, "%s", why);
-        if (strcmp(c->name, "expect") == 0 ||
-            (strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0)) {
-            /* Rebuild the expression text to check its syntax now, as the command will. */
-            char text[1024];
-            int first = c->name[0] == 'e' ? 1 : 2, last = c->name[0] == 'e' ? argc : cmd_wait_expr_end(argc, argv);
-            cmd_join(text, sizeof text, argv + first, last - first);
-            if (expr_check(text, why, sizeof why) != 0)
-                return perr(ps, line, "%s", why);
-        }
+        if (cmd_precheck(c, argc, argv, why, sizeof why) != 0)
+            return perr(ps, line, "%s", why);
         st.kind = ST_CMD;
         st.cmd = c;
     }
@@ -232,8 +230,9 @@ static int parse_program(Parser *ps)
         line++;
         char *argv[SCRIPT_MAX_WORDS];
         char why[300];
-        if (strlen(p) > 4000)
-            return perr(ps, line, "line too long (over 4000 characters)");
+        size_t len = strlen(p);
+        if (len > CMD_MAX_LINE)
+            return perr(ps, line, "line too long: %zu characters (the limit is %d)", len, CMD_MAX_LINE);
         int argc = script_split(p, argv, SCRIPT_MAX_WORDS, why, sizeof why);
         p = nl ? nl + 1 : NULL;
         if (argc < 0)
@@ -328,30 +327,134 @@ static int interp_define(Interp *in, Macro *m)
 {
     for (int i = 0; i < in->nmacros; i++) {
         if (strcmp(in->macros[i]->name, m->name) == 0) {
+            if (in->macros[i] != m)
+                in->macro_gen++;
             in->macros[i] = m; /* redefined: the new body wins */
             return 0;
         }
     }
+    in->macro_gen++;
     return PUSH(in->macros, in->nmacros, in->capmacros, m);
+}
+
+/* ---- reuse: a file played again is not parsed again ------------------------------------- */
+
+/* Programs that define no macros are freed once no frame runs them; those that do are kept
+ * (their macros may be called from anywhere) and reused when the same text is loaded again. */
+static void sweep_finished(Interp *in)
+{
+    int k = 0;
+    for (int i = 0; i < in->nprogs; i++) {
+        Program *p = in->progs[i];
+        bool keep = p->nmacros > 0;
+        for (int d = 0; !keep && d < in->depth; d++)
+            keep = in->stack[d].prog == p;
+        if (keep)
+            in->progs[k++] = p;
+        else
+            program_free(p);
+    }
+    in->nprogs = k;
+}
+
+static bool owns_macro(const Program *p, const Macro *m)
+{
+    for (int i = 0; i < p->nmacros; i++)
+        if (p->macros[i] == m)
+            return true;
+    return false;
+}
+
+/* Would the words of block B parse as they did?  A call of one of P's own macros always does; any
+ * other word must resolve to the same macro, or still to none (then it is the same command). */
+static bool block_binds_same(const Interp *in, const Program *p, const Block *b)
+{
+    for (int i = 0; i < b->n; i++) {
+        const Stmt *st = &b->items[i];
+        if (st->kind == ST_REPEAT || (st->kind == ST_CALL && owns_macro(p, st->macro)))
+            continue;
+        const Macro *now = find_macro_in(in->macros, in->nmacros, st->argv[0]);
+        if (st->kind == ST_CALL ? now != st->macro : now != NULL)
+            return false;
+    }
+    return true;
+}
+
+/* The program parsed from the same FILE and TEXT, if parsing it again would give the same. */
+static Program *find_reusable(Interp *in, const char *file, const char *text, size_t len)
+{
+    for (int i = 0; i < in->nprogs; i++) {
+        Program *p = in->progs[i];
+        if (!p->orig || p->orig_len != len || memcmp(p->orig, text, len) != 0 || strcmp(p->file, file) != 0)
+            continue;
+        if (p->gen != in->macro_gen) {
+            bool same = block_binds_same(in, p, &p->top);
+            for (int k = 0; same && k < p->nblocks; k++)
+                same = block_binds_same(in, p, p->blocks[k]);
+            for (int k = 0; same && k < p->nmacros; k++)
+                same = block_binds_same(in, p, &p->macros[k]->body);
+            if (!same)
+                continue;
+        }
+        return p;
+    }
+    return NULL;
 }
 
 int interp_load(Interp *in, const char *file, const char *text)
 {
-    Program *prog = calloc(1, sizeof *prog);
-    if (!prog || !(prog->file = strdup(file)) || !(prog->text = strdup(text))) {
-        program_free(prog);
-        snprintf(in->err, sizeof in->err, "%s: out of memory", file);
+    return interp_load_mem(in, file, text, strlen(text));
+}
+
+int interp_load_mem(Interp *in, const char *file, const char *text, size_t len)
+{
+    if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) { /* a UTF-8 byte-order mark */
+        text += 3;
+        len -= 3;
+    }
+    const char *nul = memchr(text, '\0', len);
+    if (nul) { /* binary input: say where, rather than stop reading there */
+        int line = 1;
+        const char *bol = text;
+        for (const char *q = text; q < nul; q++)
+            if (*q == '\n') {
+                line++;
+                bol = q + 1;
+            }
+        snprintf(in->err, sizeof in->err, "%s:%d: a NUL byte at column %d: not a text file?", file, line,
+                 (int)(nul - bol) + 1);
         return -1;
     }
-    if (strlen(text) != strlen(prog->text)) {
-        program_free(prog);
-        snprintf(in->err, sizeof in->err, "%s:1: contains a NUL byte", file);
+    if (in->depth == SCRIPT_MAX_DEPTH) {
+        snprintf(in->err, sizeof in->err, "%s: too many macro files playing at once", file);
         return -1;
     }
-    Parser ps = {.in = in, .prog = prog, .err = in->err, .errsz = sizeof in->err};
-    if (parse_program(&ps) != 0 || PUSH(in->progs, in->nprogs, in->capprogs, prog) != 0) {
-        program_free(prog);
-        return -1;
+    sweep_finished(in);
+    Program *prog = find_reusable(in, file, text, len);
+    if (!prog) {
+        prog = calloc(1, sizeof *prog);
+        if (!prog || !(prog->file = strdup(file)) || !(prog->text = malloc(len + 1))) {
+            program_free(prog);
+            snprintf(in->err, sizeof in->err, "%s: out of memory", file);
+            return -1;
+        }
+        memcpy(prog->text, text, len);
+        prog->text[len] = '\0';
+        Parser ps = {.in = in, .prog = prog, .err = in->err, .errsz = sizeof in->err};
+        if (parse_program(&ps) != 0) {
+            program_free(prog);
+            return -1;
+        }
+        if ((prog->nmacros > 0 && !(prog->orig = malloc(len + 1))) ||
+            PUSH(in->progs, in->nprogs, in->capprogs, prog) != 0) {
+            snprintf(in->err, sizeof in->err, "%s: out of memory", file);
+            program_free(prog);
+            return -1;
+        }
+        if (prog->orig) {
+            memcpy(prog->orig, text, len);
+            prog->orig_len = len;
+        }
     }
     /* Calls to macros this file redefines must bind to the new bodies: they already do, since
      * the parser looked in this file first. */
@@ -360,52 +463,19 @@ int interp_load(Interp *in, const char *file, const char *text)
             snprintf(in->err, sizeof in->err, "%s: out of memory", file);
             return -1;
         }
-    if (in->depth == SCRIPT_MAX_DEPTH) {
-        snprintf(in->err, sizeof in->err, "%s: too many macro files playing at once", file);
-        return -1;
-    }
-    in->stack[in->depth++] = (Frame){.block = &prog->top, .pc = 0, .remaining = 1, .site = in->current};
+    prog->gen = in->macro_gen;
+    in->stack[in->depth++] =
+        (Frame){.block = &prog->top, .pc = 0, .remaining = 1, .site = in->current, .prog = prog};
     return 0;
 }
 
 int interp_load_file(Interp *in, const char *path)
 {
-    FILE *fp = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-    if (!fp) {
-        snprintf(in->err, sizeof in->err, "%s: cannot open: %s", path, strerror(errno));
+    char *buf;
+    size_t len;
+    if (infile_read(path, SCRIPT_MAX_FILE, &buf, &len, in->err, sizeof in->err) != 0)
         return -1;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    size_t got;
-    while (buf && (got = fread(buf + n, 1, cap - n - 1, fp)) > 0) {
-        n += got;
-        if (n + 1 == cap) {
-            if (cap >= (size_t)16 << 20) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            char *next = realloc(buf, cap * 2);
-            if (!next) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = next;
-            cap *= 2;
-        }
-    }
-    int bad = ferror(fp);
-    if (fp != stdin)
-        fclose(fp);
-    if (!buf || bad) {
-        free(buf);
-        snprintf(in->err, sizeof in->err, "%s: cannot read it (or it is over 16 MiB)", path);
-        return -1;
-    }
-    buf[n] = '\0';
-    int rc = interp_load(in, strcmp(path, "-") == 0 ? "<stdin>" : path, buf);
+    int rc = interp_load_mem(in, strcmp(path, "-") == 0 ? "<stdin>" : path, buf, len);
     free(buf);
     return rc;
 }

@@ -13,6 +13,7 @@
 #define SCRIPT_MAX_WORDS 64      ///< words on one line
 #define SCRIPT_MAX_DEPTH 64      ///< nested macro calls and repeats
 #define SCRIPT_MAX_REPEAT 1000000 ///< largest repeat count
+#define SCRIPT_MAX_FILE ((size_t)16 << 20) ///< largest macro file, bytes
 
 /// Splits LINE into words in place: blanks separate, "double quotes" group, # starts a comment.
 /// Returns the word count, or -1 with a message (unclosed quote, too many words).
@@ -59,6 +60,7 @@ typedef struct Frame {
     int pc;
     long remaining;     ///< passes left through the block, including this one
     const Stmt *site;   ///< the statement that opened this frame (NULL at top level)
+    const struct Program *prog; ///< the program whose top block this is (NULL for inner frames)
 } Frame;
 
 typedef struct Program Program;
@@ -67,8 +69,9 @@ struct Interp {
     CmdCtx *ctx;
     Macro **macros;     ///< defined so far, persistent across programs
     int nmacros, capmacros;
-    Program **progs;    ///< every parsed program, freed with the interpreter
+    Program **progs;    ///< parsed programs: running, or defining macros (others are freed)
     int nprogs, capprogs;
+    unsigned long macro_gen; ///< counts changes to `macros` (a program parsed before may bind otherwise)
     Frame stack[SCRIPT_MAX_DEPTH];
     int depth;
     const Stmt *current; ///< the statement running (for FILE:LINE of errors)
@@ -86,7 +89,11 @@ void interp_free(Interp *in);
 /// Parses TEXT (named FILE in messages) and, when it is valid, defines its macros and starts it.
 /// Nothing runs and nothing is defined on error.  Returns 0 or -1 with interp->err set.
 int interp_load(Interp *in, const char *file, const char *text);
-/// Reads PATH and loads it as above.
+/// The same for LEN bytes of TEXT: a NUL byte among them is refused with its line and column; a
+/// UTF-8 byte-order mark at the start is skipped.
+int interp_load_mem(Interp *in, const char *file, const char *text, size_t len);
+/// Reads PATH ("-": standard input; a regular file or a pipe, at most SCRIPT_MAX_FILE bytes) and
+/// loads it as above.
 int interp_load_file(Interp *in, const char *path);
 
 /// Runs until the program ends or a command asks for time to pass.

@@ -7,6 +7,7 @@
 
 #include <cmocka.h>
 
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -346,6 +347,171 @@ static void test_model_switch_refused(void **state)
     harness_free(h);
 }
 
+/* ---- bad input (issue 10): nothing cut, NUL bytes, BOM, file size, every expression checked -- */
+
+/* A scratch directory for files the tests write. */
+static const char *scratch_dir(void)
+{
+    static char dir[64];
+    if (!dir[0]) {
+        snprintf(dir, sizeof dir, "/tmp/rr_test_script_XXXXXX");
+        assert_non_null(mkdtemp(dir));
+    }
+    return dir;
+}
+
+static void write_file(const char *path, const char *data, size_t len)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(data, 1, len, fp), len);
+    assert_int_equal(fclose(fp), 0);
+}
+
+/* Text of a macro line: WORD1, then N blanks inside quotes, then the rest. */
+static char *padded(const char *head, const char *quoted, int blanks, const char *tail)
+{
+    size_t n = strlen(head) + strlen(quoted) + (size_t)blanks + strlen(tail) + 8;
+    char *s = malloc(n);
+    assert_non_null(s);
+    int k = snprintf(s, n, "%s\"%s", head, quoted);
+    memset(s + k, ' ', (size_t)blanks);
+    snprintf(s + k + blanks, n - (size_t)k - (size_t)blanks, "\"%s", tail);
+    return s;
+}
+
+/* An expression is never cut: the whole of a long `expect`, `wait until` and the pre-run check
+ * see the same text (before: expect kept 2047 characters, wait until 511, the check 1023). */
+static void test_long_expressions_whole(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    /* 2500 blanks between "1" and "and 0": cut at 2047, the check read "1" and passed */
+    char *text = padded("model analytic\nexpect ", "1", 2500, " and 0\n");
+    assert_int_equal(run(h, text), 1);
+    free(text);
+    /* wait until with 600 blanks: cut at 511 it stopped as soon as t > 0.5 */
+    text = padded("model analytic\nreset\nwait until ", "t > 0.5", 600, " and t > 1.5 timeout 3\nexpect t > 1.4\n");
+    assert_int_equal(run(h, text), 0);
+    free(text);
+    /* a bad tail past 1023 characters is found before the first line runs */
+    text = padded("echo first\nexpect ", "1", 1100, " and no_such_name\n");
+    ASSERT_ERR(h, text, 2, "m.rr:2: unknown name 'no_such_name'");
+    assert_null(strstr(h->out, "first"));
+    free(text);
+    /* echo prints the whole text */
+    text = padded("echo ", "x", 3000, " y {1+1}\n");
+    assert_int_equal(run(h, text), 0);
+    assert_int_equal(strlen(h->out), 1 + 3000 + 4 + 1);
+    assert_non_null(strstr(h->out, " y 2\n"));
+    free(text);
+    /* a line over the limit is refused with its length and the limit */
+    text = padded("echo ", "", 3999, "\n");
+    ASSERT_ERR(h, text, 2, "m.rr:1: line too long: 4006 characters (the limit is 4000)");
+    free(text);
+    harness_free(h);
+}
+
+/* The pre-run check parses every expression, echo's {EXPR} included. */
+static void test_echo_checked_before_run(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    ASSERT_ERR(h, "echo first\necho value {no_such_name}\n", 2, "m.rr:2: echo: unknown name 'no_such_name'");
+    assert_null(strstr(h->out, "first"));
+    ASSERT_ERR(h, "echo first\necho {1 +}\n", 2, "m.rr:2:");
+    assert_null(strstr(h->out, "first"));
+    ASSERT_ERR(h, "echo first\necho {1\n", 2, "m.rr:2: echo: '{' without '}'");
+    assert_null(strstr(h->out, "first"));
+    assert_int_equal(run(h, "model analytic\necho {mean(theta)}\n"), 2); /* no window: found when it runs */
+    harness_free(h);
+}
+
+/* A NUL byte is refused with its line and column (before: the text after it was never seen);
+ * a UTF-8 byte-order mark is skipped. */
+static void test_nul_and_bom(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char path[128];
+    snprintf(path, sizeof path, "%s/nul.rr", scratch_dir());
+    write_file(path, "echo a\nech\0o b\nexpect 0\n", 24);
+    assert_int_equal(interp_load_file(&h->in, path), -1);
+    assert_non_null(strstr(h->in.err, "nul.rr:2: a NUL byte at column 4"));
+    assert_false(interp_busy(&h->in));
+    snprintf(path, sizeof path, "%s/bom.rr", scratch_dir());
+    write_file(path, "\xEF\xBB\xBF" "echo bom ok\n", 15);
+    h->out[0] = '\0';
+    assert_int_equal(interp_load_file(&h->in, path), 0);
+    assert_int_equal(interp_resume(&h->in), SCRIPT_DONE);
+    assert_non_null(strstr(h->out, "bom ok"));
+    harness_free(h);
+}
+
+/* Files up to 16 MiB load (before: 16 MiB - 1 byte was refused as over 16 MiB); one byte more is
+ * refused, saying so. */
+static void test_file_size_limit(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    const size_t limit = (size_t)16 << 20;
+    char *big = malloc(limit + 2);
+    assert_non_null(big);
+    memset(big, '#', limit + 2);
+    for (size_t i = 999; i < limit + 2; i += 1000)
+        big[i] = '\n';
+    char path[128];
+    snprintf(path, sizeof path, "%s/big.rr", scratch_dir());
+    size_t sizes[] = {limit - 1, limit, limit + 1};
+    for (int k = 0; k < 3; k++) {
+        write_file(path, big, sizes[k]);
+        int rc = interp_load_file(&h->in, path);
+        if (k < 2) {
+            assert_int_equal(rc, 0);
+            assert_int_equal(interp_resume(&h->in), SCRIPT_DONE);
+        } else {
+            assert_int_equal(rc, -1);
+            assert_non_null(strstr(h->in.err, "over 16 MiB"));
+        }
+    }
+    unlink(path);
+    free(big);
+    harness_free(h);
+}
+
+/* Playing a file again and again does not grow memory (before: every play kept its parsed program
+ * until exit: a million plays of a 10-byte file took 802 MB), and a replayed file binds its macro
+ * calls as freshly parsed. */
+static void test_play_loop_memory(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char small[128], lib[128], lib2[128], call[128], text[1024];
+    snprintf(small, sizeof small, "%s/small.rr", scratch_dir());
+    snprintf(lib, sizeof lib, "%s/lib.rr", scratch_dir());
+    snprintf(lib2, sizeof lib2, "%s/lib2.rr", scratch_dir());
+    snprintf(call, sizeof call, "%s/call.rr", scratch_dir());
+    write_file(small, "run 0\n", 6);
+    write_file(lib, "macro say\necho one\nend\nsay\n", 27);
+    write_file(lib2, "macro say\necho two\nend\n", 23);
+    write_file(call, "say\n", 4);
+    snprintf(text, sizeof text, "model analytic\nrepeat 200\nplay %s\nplay %s\nend\n", small, lib);
+    assert_int_equal(run(h, text), 0); /* warm up: the allocator's own first growth */
+    struct mallinfo2 before = mallinfo2();
+    snprintf(text, sizeof text, "repeat 20000\nplay %s\nplay %s\nend\n", small, lib);
+    assert_int_equal(run(h, text), 0);
+    struct mallinfo2 after = mallinfo2();
+    long grown = (long)after.uordblks - (long)before.uordblks;
+    print_message("      40000 plays: %ld bytes more in use, %d programs held\n", grown, h->in.nprogs);
+    assert_true(grown < 64 * 1024);
+    assert_true(h->in.nprogs <= 4);
+    /* a cached program whose macro was redefined since binds to the new body */
+    snprintf(text, sizeof text, "play %s\nplay %s\nplay %s\nplay %s\n", lib, call, lib2, call);
+    assert_int_equal(run(h, text), 0);
+    assert_non_null(strstr(h->out, "one\none\ntwo\n"));
+    harness_free(h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,6 +525,11 @@ int main(void)
         cmocka_unit_test(test_register_handler),
         cmocka_unit_test(test_log_csv),
         cmocka_unit_test(test_model_switch_refused),
+        cmocka_unit_test(test_long_expressions_whole),
+        cmocka_unit_test(test_echo_checked_before_run),
+        cmocka_unit_test(test_nul_and_bom),
+        cmocka_unit_test(test_file_size_limit),
+        cmocka_unit_test(test_play_loop_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

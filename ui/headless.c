@@ -50,7 +50,7 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
         status = 2;
     } else if (interp_load_file(&in, path) != 0) {
         fprintf(stderr, "%s\n", in.err);
-        status = 2;
+        status = stop_signal ? 128 + (int)stop_signal : 2; /* a signal while reading a pipe */
     }
     while (status == 0) {
         ScriptStatus st = interp_resume(&in);
