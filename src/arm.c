@@ -36,6 +36,7 @@ typedef struct Arm {
     double theta, phi;      ///< rad, accumulated in double
     double last_shell_angle, last_arm_angle; ///< rad, Box2D angles after the last step
     double box2d_s;         ///< wall-clock seconds inside b2s_world_step
+    double fn, ft;          ///< N, the floor's normal (up) and friction (+x) force over the last step
 } Arm;
 
 static double wall_s(void)
@@ -201,6 +202,10 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
         return -1;
     }
     arm_read(sim);
+    b2sContactInfo ci; /* seen from the floor: it pushes the shell along +normal (up) and +x */
+    bool touching = b2s_body_get_contacts(m->floor, &ci, 1) > 0 && ci.point_count > 0;
+    m->fn = touching ? ci.normal_impulse / dt : 0.0;
+    m->ft = touching ? ci.tangent_impulse / dt : 0.0;
     if (arm_recentre(m) != 0) {
         snprintf(err, errsz, "arm rig: re-centring failed");
         return -1;
@@ -231,6 +236,8 @@ static void arm_fill(const Sim *sim, TmSample *s)
     s->v[TM_YC] = cc.y;
     s->v[TM_VY] = v.y;
     s->v[TM_PY] = rb->Ms * v.y;
+    s->v[TM_FN] = m->fn;
+    s->v[TM_FT] = m->ft;
     /* energy measured from the rig's bodies, with the same zero as the analytic model's
      * (shell centre at height R, core potential -mc g r cos phi) */
     double ke = 0.5 * rb->Ms * (v.x * v.x + v.y * v.y) + 0.5 * rb->Is * ws * ws +

@@ -46,6 +46,19 @@ double planar_power(const PlanarCoef *c, const double *x, double tau)
     return tau * gd - c->zeta * (td * td + gd * gd);
 }
 
+void planar_floor_force(const PlanarCoef *c, const Robot *rb, const double *x, double tau, double *fn, double *ft)
+{
+    double tdd, gdd;
+    planar_accel(c, x, tau, &tdd, &gdd);
+    double phi = x[PL_THETA] + x[PL_GAMMA], s = sin(phi), co = cos(phi);
+    double pd = x[PL_THETA_DOT] + x[PL_GAMMA_DOT], pdd = tdd + gdd;
+    double side = c->b < 0.0 ? -1.0 : 1.0; /* xc = R theta + side r sin phi, yc = R - r cos phi */
+    double xc_dd = rb->R * tdd + side * rb->r * (pdd * co - pd * pd * s);
+    double yc_dd = rb->r * (pdd * s + pd * pd * co);
+    *fn = (rb->Ms + rb->mc) * rb->g + rb->mc * yc_dd;
+    *ft = rb->Ms * rb->R * tdd + rb->mc * xc_dd;
+}
+
 const char *planar_variant_name(PlanarVariant v)
 {
     return v == PLANAR_THESIS ? "thesis" : "consistent";

@@ -30,6 +30,12 @@ double planar_energy(const PlanarCoef *c, const double *x);
 /// dH/dt the model must satisfy: tau gamma_dot - zeta (theta_dot^2 + gamma_dot^2), W.
 double planar_power(const PlanarCoef *c, const double *x, double tau);
 
+/// The floor's force on the shell the model needs for the state x under drive tau: the shell
+/// centre stays at height R and rolls without slip, so Newton's law for shell and core gives the
+/// normal force fn (N, up; < 0: the floor would have to pull) and the friction force ft (N, along
+/// +x).  The core's position is the variant's (sim_sample's xc, yc).
+void planar_floor_force(const PlanarCoef *c, const Robot *rb, const double *x, double tau, double *fn, double *ft);
+
 const char *planar_variant_name(PlanarVariant v);
 int planar_variant_parse(const char *name, PlanarVariant *out);
 

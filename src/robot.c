@@ -23,6 +23,8 @@ const RobotParam robot_params[] = {
     {"zeta_d", "N m s/rad", 0.0, 100.0, OFF(zeta_d), 0, "viscous drilling friction at the contact (default 0)"},
     {"mu_drill", "m", 0.0, 1.0, OFF(mu_drill), 0,
      "Coulomb drilling friction: torque limit / weight (default 9.4e-4 = (3 pi/16) mu a, mu 0.4, a 4 mm)"},
+    {"mu_floor", "", 0.0, 10.0, OFF(mu_floor), 0,
+     "floor friction coefficient: the analytic model warns when rolling needs more (default 0.4)"},
     {"clearance", "m", 0.0005, 0.01, OFF(clearance), 0, "tube model: gap between core and wall (default 2 mm)"},
     {"p_supply", "Pa", 0.0, 1e6, OFF(p_supply), 0, "tube model: injection gauge pressure (default 6 kPa)"},
     {"p_suction", "Pa", 0.0, 1e5, OFF(p_suction), 0, "tube model: suction below atmospheric (default 6 kPa)"},
@@ -53,7 +55,7 @@ Robot robot_default(void)
 {
     Robot robot = {
         .R = 0.36, .Ms = 3.0, .mc = 1.0, .r = 0.317, .rc = 0.0215, .zeta = 0.8, .g = 9.8,
-        .mu_drill = 9.4e-4, .clearance = 0.002, .p_supply = 6000.0, .p_suction = 6000.0, .t_rise = 0.03, .tank_V = 2e-3,
+        .mu_drill = 9.4e-4, .mu_floor = 0.4, .clearance = 0.002, .p_supply = 6000.0, .p_suction = 6000.0, .t_rise = 0.03, .tank_V = 2e-3,
     };
     robot_update_derived(&robot);
     return robot;

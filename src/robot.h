@@ -24,6 +24,8 @@ typedef struct Robot {
     /// Coulomb drilling friction as a lever arm: the contact resists spin about the vertical with up
     /// to mu_drill times the weight, m ((3 pi/16) mu a for a Hertz contact of radius a)
     double mu_drill;
+    /// floor Coulomb friction coefficient the analytic model checks its no-slip force against
+    double mu_floor;
     double clearance; ///< tube model: gap between the core and each tube wall, m
     double p_supply;  ///< tube model: supply (injection) gauge pressure, Pa
     double p_suction; ///< tube model: suction depth below atmospheric, Pa

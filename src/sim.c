@@ -37,6 +37,27 @@ static int analytic_init(Sim *sim, char *err, size_t errsz)
     return 0;
 }
 
+/* The model holds the ball on the floor and rolling without slip, whatever force that takes: it
+ * says so (once per run) when the floor would have to pull the ball down or grip harder than
+ * mu_floor allows (docs/models.md section 5). */
+static void analytic_check_floor(Sim *sim, double t, double tau)
+{
+    const unsigned both = WARN_FLOOR_PULL | WARN_FLOOR_SLIP;
+    if ((sim->warn.raised & both) == both)
+        return;
+    double fn, ft;
+    planar_floor_force(&sim->coef, &sim->robot, sim->q, tau, &fn, &ft);
+    if (fn < 0.0)
+        warn_once(&sim->warn, WARN_FLOOR_PULL,
+                  "t = %.6g s: the analytic model needs the floor to pull the ball down (fn = %.4g N): the ball "
+                  "would leave the floor; the model no longer holds (docs/models.md section 5)", t, fn);
+    else if (fabs(ft) > sim->robot.mu_floor * fn)
+        warn_once(&sim->warn, WARN_FLOOR_SLIP,
+                  "t = %.6g s: the analytic model needs a floor friction |ft| = %.4g N above mu_floor fn = %.4g N: "
+                  "the ball would slip; the model no longer holds (docs/models.md section 5)", t, fabs(ft),
+                  sim->robot.mu_floor * fn);
+}
+
 static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
 {
     AnalyticCtx ctx = {
@@ -54,7 +75,13 @@ static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errs
             return -1;
         }
     }
+    analytic_check_floor(sim, sim->t + dt, tau);
     return 0;
+}
+
+static void analytic_fill(const Sim *sim, TmSample *s)
+{
+    planar_floor_force(&sim->coef, &sim->robot, sim->q, sim->tau, &s->v[TM_FN], &s->v[TM_FT]);
 }
 
 static const ModelOps model_analytic = {
@@ -62,6 +89,7 @@ static const ModelOps model_analytic = {
     .help = "the thesis's Simulink model (eqs 3.22-3.34), variant consistent or thesis",
     .init = analytic_init,
     .step = analytic_step,
+    .fill = analytic_fill,
 };
 const ModelOps *const sim_models[] = {&model_analytic, &arm_model_ops, &tubes_model_ops, NULL};
 
@@ -310,6 +338,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     tm_stats_reset(&sim->stats);
     sim->stats_on = false;
     turning_reset(sim);
+    warn_reset(&sim->warn);
     if (sim->model->destroy) {
         sim->model->destroy(sim);
         if (build_model(sim, sim->model, err, errsz) != 0)

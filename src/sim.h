@@ -13,6 +13,7 @@
 #include "robot.h"
 #include "telemetry.h"
 #include "turning.h"
+#include "warn.h"
 
 typedef struct Sim Sim;
 
@@ -92,6 +93,8 @@ struct Sim {
     /// Bumped each time the model (re)builds its scene (model switch, `set`, preset, reset): what
     /// holds on to a scene compares this, never an address (malloc hands back the same block).
     unsigned long model_gen;
+    /// Warnings raised while stepping (warn.h), once per run each; the front ends drain them.
+    WarnQueue warn;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };

@@ -68,7 +68,7 @@ const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_GRAV_X] = {"grav_x", "", "gravity sensor: direction of gravity in the shell frame, x"},
     [TM_GRAV_Y] = {"grav_y", "", "gravity sensor: direction of gravity in the shell frame, y"},
     [TM_CONTACT] = {"contact", "", "1 while the shell touches the floor"},
-    [TM_FN] = {"fn", "N", "normal force of the floor on the shell"},
+    [TM_FN] = {"fn", "N", "normal force of the floor on the shell (analytic: what it needs; < 0: a pull)"},
     [TM_VY] = {"vy", "m/s", "shell centre vertical velocity"},
     [TM_PY] = {"py", "kg m/s", "shell's translational momentum along the vertical (Ms vy)"},
     [TM_GAIT] = {"gait", "", "running gait: 1-based index (gait explain), 0 none"},
@@ -78,6 +78,7 @@ const TmColumn telemetry_columns[TM_COUNT] = {
                                "slide-right), 0 none"},
     [TM_TGAIT_STEP] = {"tgait_step", "", "the turning gait's step, 1-based (gait explain lists them), 0 none"},
     [TM_DRILL] = {"drill", "N m", "drilling friction torque of the floor on the shell, about the vertical"},
+    [TM_FT] = {"ft", "N", "friction force of the floor on the shell, along +x (analytic: what rolling needs)"},
 };
 
 int telemetry_find(const char *name)

@@ -82,6 +82,7 @@ typedef enum TmCol {
     TM_TGAIT,      ///< running turning gait (gait_turn.h): 1-based, 0 none
     TM_TGAIT_STEP, ///< its step, 1-based, 0 none
     TM_DRILL,      ///< the contact's drilling friction torque on the shell (3D model), N m
+    TM_FT,         ///< friction force of the floor on the shell, along +x, N (beside TM_FN)
     TM_COUNT
 } TmCol;
 

@@ -148,6 +148,42 @@ static void test_arm_state_placement(void **state)
     sim_free(&sim);
 }
 
+/* The floor's force: the rig's contact impulses (fn, ft) against what the analytic model needs,
+ * under a steady 2 N m drive with zeta 0.3, every 10 ms over 0.5-3.5 s. */
+static void test_arm_floor_force(void **state)
+{
+    (void)state;
+    static double f[2][2][301];
+    const char *models[2] = {"arm", "analytic"};
+    for (int k = 0; k < 2; k++) {
+        Sim sim;
+        char err[256];
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, models[k], err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "zeta", "0.3", err, sizeof err), 0);
+        sim.drive = (Drive){.kind = DRIVE_CONST, .value = 2.0};
+        assert_int_equal(sim_run(&sim, 0.5, err, sizeof err), SIM_OK);
+        for (int i = 0; i <= 300; i++) {
+            if (i > 0)
+                assert_int_equal(sim_run(&sim, 0.01, err, sizeof err), SIM_OK);
+            TmSample s;
+            sim_sample(&sim, &s);
+            f[k][0][i] = s.v[TM_FN];
+            f[k][1][i] = s.v[TM_FT];
+        }
+        sim_free(&sim);
+    }
+    double dn = 0.0, dt = 0.0, ft_max = 0.0;
+    for (int i = 0; i <= 300; i++) {
+        dn = fmax(dn, fabs(f[0][0][i] - f[1][0][i]));
+        dt = fmax(dt, fabs(f[0][1][i] - f[1][1][i]));
+        ft_max = fmax(ft_max, fabs(f[1][1][i]));
+    }
+    print_message("floor force, rig against analytic, 2 N m, zeta 0.3: |d fn| <= %.4f N (of 39.2), |d ft| <= %.4f N "
+                  "(|ft| up to %.3f N)\n", dn, dt, ft_max);
+    assert_true(dn < 0.01 * 39.2 && dt < 0.02 * ft_max && ft_max > 1.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -155,6 +191,7 @@ int main(void)
         cmocka_unit_test(test_thesis_variant_against_rig),
         cmocka_unit_test(test_arm_energy_and_rolling),
         cmocka_unit_test(test_arm_state_placement),
+        cmocka_unit_test(test_arm_floor_force),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

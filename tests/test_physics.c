@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "drive.h"
@@ -366,6 +367,93 @@ static void test_sim_determinism_and_pulse(void **state)
         assert_true(fabs(x[i] - out[0][i]) < 1e-12);
 }
 
+/* The floor force the analytic model needs (columns fn, ft): at rest the weight and no friction;
+ * in motion Newton's law for shell and core, checked against second differences of the
+ * simulated positions (x, xc, yc) on both variants; and the once-per-run warnings: the thesis's
+ * Fig 4.6b drive (6 N m for 1 s) needs the floor to pull and to grip beyond mu_floor, each said
+ * once with its time; the 1 N m pulse of Fig 4.4 needs neither; a reset lets them come again. */
+static void sim_sample_at(Sim *sim, TmSample *s)
+{
+    char err[256];
+    assert_int_equal(sim_step(sim, err, sizeof err), SIM_OK);
+    sim_sample(sim, s);
+}
+
+static void test_floor_force_and_warnings(void **state)
+{
+    (void)state;
+    char err[256], text[WARN_TEXT];
+    Sim sim;
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+    TmSample s[3];
+    sim_sample(&sim, &s[0]);
+    const Robot *rb = &sim.robot;
+    assert_true(fabs(s[0].v[TM_FN] - (rb->Ms + rb->mc) * rb->g) < 1e-12 && s[0].v[TM_FT] == 0.0);
+    for (int variant = 0; variant < 2; variant++) {
+        assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "variant", variant ? "thesis" : "consistent", err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "zeta", "0.3", err, sizeof err), 0);
+        sim.drive = (Drive){.kind = DRIVE_CONST, .value = 2.0};
+        double dt = sim.cfg.dt, worst_n = 0.0, worst_t = 0.0, big = 0.0;
+        sim_sample_at(&sim, &s[0]);
+        sim_sample_at(&sim, &s[1]);
+        for (int i = 0; i < 3000; i++) {
+            sim_sample_at(&sim, &s[2]);
+            /* the shell and the core: second differences of their positions */
+            double ax = (s[2].v[TM_X] - 2.0 * s[1].v[TM_X] + s[0].v[TM_X]) / (dt * dt);
+            double axc = (s[2].v[TM_XC] - 2.0 * s[1].v[TM_XC] + s[0].v[TM_XC]) / (dt * dt);
+            double ayc = (s[2].v[TM_YC] - 2.0 * s[1].v[TM_YC] + s[0].v[TM_YC]) / (dt * dt);
+            double ft = rb->Ms * ax + rb->mc * axc, fn = (rb->Ms + rb->mc) * rb->g + rb->mc * ayc;
+            worst_t = fmax(worst_t, fabs(ft - s[1].v[TM_FT]));
+            worst_n = fmax(worst_n, fabs(fn - s[1].v[TM_FN]));
+            big = fmax(big, fabs(s[1].v[TM_FT]));
+            s[0] = s[1], s[1] = s[2];
+        }
+        print_message("%s, 2 N m for 3 s: fn, ft against Newton on second differences of x, xc, yc: %.1e N, %.1e N "
+                      "(|ft| up to %.2f N)\n", variant ? "thesis" : "consistent", worst_n, worst_t, big);
+        assert_true(worst_n < 1e-4 && worst_t < 1e-4 && big > 1.0);
+        assert_false(warn_take(&sim.warn, text, sizeof text)); /* 2 N m: on the floor, within mu_floor */
+    }
+    /* Fig 4.6b: 6 N m for 1 s, no friction */
+    assert_int_equal(sim_set(&sim, "variant", "consistent", err, sizeof err), 0);
+    for (int pass = 0; pass < 2; pass++) {
+        assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+        sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 6.0, .t_on = 0.0, .t_off = 1.0};
+        double t_pull = -1.0, t_slip = -1.0, most_down = 0.0;
+        long rows = 0, pulling = 0;
+        for (int i = 0; i < 10000; i++) {
+            sim_sample_at(&sim, &s[0]);
+            rows++;
+            pulling += s[0].v[TM_FN] < 0.0;
+            most_down = fmin(most_down, s[0].v[TM_FN]);
+            if (t_pull < 0.0 && s[0].v[TM_FN] < 0.0)
+                t_pull = sim.t;
+            if (t_slip < 0.0 && fabs(s[0].v[TM_FT]) > rb->mu_floor * s[0].v[TM_FN])
+                t_slip = sim.t;
+        }
+        char want[64];
+        assert_int_equal(warn_take(&sim.warn, text, sizeof text), 1);
+        snprintf(want, sizeof want, "t = %.6g s: ", t_slip);
+        assert_true(strncmp(text, want, strlen(want)) == 0 && strstr(text, "slip"));
+        assert_int_equal(warn_take(&sim.warn, text, sizeof text), 1);
+        snprintf(want, sizeof want, "t = %.6g s: ", t_pull);
+        assert_true(strncmp(text, want, strlen(want)) == 0 && strstr(text, "pull"));
+        assert_int_equal(warn_take(&sim.warn, text, sizeof text), 0); /* once per run */
+        print_message("Fig 4.6b drive: fn < 0 in %.0f %% of the steps, down to %.0f N; warned at t = %g s (slip) and "
+                      "%g s (pull)\n", 100.0 * pulling / rows, most_down, t_slip, t_pull);
+        assert_true(most_down < -400.0 && pulling > rows / 3);
+    }
+    /* Fig 4.4: 1 N m for 1 s, default friction: no warning */
+    assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "zeta", "0.8", err, sizeof err), 0);
+    sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
+    assert_int_equal(sim_run(&sim, 10.0, err, sizeof err), SIM_OK);
+    assert_int_equal(warn_take(&sim.warn, text, sizeof text), 0);
+    sim_free(&sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -381,6 +469,7 @@ int main(void)
         cmocka_unit_test(test_rolling_momentum_balance),
         cmocka_unit_test(test_adams_step),
         cmocka_unit_test(test_sim_determinism_and_pulse),
+        cmocka_unit_test(test_floor_force_and_warnings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

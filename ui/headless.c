@@ -25,6 +25,16 @@ static void print_line(void *user, OutKind kind, const char *text)
         fflush(stdout);
 }
 
+/* The physics' warnings (warn.h) on stderr, at the macro line that ran the steps. */
+static void drain_warnings(Sim *sim, const Interp *in)
+{
+    char text[WARN_TEXT], where[600];
+    while (warn_take(&sim->warn, text, sizeof text)) {
+        interp_where(in, where, sizeof where);
+        fprintf(stderr, "%s: warning: %s\n", where, text);
+    }
+}
+
 int headless_run(const char *path, const char *config, const char *const *sets, int nsets)
 {
     Sim sim;
@@ -54,8 +64,10 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     }
     while (status == 0) {
         ScriptStatus st = interp_resume(&in);
+        drain_warnings(&sim, &in);
         if (st == SCRIPT_ADVANCE) {
             AdvanceStatus a = interp_advance(&in, 1e300);
+            drain_warnings(&sim, &in);
             if (a == ADV_ERROR) {
                 fprintf(stderr, "%s\n", in.err);
                 status = 2;

@@ -187,6 +187,20 @@ static void physics_error(Ui *ui, const char *msg)
     ui_message(ui, OUT_INFO, "paused after the error (reset, or set something else, then p)");
 }
 
+/* The physics' warnings (warn.h) into the message area; they do not pause (the watchdog does). */
+static void ui_drain_warnings(Ui *ui)
+{
+    char text[WARN_TEXT], where[600];
+    while (warn_take(&ui->sim.warn, text, sizeof text)) {
+        if (interp_busy(&ui->in)) {
+            interp_where(&ui->in, where, sizeof where);
+            ui_messagef(ui, OUT_ERROR, "%s: warning: %s", where, text);
+        } else {
+            ui_messagef(ui, OUT_ERROR, "warning: %s", text);
+        }
+    }
+}
+
 /* Steps the simulation by what real time has made due.  A pending run/wait of the interpreter
  * (a macro playing, a typed `run`) takes the steps; otherwise the physics free-runs with the
  * current drive. */
@@ -260,6 +274,7 @@ static void physics(Ui *ui, PhysClock *pc)
         }
     }
     long took = sim->steps - steps0;
+    ui_drain_warnings(ui);
     if (took > 0) {
         pc->steps += took;
         pc->wall_s += mono_s() - t0;
