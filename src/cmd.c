@@ -9,6 +9,7 @@
 
 #include "expr.h"
 #include "gaits.h"
+#include "outfile.h"
 #include "script.h"
 #include "tubes.h"
 
@@ -665,21 +666,25 @@ static CmdStatus do_wait(CmdCtx *ctx, int argc, char **argv)
 
 static CmdStatus do_log(CmdCtx *ctx, int argc, char **argv)
 {
-    if (strcmp(argv[1], "off") == 0 && argc == 2) {
-        if (sim_log_stop(ctx->sim) != 0)
-            return cmd_fail(ctx, "log: a write to the log file failed (disk full?)");
-        return CMD_OK;
-    }
+    if (strcmp(argv[1], "off") == 0 && argc == 2)
+        return sim_log_stop_err(ctx->sim, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
     double every = 0.0;
-    if (argc == 4 && strcmp(argv[2], "every") == 0) {
-        if (cmd_number(ctx, "log ... every", argv[3], &every) != 0)
-            return CMD_BAD_INPUT;
-        if (every < 0.0 || every > 1e4)
-            return cmd_fail(ctx, "log ... every %g: seconds must be in [0, 1e4]", every);
-    } else if (argc != 2) {
-        return cmd_fail(ctx, "usage: log FILE [every SECONDS] | log off");
+    bool force = false;
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "every") == 0 && i + 1 < argc) {
+            if (cmd_number(ctx, "log ... every", argv[++i], &every) != 0)
+                return CMD_BAD_INPUT;
+            if (every < 0.0 || every > 1e4)
+                return cmd_fail(ctx, "log ... every %g: seconds must be in [0, 1e4]", every);
+        } else if (strcmp(argv[i], "force") == 0) {
+            force = true;
+        } else {
+            return cmd_fail(ctx, "usage: log FILE [every SECONDS] [force] | log off");
+        }
     }
-    if (sim_log_start(ctx->sim, argv[1], every, ctx->err, sizeof ctx->err) != 0)
+    if (ctx->recording && outfile_same(ctx->recording, argv[1]))
+        return cmd_fail(ctx, "log: '%s' is the file being recorded ('record stop' first)", argv[1]);
+    if (sim_log_start(ctx->sim, argv[1], every, force, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
     return CMD_OK;
 }
@@ -937,7 +942,10 @@ const Command cmd_table[] = {
     {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
     {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
      "  a wait that times out counts as a failed expect", do_wait, 0},
-    {"log", "FILE [every S] | off", 1, 3, "write telemetry as CSV (a header, then a row per sample)", NULL,
+    {"log", "FILE [every S] [force] | off", 1, 4, "write telemetry as CSV (a header, then a row per sample)",
+     "  a row when the log starts, then at the end of the first step at or after each multiple of S\n"
+     "  (counted from t = 0; every step without 'every'); FILE replaces only an empty file or a\n"
+     "  telemetry CSV, and never follows a symbolic link, unless 'force' is given",
      do_log, CMD_F_FILES},
     {"expect", "EXPR", 1, -1, "check a condition; the run exits 1 at the end if one failed",
      "  names: telemetry columns (see 'columns'), robot parameters, pi\n"

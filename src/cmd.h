@@ -44,6 +44,9 @@ struct CmdCtx {
     char err[1024];        ///< the message of the last CMD_BAD_INPUT / CMD_EXPECT_FAILED
     CmdAdvance advance;    ///< filled when a command returns CMD_ADVANCE
     bool sandbox;          ///< refuse commands that touch files (fuzzing)
+    /// The file a front end is writing (the dashboard's recording, as `record` was given it), or
+    /// NULL: `log` refuses to write it.
+    const char *recording;
     double max_run_s;      ///< longest single `run`, s
     /// Called after each command that changed the simulation (not queries, not time passing)
     /// (its full name, its words) with the step count and dt it found: the dashboard's journal, which lets a recording

@@ -525,10 +525,41 @@ static ScriptStatus interp_error(Interp *in, const char *msg)
     return SCRIPT_ERROR;
 }
 
+/* Time for the front end: an advance of no time, which interp_advance ends at once (with
+ * ADV_INTERRUPTED when a signal is pending). */
+static ScriptStatus interp_yield(Interp *in)
+{
+    in->ctx->advance = (CmdAdvance){.seconds = 0.0};
+    in->adv_left = 0.0;
+    in->adv_pending = true;
+    return SCRIPT_ADVANCE;
+}
+
+/* Says so before a run makes the log huge: once per TM_LOG_WARN_BYTES it passes. */
+static void warn_log_growth(Interp *in)
+{
+    CmdCtx *ctx = in->ctx;
+    TmLog *log = &ctx->sim->log;
+    double now = (double)(log->bytes + (long long)log->len);
+    double after = now + sim_log_growth(ctx->sim, ctx->advance.seconds);
+    if (after < (double)log->warn_at)
+        return;
+    char where[600];
+    interp_where(in, where, sizeof where);
+    cmd_printf(ctx, OUT_ERROR, "%s: warning: this takes the log '%.400s' to about %.3g GB ('log FILE every S' writes fewer rows)",
+               where, log->path, after / 1e9);
+    log->warn_at = (long long)(floor(after / (double)TM_LOG_WARN_BYTES) + 1.0) * TM_LOG_WARN_BYTES;
+}
+
 ScriptStatus interp_resume(Interp *in)
 {
     CmdCtx *ctx = in->ctx;
+    volatile sig_atomic_t *interrupt = ctx->sim ? ctx->sim->interrupt : NULL;
     while (in->depth > 0) {
+        if ((interrupt && *interrupt) || (in->yield_every > 0 && in->since_yield >= in->yield_every)) {
+            in->since_yield = 0;
+            return interp_yield(in);
+        }
         Frame *f = &in->stack[in->depth - 1];
         if (f->pc >= f->block->n) {
             if (--f->remaining > 0) {
@@ -545,6 +576,7 @@ ScriptStatus interp_resume(Interp *in)
             snprintf(msg, sizeof msg, "runaway macro: more than %ld commands executed; stopped", in->max_executed);
             return interp_error(in, msg);
         }
+        in->since_yield++;
         switch (st->kind) {
         case ST_REPEAT:
             if (st->count == 0)
@@ -577,6 +609,7 @@ ScriptStatus interp_resume(Interp *in)
             case CMD_BAD_INPUT:
                 return interp_error(in, ctx->err);
             case CMD_ADVANCE:
+                warn_log_growth(in);
                 in->adv_left = ctx->advance.seconds;
                 in->adv_pending = true;
                 return SCRIPT_ADVANCE;
@@ -598,6 +631,8 @@ AdvanceStatus interp_advance(Interp *in, double budget_s)
     Sim *sim = ctx->sim;
     if (!in->adv_pending)
         return ADV_DONE;
+    if (sim->interrupt && *sim->interrupt)
+        return ADV_INTERRUPTED;
     double dt = sim->cfg.dt;
     /* whole steps; a hair of slack so 0.3 / 1e-3 is 300 steps, not 299 */
     long want = (long)floor(in->adv_left / dt + 1e-6);

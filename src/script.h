@@ -77,6 +77,12 @@ struct Interp {
     const Stmt *current; ///< the statement running (for FILE:LINE of errors)
     long executed;       ///< statements executed in this run
     long max_executed;   ///< bound on runaway loops
+    /// Statements after which interp_resume hands back a pending advance of no time, so that a
+    /// front end running it in real time (the dashboard) sees its keys during a long loop of
+    /// commands; 0: never.  A signal raised (sim->interrupt) does the same after any statement, and
+    /// interp_advance then returns ADV_INTERRUPTED.
+    long yield_every;
+    long since_yield;    ///< statements since the last such hand-back
     int expect_failures;
     double adv_left;     ///< seconds of the pending `run`/`wait` still to go
     bool adv_pending;    ///< a `run`/`wait` is under way

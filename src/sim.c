@@ -133,6 +133,18 @@ static long next_multiple(long steps, long every)
     return (steps / every + 1) * every;
 }
 
+/* Log rows: at the end of the first step at or after each multiple of every_s, counted from t = 0,
+ * with a hair of slack so that ten steps of 1 ms reach 0.01. */
+#define LOG_SLACK 1e-6 /* of a step */
+
+static double log_next_after(const Sim *sim)
+{
+    double every = sim->log.every_s;
+    if (!(every > 0.0))
+        return -HUGE_VAL; /* every step */
+    return (floor((sim->t + LOG_SLACK * sim->cfg.dt) / every) + 1.0) * every;
+}
+
 static void sim_refresh(Sim *sim)
 {
     sim->coef = planar_coef(&sim->robot, sim->cfg.variant);
@@ -330,7 +342,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     sim->t = sim->t_base = 0.0;
     sim->steps = sim->steps_base = 0;
     sim->ring_next = sim->ring_every;
-    sim->log_next = sim->log.every_steps;
+    sim->log_next_t = log_next_after(sim);
     sim->drive = (Drive){.kind = DRIVE_CONST, .value = 0.0};
     sim->tau = 0.0;
     sim->cfg.adaptive.h = 0.0;
@@ -553,11 +565,11 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
     sim->steps++;
     sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;
     bool want_ring = sim->steps == sim->ring_next;
-    bool want_log = sim->log.fp && sim->steps == sim->log_next;
+    bool want_log = sim->log.open && sim->t + LOG_SLACK * dt >= sim->log_next_t;
     if (want_ring)
         sim->ring_next += sim->ring_every;
     if (want_log)
-        sim->log_next += sim->log.every_steps;
+        sim->log_next_t = log_next_after(sim);
     if (want_ring || want_log || sim->stats_on) {
         /* sampled straight into the ring when it takes this one: a sample is some 70 columns */
         TmSample local, *s = want_ring ? tm_ring_claim(&sim->ring) : NULL;
@@ -568,6 +580,10 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
             tm_log_row(&sim->log, s);
         if (sim->stats_on)
             tm_stats_add(&sim->stats, s);
+        if (sim->log.error) { /* said now, once: the log closes */
+            sim_log_stop_err(sim, err, errsz);
+            return SIM_ERROR;
+        }
     }
     return SIM_OK;
 }
@@ -585,22 +601,43 @@ SimStatus sim_run(Sim *sim, double seconds, char *err, size_t errsz)
     return SIM_OK;
 }
 
-int sim_log_start(Sim *sim, const char *path, double every_s, char *err, size_t errsz)
+int sim_log_start(Sim *sim, const char *path, double every_s, bool force, char *err, size_t errsz)
 {
-    long every = every_s > 0.0 ? lround(every_s / sim->cfg.dt) : 1;
-    TmLog log = {0};
-    if (tm_log_open(&log, path, every, err, errsz) != 0)
+    /* closed before the new one opens: the same path opened twice would be written at two offsets */
+    if (sim_log_stop_err(sim, err, errsz) != 0)
         return -1;
-    sim_log_stop(sim);
-    sim->log = log;
-    sim->log_next = next_multiple(sim->steps, log.every_steps);
+    if (tm_log_open(&sim->log, path, every_s, force, err, errsz) != 0)
+        return -1;
+    sim->log_next_t = log_next_after(sim);
     TmSample s;
     sim_sample(sim, &s);
     tm_log_row(&sim->log, &s);
     return 0;
 }
 
+int sim_log_stop_err(Sim *sim, char *err, size_t errsz)
+{
+    if (!sim->log.open)
+        return 0;
+    if (tm_log_close(&sim->log) == 0)
+        return 0;
+    if (err)
+        snprintf(err, errsz, "log '%.400s': writing failed at t = %.6g s: %s; the file ends at its last whole row",
+                 sim->log.path, sim->t, strerror(sim->log.error));
+    return -1;
+}
+
 int sim_log_stop(Sim *sim)
 {
-    return tm_log_close(&sim->log);
+    return sim_log_stop_err(sim, NULL, 0);
+}
+
+double sim_log_growth(const Sim *sim, double seconds)
+{
+    const TmLog *log = &sim->log;
+    if (!log->open || log->error || !(seconds > 0.0))
+        return 0.0;
+    double period = log->every_s > sim->cfg.dt ? log->every_s : sim->cfg.dt;
+    double row = (double)(log->bytes + (long long)log->len) / (double)(log->rows + 1); /* the header counts as one */
+    return seconds / period * row;
 }

@@ -79,7 +79,7 @@ struct Sim {
     long ring_every;    ///< steps between ring samples
     long ring_next;     ///< step count of the next ring sample, the next multiple of ring_every
     TmLog log;
-    long log_next;      ///< step count of the next log row, the next multiple of log.every_steps
+    double log_next_t;  ///< simulated time of the next log row, s: the next multiple of log.every_s
     TmStats stats;      ///< statistics window for mean()/std()/... in expressions
     bool stats_on;
     /// The 3D turning model (turning.h), stepped after the planar model when cfg.turning is on;
@@ -149,7 +149,15 @@ SimStatus sim_run(Sim *sim, double seconds, char *err, size_t errsz);
 void sim_sample(const Sim *sim, TmSample *s);
 
 /// Starts logging to PATH every `every_s` seconds (0: every step), writing the current sample.
-int sim_log_start(Sim *sim, const char *path, double every_s, char *err, size_t errsz);
+/// Rows then fall at the end of the first step at or after each multiple of every_s, counted from
+/// t = 0 (whatever dt is or becomes; one row when a step passes several).  A log already open is
+/// closed first; when its writing had failed, that is the error and no new log starts.  `force`:
+/// see tm_log_open.  Returns 0 or -1 with a message.
+int sim_log_start(Sim *sim, const char *path, double every_s, bool force, char *err, size_t errsz);
+/// Closes the log.  Returns -1 (and says why in err, when err is not NULL) if writing it failed.
+int sim_log_stop_err(Sim *sim, char *err, size_t errsz);
 int sim_log_stop(Sim *sim);
+/// About how many bytes the open log grows by in `seconds` more of simulated time (0 when closed).
+double sim_log_growth(const Sim *sim, double seconds);
 
 #endif

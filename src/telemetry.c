@@ -6,6 +6,9 @@
 #include <stdint.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <unistd.h>
+
+#include "outfile.h"
 
 const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_T] = {"t", "s", "simulated time"},
@@ -178,30 +181,50 @@ double tm_stats_std(const TmStats *st, int col)
     return st->n > 1 ? sqrt(st->m2[col] / (double)(st->n - 1)) : 0.0;
 }
 
-int tm_log_open(TmLog *log, const char *path, long every_steps, char *err, size_t errsz)
+/* A CSV this program wrote starts with a header of column names (all of them, or those chosen). */
+bool tm_log_is_csv(const char *head, size_t n)
 {
-    FILE *fp = fopen(path, "w");
-    if (!fp) {
-        snprintf(err, errsz, "cannot write '%s': %s", path, strerror(errno));
-        return -1;
+    const char *nl = memchr(head, '\n', n);
+    if (!nl || nl == head)
+        return false;
+    const char *p = head;
+    while (p < nl) {
+        const char *e = memchr(p, ',', (size_t)(nl - p));
+        if (!e)
+            e = nl;
+        char name[64];
+        size_t len = (size_t)(e - p);
+        if (len == 0 || len >= sizeof name)
+            return false;
+        memcpy(name, p, len);
+        name[len] = '\0';
+        if (telemetry_find(name) < 0)
+            return false;
+        p = e + 1;
     }
-    /* Rows are formatted straight into our own buffer and written TM_LOG_BUF bytes at a time, the
-     * stream unbuffered so that nothing is copied twice: a 2000 s run logged every 10 ms writes
-     * 58 MB.  (glibc ignores setvbuf's size unless it is handed the buffer: stdio's would be one
-     * 4 kB page, 14000 write calls for that run.) */
+    return true;
+}
+
+static const OutfileKind log_kind = {"log", "telemetry CSV", tm_log_is_csv};
+
+int tm_log_open(TmLog *log, const char *path, double every_s, bool force, char *err, size_t errsz)
+{
+    /* Rows are formatted straight into our own buffer and written TM_LOG_BUF bytes at a time with
+     * write(2): nothing is copied twice (a 2000 s run logged every 10 ms writes 58 MB), and a
+     * short write is seen where it happened, so the file can be cut back to a whole row. */
     char *buf = malloc(TM_LOG_BUF);
     if (!buf) {
-        fclose(fp);
-        snprintf(err, errsz, "out of memory for the log buffer of '%s'", path);
+        snprintf(err, errsz, "log: out of memory for the log buffer of '%s'", path);
         return -1;
     }
-    setvbuf(fp, NULL, _IONBF, 0);
-    log->fp = fp;
-    log->buf = buf;
-    log->len = 0;
+    int fd = outfile_open(path, &log_kind, force, err, errsz);
+    if (fd < 0) {
+        free(buf);
+        return -1;
+    }
+    *log = (TmLog){.open = true, .fd = fd, .buf = buf, .every_s = every_s > 0.0 ? every_s : 0.0,
+                   .warn_at = TM_LOG_WARN_BYTES};
     snprintf(log->path, sizeof log->path, "%s", path);
-    log->every_steps = every_steps < 1 ? 1 : every_steps;
-    log->rows = 0;
     for (int i = 0; i < TM_COUNT; i++) {
         size_t n = strlen(telemetry_columns[i].name);
         if (i)
@@ -353,16 +376,36 @@ int tm_format_double(char *buf, double v)
     return (int)(p - buf);
 }
 
-/* The buffer's bytes go to the file; an error stays in the stream for tm_log_close to report. */
+/* The buffer's bytes go to the file.  When a write fails part way (ENOSPC, EFBIG past the file
+ * size limit), the file is cut back to the last whole row it received and the log takes no more:
+ * a reader never sees half a row.  The buffer only ever holds whole rows. */
 static void log_write_out(TmLog *log)
 {
-    fwrite(log->buf, 1, log->len, log->fp);
+    size_t off = 0;
+    while (off < log->len && !log->error) {
+        ssize_t n = write(log->fd, log->buf + off, log->len - off);
+        if (n > 0)
+            off += (size_t)n;
+        else if (n < 0 && errno == EINTR)
+            continue;
+        else
+            log->error = n < 0 ? errno : EIO;
+    }
+    if (log->error) {
+        size_t whole = off;
+        while (whole > 0 && log->buf[whole - 1] != '\n')
+            whole--;
+        if (whole < off)
+            (void)!ftruncate(log->fd, (off_t)(log->bytes + (long long)whole)); /* a pipe cannot be cut */
+        off = whole;
+    }
+    log->bytes += (long long)off;
     log->len = 0;
 }
 
 void tm_log_row(TmLog *log, const TmSample *s)
 {
-    if (!log->fp)
+    if (!log->open || log->error)
         return;
     if (TM_LOG_BUF - log->len < TM_LOG_ROW_MAX)
         log_write_out(log);
@@ -382,21 +425,21 @@ void tm_log_row(TmLog *log, const TmSample *s)
 
 int tm_log_flush(TmLog *log)
 {
-    if (!log->fp)
+    if (!log->open)
         return 0;
     log_write_out(log);
-    return fflush(log->fp);
+    return log->error ? -1 : 0;
 }
 
 int tm_log_close(TmLog *log)
 {
-    if (!log->fp)
+    if (!log->open)
         return 0;
     log_write_out(log);
-    int bad = ferror(log->fp);
-    bad |= fclose(log->fp);
+    if (close(log->fd) != 0 && !log->error)
+        log->error = errno;
     free(log->buf);
-    log->fp = NULL;
     log->buf = NULL;
-    return bad ? -1 : 0;
+    log->open = false;
+    return log->error ? -1 : 0;
 }

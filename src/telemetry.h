@@ -129,26 +129,39 @@ void tm_stats_reset(TmStats *st);
 void tm_stats_add(TmStats *st, const TmSample *s);
 double tm_stats_std(const TmStats *st, int col);
 
-/// CSV writer: a header line of column names, then one row per sample.
+/// CSV writer: a header line of column names, then one row per sample.  Rows reach the file
+/// whole: a write that fails part way (disk full, the file size limit) is cut back to the last
+/// whole row, and no row is written after it.
 typedef struct TmLog {
-    FILE *fp;
+    bool open;        ///< a file is open (fd valid)
+    int fd;
     char path[512];
-    long every_steps; ///< a row every so many physics steps (>= 1)
-    long rows;        ///< rows written
-    char *buf;        ///< rows not yet written to fp (TM_LOG_BUF bytes)
+    double every_s;   ///< simulated seconds between rows (0: every step); sim.c says which steps
+    long rows;        ///< rows formatted (written, unless error)
+    long long bytes;  ///< bytes in the file: the header and whole rows
+    int error;        ///< errno of the first failed write, 0 none
+    long long warn_at; ///< size at which a `run` growing the log past it is warned of, bytes
+    char *buf;        ///< rows not yet written to the file (TM_LOG_BUF bytes)
     size_t len;       ///< bytes held in buf
 } TmLog;
 
 #define TM_LOG_BUF (1 << 16)               ///< bytes of rows held before a write
 #define TM_LOG_ROW_MAX (TM_COUNT * 24 + 2) ///< room a row needs: tm_format_double's 24 bytes a number
+#define TM_LOG_WARN_BYTES (1LL << 30)      ///< a `run` that would grow a log past this is warned of
 
-/// Opens PATH for writing (truncates) and writes the header.  Returns 0 or -1 with a message.
-int tm_log_open(TmLog *log, const char *path, long every_steps, char *err, size_t errsz);
+/// Opens PATH for writing and writes the header.  PATH is replaced only under outfile.h's rules
+/// (no symbolic link, an existing file only when empty or a telemetry CSV) unless `force`.
+/// Returns 0 or -1 with a message.
+int tm_log_open(TmLog *log, const char *path, double every_s, bool force, char *err, size_t errsz);
 void tm_log_row(TmLog *log, const TmSample *s);
 /// Formats v like %.10g into buf (at least 24 bytes, all of which it may write); returns the length.
 int tm_format_double(char *buf, double v);
-/// Flushes and closes; safe to call when not open.  Returns -1 if a write failed.
+/// Flushes and closes; safe to call when not open.  Returns -1 if a write failed (log->error says
+/// why; it stays set until the next open).
 int tm_log_close(TmLog *log);
+/// Writes out what is buffered.  Returns -1 if a write failed, now or before.
 int tm_log_flush(TmLog *log);
+/// True when HEAD (the start of a file) begins with a line of telemetry column names: a CSV `log` wrote.
+bool tm_log_is_csv(const char *head, size_t n);
 
 #endif

@@ -83,7 +83,7 @@ static void test_log_rows(void **state)
     close(fd);
     TmLog log = {0};
     char err[256];
-    assert_int_equal(tm_log_open(&log, path, 1, err, sizeof err), 0);
+    assert_int_equal(tm_log_open(&log, path, 0.0, false, err, sizeof err), 0);
     const int rows = 3000;
     size_t cap = (size_t)rows * TM_LOG_ROW_MAX + 4096, n = 0;
     char *want = malloc(cap), *got = malloc(cap);

@@ -47,8 +47,14 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
+    /* SIGINT, SIGTERM and SIGHUP (the terminal closed) end the run between two steps or two
+     * commands: the log keeps every row up to there, whole, and the exit status is 128 + the signal */
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    /* past the file size limit (ulimit -f) a write fails with EFBIG instead of killing us: the log
+     * then ends on its last whole row and the run stops with the error */
+    signal(SIGXFSZ, SIG_IGN);
     sim.interrupt = &stop_signal;
 
     CmdCtx ctx = {.sim = &sim, .print = print_line, .max_run_s = 1e5};
@@ -88,9 +94,9 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     }
     fflush(stdout);
     /* Every sample recorded reaches the disk, whatever ended the run. */
-    if (sim_log_stop(&sim) != 0) {
-        fprintf(stderr, "%s: writing the log failed (disk full?)\n", path);
-        if (status == 0)
+    if (sim_log_stop_err(&sim, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: at the end: %s\n", strcmp(path, "-") == 0 ? "<stdin>" : path, err);
+        if (status == 0 || status == 1)
             status = 2;
     }
     if (status == 0 && in.expect_failures > 0)
