@@ -79,7 +79,7 @@ static double bare_loop(long n, double h, double *sink)
     return (double)n / (now_s() - t0);
 }
 
-static double sim_loop(long n, SimIntegrator integ, bool turning, double *sink)
+static double sim_loop(long n, OdeMethod integ, bool turning, double *sink)
 {
     Sim sim;
     char err[256];
@@ -105,10 +105,10 @@ int main(int argc, char **argv)
     double bare = 0, ours = 0;
     for (int rep = 0; rep < 3; rep++) { /* best of three: the machine is shared */
         bare = fmax(bare, bare_loop(n, 1e-3, &sink));
-        ours = fmax(ours, sim_loop(n, SIM_RK4, false, &sink));
+        ours = fmax(ours, sim_loop(n, ODE_RK4, false, &sink));
     }
-    double dp = sim_loop(200000, SIM_DOPRI5, false, &sink);
-    double with3d = sim_loop(1000000, SIM_RK4, true, &sink);
+    double dp = sim_loop(200000, ODE_DOPRI5, false, &sink);
+    double with3d = sim_loop(1000000, ODE_RK4, true, &sink);
     printf("analytic model, bare C loop of the equations: %.3g RK4 steps/s (real-time factor %.0f at dt 1e-3)\n",
            bare, bare * 1e-3);
     printf("analytic model, sim_step (RK4, telemetry ring on, turning off): %.3g steps/s, real-time factor %.0f at dt 1e-3,"

@@ -175,10 +175,47 @@ const Command *cmd_find(const char *name, char *err, size_t errsz)
     return NULL;
 }
 
+/* Appends "a|b|c" to buf at *len (kept below bufsz). */
+static void append_names(char *buf, size_t bufsz, size_t *len, const char *const *names, int n)
+{
+    for (int i = 0; i < n && *len + 1 < bufsz; i++) {
+        int w = snprintf(buf + *len, bufsz - *len, "%s%s", i ? "|" : "", names[i]);
+        *len = w < 0 ? *len : *len + (size_t)w < bufsz ? *len + (size_t)w : bufsz - 1;
+    }
+}
+
+void cmd_usage(const Command *c, char *buf, size_t bufsz)
+{
+    size_t len = 0;
+    const char *names[32];
+    append_names(buf, bufsz, &len, &c->name, 1);
+    if (c->args[0])
+        append_names(buf, bufsz, &len, (const char *const[]){" "}, 1);
+    for (const char *p = c->args; *p && len + 1 < bufsz;) {
+        int n = 0;
+        if (strncmp(p, "{models}", 8) == 0) {
+            for (int i = 0; sim_models[i] && n < 32; i++)
+                names[n++] = sim_models[i]->name;
+            p += 8;
+        } else if (strncmp(p, "{presets}", 9) == 0) {
+            for (const RobotPreset *r = robot_presets; r->name && n < 32; r++)
+                names[n++] = r->name;
+            p += 9;
+        } else {
+            buf[len++] = *p++;
+            buf[len] = '\0';
+            continue;
+        }
+        append_names(buf, bufsz, &len, names, n);
+    }
+}
+
 int cmd_check_arity(const Command *c, int argc, char *err, size_t errsz)
 {
     if (argc < c->min_args || (c->max_args >= 0 && argc > c->max_args)) {
-        snprintf(err, errsz, "usage: %s%s%s", c->name, c->args[0] ? " " : "", c->args);
+        char usage[512];
+        cmd_usage(c, usage, sizeof usage);
+        snprintf(err, errsz, "usage: %s", usage);
         return -1;
     }
     return 0;
@@ -241,13 +278,15 @@ CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
 
 /* ---- the commands ----------------------------------------------------------------------- */
 
+static void describe_more(CmdCtx *ctx, const Command *c);
+
 static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
 {
     if (argc == 1) {
         cmd_printf(ctx, OUT_INFO, "commands (help NAME for more):");
         for (const Command *c = cmd_table; c->name; c++) {
-            char usage[96];
-            snprintf(usage, sizeof usage, "%s %s", c->name, c->args);
+            char usage[512];
+            cmd_usage(c, usage, sizeof usage);
             cmd_printf(ctx, OUT_INFO, "  %-34s %s", usage, c->help);
         }
         return CMD_OK;
@@ -263,10 +302,13 @@ static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
         }
         return cmd_fail(ctx, "help: %s", why);
     }
-    cmd_printf(ctx, OUT_INFO, "usage: %s %s", c->name, c->args);
+    char usage[512];
+    cmd_usage(c, usage, sizeof usage);
+    cmd_printf(ctx, OUT_INFO, "usage: %s", usage);
     cmd_printf(ctx, OUT_INFO, "  %s", c->help);
     if (c->more)
         cmd_printf(ctx, OUT_INFO, "%s", c->more);
+    describe_more(ctx, c);
     return CMD_OK;
 }
 
@@ -346,17 +388,65 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
     return 0;
 }
 
+static void describe_models(CmdCtx *ctx)
+{
+    for (int i = 0; sim_models[i]; i++)
+        cmd_printf(ctx, OUT_INFO, "  %-9s %s", sim_models[i]->name, sim_models[i]->help);
+}
+
+static void describe_presets(CmdCtx *ctx)
+{
+    for (const RobotPreset *p = robot_presets; p->name; p++)
+        cmd_printf(ctx, OUT_INFO, "  %-9s %s", p->name, p->help);
+}
+
 static CmdStatus do_model(CmdCtx *ctx, int argc, char **argv)
 {
     if (argc == 1) {
         cmd_printf(ctx, OUT_INFO, "model %s", ctx->sim->model->name);
-        for (int i = 0; sim_models[i]; i++)
-            cmd_printf(ctx, OUT_INFO, "  %-9s %s", sim_models[i]->name, sim_models[i]->help);
+        describe_models(ctx);
         return CMD_OK;
     }
     if (sim_set_model(ctx->sim, argv[1], ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
     return CMD_OK;
+}
+
+/* A setting's values: "[lo, hi] unit" or "a|b|c". */
+static void setting_values(const SimSetting *s, char *buf, size_t bufsz)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    if (s->kind == SIM_SET_REAL) {
+        snprintf(buf, bufsz, "[%g, %g] %s", s->min, s->max, s->unit);
+        return;
+    }
+    int n = 0;
+    while (s->choices[n])
+        n++;
+    append_names(buf, bufsz, &len, s->choices, n);
+}
+
+/* `help set`: every parameter and setting, from their tables. */
+static void describe_set(CmdCtx *ctx)
+{
+    char derived[256], values[128];
+    size_t len = 0;
+    derived[0] = '\0';
+    for (const RobotParam *p = robot_params; p->name; p++)
+        if (p->set_flag)
+            len += (size_t)snprintf(derived + len, len < sizeof derived ? sizeof derived - len : 0, "%s%s",
+                                    len ? ", " : "", p->name);
+    cmd_printf(ctx, OUT_INFO, "  robot parameters (SI units; %s follow their inputs until set):", derived);
+    for (const RobotParam *p = robot_params; p->name; p++) {
+        snprintf(values, sizeof values, "[%g, %g] %s", p->min, p->max, p->unit);
+        cmd_printf(ctx, OUT_INFO, "    %-10s %-26s %s", p->name, values, p->help);
+    }
+    cmd_printf(ctx, OUT_INFO, "  settings:");
+    for (const SimSetting *s = sim_settings; s->name; s++) {
+        setting_values(s, values, sizeof values);
+        cmd_printf(ctx, OUT_INFO, "    %-10s %-26s %s", s->name, values, s->help);
+    }
 }
 
 static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
@@ -369,9 +459,11 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
             cmd_printf(ctx, OUT_INFO, "  %-9s = %-10.6g %-10s [%g, %g]  %s", p->name, robot_get(&sim->robot, p),
                        p->unit, p->min, p->max, p->help);
         cmd_printf(ctx, OUT_INFO, "settings:");
-        for (int i = 0; sim_setting_names[i]; i++) {
-            sim_get(sim, sim_setting_names[i], buf, sizeof buf);
-            cmd_printf(ctx, OUT_INFO, "  %-10s = %s", sim_setting_names[i], buf);
+        for (const SimSetting *s = sim_settings; s->name; s++) {
+            char values[128];
+            sim_setting_format(&sim->cfg, s, buf, sizeof buf);
+            setting_values(s, values, sizeof values);
+            cmd_printf(ctx, OUT_INFO, "  %-9s = %-10s %s  %s", s->name, buf, values, s->help);
         }
         return CMD_OK;
     }
@@ -382,8 +474,8 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
             int n = 0;
             for (const RobotParam *p = robot_params; p->name && n < 40; p++)
                 names[n++] = p->name;
-            for (int i = 0; sim_setting_names[i] && n < 63; i++)
-                names[n++] = sim_setting_names[i];
+            for (const SimSetting *s = sim_settings; s->name && n < 63; s++)
+                names[n++] = s->name;
             names[n] = NULL;
             cmd_suggest(argv[1], names, sugg, sizeof sugg);
             return cmd_fail(ctx, "set: unknown parameter '%s'%s%s%s", argv[1], sugg[0] ? " (did you mean: " : "",
@@ -897,16 +989,10 @@ const Command cmd_table[] = {
     {"help", "[COMMAND]", 0, 1, "list the commands, or explain one", NULL, do_help, 0},
     {"echo", "[TEXT]...", 0, -1, "print text; {EXPR} is replaced by its value",
      "  example: echo speed {theta_dot} rad/s, ripple {std(theta_dot)/abs(mean(theta_dot))}", do_echo, 0},
-    {"model", "[analytic|arm|tubes]", 0, 1, "show or switch the planar physics model", NULL, do_model, CMD_F_STATE},
-    {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting",
-     "  robot: R Ms Is mc r rc Ic mt zeta g ht_a ht_b zeta_d (SI units; Is, Ic, mt, ht_a, ht_b\n"
-     "         follow their inputs until set)\n"
-     "  settings: dt (s), variant consistent|thesis, integrator rk4|dopri5, rtol, atol,\n"
-     "            tol (default tolerance of ==), ring_dt (s between dashboard samples),\n"
-     "            turning on|off (the 3D turning model beside the planar one)",
-     do_set, CMD_F_STATE},
+    {"model", "[{models}]", 0, 1, "show or switch the planar physics model", NULL, do_model, CMD_F_STATE},
+    {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting", NULL, do_set, CMD_F_STATE},
     {"get", "NAME", 1, 1, "print a parameter, setting or telemetry value", NULL, do_get, 0},
-    {"preset", "simulink|adams", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",
+    {"preset", "{presets}", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",
      NULL, do_preset, CMD_F_STATE},
     {"config", "FILE", 1, 1, "load an INI file: [robot] parameters (and preset), [sim] settings",
      "  all or nothing: a bad line is reported as FILE:LINE and nothing changes", do_config, CMD_F_FILES | CMD_F_STATE},
@@ -999,3 +1085,18 @@ const Command cmd_table[] = {
     {"redraw", "", 0, 0, "the dashboard: repaint the screen", NULL, do_ui, CMD_F_UI},
     {NULL, NULL, 0, 0, NULL, NULL, NULL, 0},
 };
+
+/* The rest of `help NAME` for commands whose choices live in a table of their own (the robot's
+ * parameters and the settings, the models, the presets): printed from those tables.  Here rather
+ * than a column of cmd_table, which every row would have to spell. */
+static const struct {
+    CmdFn fn;
+    void (*describe)(CmdCtx *ctx);
+} cmd_describers[] = {{do_set, describe_set}, {do_model, describe_models}, {do_preset, describe_presets}};
+
+static void describe_more(CmdCtx *ctx, const Command *c)
+{
+    for (size_t i = 0; i < sizeof cmd_describers / sizeof cmd_describers[0]; i++)
+        if (cmd_describers[i].fn == c->fn)
+            cmd_describers[i].describe(ctx);
+}

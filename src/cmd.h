@@ -71,7 +71,9 @@ enum {
 
 typedef struct Command {
     const char *name;
-    const char *args;  ///< usage, e.g. "NAME VALUE"
+    /// usage, e.g. "NAME VALUE"; "{models}" and "{presets}" stand for the registries' names
+    /// ("analytic|arm|tubes"): see cmd_usage
+    const char *args;
     int min_args, max_args; ///< counts after the name; max -1: any
     const char *help;  ///< one line
     const char *more;  ///< longer help for `help NAME`, or NULL
@@ -92,6 +94,9 @@ int cmd_register(const char *name, CmdFn fn);
 /// Finds NAME exactly or as an unambiguous prefix.  NULL if none; then err says why, with the
 /// closest names.
 const Command *cmd_find(const char *name, char *err, size_t errsz);
+
+/// The usage line "NAME ARGS" of a row, the registries' names filled in.
+void cmd_usage(const Command *c, char *buf, size_t bufsz);
 
 /// Checks arity; on error fills err with the usage line.  Returns 0 or -1.
 int cmd_check_arity(const Command *c, int argc, char *err, size_t errsz);

@@ -3,6 +3,8 @@
 #include <math.h>
 #include <string.h>
 
+const char *const ode_method_names[] = {[ODE_RK4] = "rk4", [ODE_DOPRI5] = "dopri5", NULL};
+
 void ode_rk4_step(OdeDeriv f, void *ctx, int n, double t, double *x, double h)
 {
     double k1[ODE_MAX_N], k2[ODE_MAX_N], k3[ODE_MAX_N], k4[ODE_MAX_N], y[ODE_MAX_N];

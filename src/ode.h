@@ -7,6 +7,15 @@
 
 #define ODE_MAX_N 32 ///< largest state vector the integrators take
 
+/// The integrators a model can step with: one enum for every model (`set integrator`).
+typedef enum OdeMethod {
+    ODE_RK4 = 0,    ///< classical RK4 at the fixed step dt
+    ODE_DOPRI5 = 1, ///< adaptive Dormand-Prince 5(4) over each step (rtol, atol)
+} OdeMethod;
+
+/// Their names as `set integrator` takes them, indexed by OdeMethod, ended by NULL.
+extern const char *const ode_method_names[];
+
 /// dx/dt = f(t, x).  ctx carries the model and its inputs.
 typedef void (*OdeDeriv)(double t, const double *x, double *dxdt, void *ctx);
 

@@ -59,18 +59,9 @@ void planar_floor_force(const PlanarCoef *c, const Robot *rb, const double *x, d
     *ft = rb->Ms * rb->R * tdd + rb->mc * xc_dd;
 }
 
+const char *const planar_variant_names[] = {[PLANAR_CONSISTENT] = "consistent", [PLANAR_THESIS] = "thesis", NULL};
+
 const char *planar_variant_name(PlanarVariant v)
 {
-    return v == PLANAR_THESIS ? "thesis" : "consistent";
-}
-
-int planar_variant_parse(const char *name, PlanarVariant *out)
-{
-    if (strcmp(name, "consistent") == 0)
-        *out = PLANAR_CONSISTENT;
-    else if (strcmp(name, "thesis") == 0)
-        *out = PLANAR_THESIS;
-    else
-        return -1;
-    return 0;
+    return planar_variant_names[v == PLANAR_THESIS ? PLANAR_THESIS : PLANAR_CONSISTENT];
 }

@@ -36,7 +36,8 @@ double planar_power(const PlanarCoef *c, const double *x, double tau);
 /// +x).  The core's position is the variant's (sim_sample's xc, yc).
 void planar_floor_force(const PlanarCoef *c, const Robot *rb, const double *x, double tau, double *fn, double *ft);
 
+/// The variants' names as `set variant` takes them, indexed by PlanarVariant, ended by NULL.
+extern const char *const planar_variant_names[];
 const char *planar_variant_name(PlanarVariant v);
-int planar_variant_parse(const char *name, PlanarVariant *out);
 
 #endif

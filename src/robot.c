@@ -35,8 +35,6 @@ const RobotParam robot_params[] = {
     {NULL, NULL, 0, 0, 0, 0, NULL},
 };
 
-const char *const robot_preset_names[] = {"simulink", "adams", NULL};
-
 void robot_update_derived(Robot *robot)
 {
     if (!robot->Is_set)
@@ -61,23 +59,38 @@ Robot robot_default(void)
     return robot;
 }
 
+/* Ch. 4.2.1: a 15 kg tungsten core of radius 2.85 cm, mc = Ms/3, Nylon shell. */
+static void preset_adams(Robot *robot)
+{
+    robot->Ms = 45.0;
+    robot->mc = 15.0;
+    robot->rc = 0.0285;
+}
+
+const RobotPreset robot_presets[] = {
+    {"simulink", "the thesis's Simulink model (Table 4.1), the default", NULL},
+    {"adams", "the thesis's Adams model (Ch. 4.2.1): Ms 45 kg, mc 15 kg, rc 2.85 cm", preset_adams},
+    {NULL, NULL, NULL},
+};
+
 int robot_preset(const char *name, Robot *out, char *err, size_t errsz)
 {
-    Robot robot = robot_default();
-    if (strcmp(name, "simulink") == 0) {
-        /* Table 4.1 as it is. */
-    } else if (strcmp(name, "adams") == 0) {
-        /* Ch. 4.2.1: a 15 kg tungsten core of radius 2.85 cm, mc = Ms/3, Nylon shell. */
-        robot.Ms = 45.0;
-        robot.mc = 15.0;
-        robot.rc = 0.0285;
-    } else {
-        snprintf(err, errsz, "unknown preset '%s' (presets: simulink, adams)", name);
-        return -1;
+    for (const RobotPreset *p = robot_presets; p->name; p++) {
+        if (strcmp(p->name, name) != 0)
+            continue;
+        Robot robot = robot_default();
+        if (p->apply)
+            p->apply(&robot);
+        robot_update_derived(&robot);
+        *out = robot;
+        return 0;
     }
-    robot_update_derived(&robot);
-    *out = robot;
-    return 0;
+    size_t len = (size_t)snprintf(err, errsz, "unknown preset '%s' (presets:", name);
+    for (const RobotPreset *p = robot_presets; p->name && len < errsz; p++)
+        len += (size_t)snprintf(err + len, errsz - len, "%s %s", p == robot_presets ? "" : ",", p->name);
+    if (len < errsz)
+        snprintf(err + len, errsz - len, ")");
+    return -1;
 }
 
 const RobotParam *robot_param_find(const char *name)

@@ -56,8 +56,15 @@ extern const RobotParam robot_params[];
 /// The default robot: preset `simulink` (Table 4.1 of the thesis).
 Robot robot_default(void);
 
-/// Preset names, ended by NULL: "simulink", "adams".
-extern const char *const robot_preset_names[];
+/// A preset: the default robot with some parameters changed.
+typedef struct RobotPreset {
+    const char *name;
+    const char *help;           ///< where it comes from
+    void (*apply)(Robot *robot); ///< changes the default robot into this one (NULL: the default)
+} RobotPreset;
+
+/// The presets ("simulink", the default, and "adams"), ended by a row with name == NULL.
+extern const RobotPreset robot_presets[];
 
 /// Loads preset NAME into *out.  Returns 0, or -1 with a message in err.
 int robot_preset(const char *name, Robot *out, char *err, size_t errsz);

@@ -62,7 +62,7 @@ static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errs
 {
     AnalyticCtx ctx = {
         .coef = &sim->coef, .drive = sim->drive.kind == DRIVE_STEPS ? &sim->drive : NULL, .tau = tau};
-    if (sim->cfg.integrator == SIM_RK4) {
+    if (sim->cfg.integrator == ODE_RK4) {
         ode_rk4_step(analytic_deriv, &ctx, PL_N, sim->t, sim->q, dt);
     } else if (ode_dopri5(analytic_deriv, &ctx, PL_N, sim->t, sim->t + dt, sim->q, &sim->cfg.adaptive) != 0) {
         snprintf(err, errsz, "adaptive integrator: step size fell below %g s at t = %g s",
@@ -115,7 +115,7 @@ SimConfig sim_config_default(void)
 {
     return (SimConfig){
         .dt = 1e-3,
-        .integrator = SIM_RK4,
+        .integrator = ODE_RK4,
         .adaptive = ode_adaptive_default(),
         .variant = PLANAR_CONSISTENT,
         .expect_tol = 1e-6,
@@ -124,7 +124,52 @@ SimConfig sim_config_default(void)
     };
 }
 
-const char *const sim_setting_names[] = {"dt", "variant", "integrator", "rtol", "atol", "tol", "ring_dt", "turning", NULL};
+static const char *const switch_names[] = {"off", "on", NULL};
+
+#define CFG(f) offsetof(SimConfig, f)
+const SimSetting sim_settings[] = {
+    {"dt", SIM_SET_REAL, "s", 1e-6, 0.01, NULL, CFG(dt), "physics step"},
+    {"variant", SIM_SET_CHOICE, NULL, 0, 0, planar_variant_names, CFG(variant),
+     "analytic model: the kinematically consistent derivation or the thesis's equations as published"},
+    {"integrator", SIM_SET_CHOICE, NULL, 0, 0, ode_method_names, CFG(integrator),
+     "analytic and 3D turning models: fixed-step RK4 or adaptive Dormand-Prince (rtol, atol)"},
+    {"rtol", SIM_SET_REAL, "", 1e-14, 1e-2, NULL, CFG(adaptive.rtol), "dopri5: relative tolerance"},
+    {"atol", SIM_SET_REAL, "", 1e-16, 1e-2, NULL, CFG(adaptive.atol), "dopri5: absolute tolerance"},
+    {"tol", SIM_SET_REAL, "", 0.0, 1e6, NULL, CFG(expect_tol), "default tolerance of `expect a == b`"},
+    {"ring_dt", SIM_SET_REAL, "s", 1e-6, 10.0, NULL, CFG(ring_dt), "time between the dashboard's samples"},
+    {"turning", SIM_SET_SWITCH, NULL, 0, 0, switch_names, CFG(turning),
+     "the 3D turning model beside the planar one (off: the path is a straight line along X)"},
+    {NULL, 0, NULL, 0, 0, NULL, 0, NULL},
+};
+#undef CFG
+/* a SIM_SET_CHOICE value is read and written as an int */
+_Static_assert(sizeof(OdeMethod) == sizeof(int) && sizeof(PlanarVariant) == sizeof(int), "enum settings are ints");
+
+const SimSetting *sim_setting_find(const char *name)
+{
+    for (const SimSetting *s = sim_settings; s->name; s++)
+        if (strcmp(s->name, name) == 0)
+            return s;
+    return NULL;
+}
+
+void sim_setting_format(const SimConfig *cfg, const SimSetting *s, char *buf, size_t bufsz)
+{
+    const char *field = (const char *)cfg + s->offset;
+    if (s->kind == SIM_SET_REAL) {
+        double v;
+        memcpy(&v, field, sizeof v);
+        snprintf(buf, bufsz, "%.10g", v);
+    } else if (s->kind == SIM_SET_CHOICE) {
+        int v;
+        memcpy(&v, field, sizeof v);
+        snprintf(buf, bufsz, "%s", s->choices[v]);
+    } else {
+        bool v;
+        memcpy(&v, field, sizeof v);
+        snprintf(buf, bufsz, "%s", s->choices[v]);
+    }
+}
 
 /* Samples fall on the step counts that are multiples of their period; sim_step compares with the
  * next one instead of dividing each step. */
@@ -186,53 +231,43 @@ static int set_range(const char *name, const char *text, double lo, double hi, c
     return 0;
 }
 
+/* "a, b or c" from a NULL-ended list */
+static void join_choices(const char *const *names, char *buf, size_t bufsz)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int i = 0; names[i] && len < bufsz; i++)
+        len += (size_t)snprintf(buf + len, bufsz - len, "%s%s", i ? ", " : "", names[i]);
+}
+
 int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *err, size_t errsz)
 {
-    SimConfig c = *cfg;
-    if (strcmp(name, "dt") == 0) {
-        if (set_range(name, value, 1e-6, 0.01, "s", &c.dt, err, errsz))
-            return -1;
-    } else if (strcmp(name, "variant") == 0) {
-        if (planar_variant_parse(value, &c.variant) != 0) {
-            snprintf(err, errsz, "variant: '%s' is not one of consistent, thesis", value);
-            return -1;
-        }
-    } else if (strcmp(name, "integrator") == 0) {
-        if (strcmp(value, "rk4") == 0)
-            c.integrator = SIM_RK4;
-        else if (strcmp(value, "dopri5") == 0)
-            c.integrator = SIM_DOPRI5;
-        else {
-            snprintf(err, errsz, "integrator: '%s' is not one of rk4, dopri5", value);
-            return -1;
-        }
-    } else if (strcmp(name, "rtol") == 0) {
-        if (set_range(name, value, 1e-14, 1e-2, "", &c.adaptive.rtol, err, errsz))
-            return -1;
-    } else if (strcmp(name, "atol") == 0) {
-        if (set_range(name, value, 1e-16, 1e-2, "", &c.adaptive.atol, err, errsz))
-            return -1;
-    } else if (strcmp(name, "tol") == 0) {
-        if (set_range(name, value, 0.0, 1e6, "", &c.expect_tol, err, errsz))
-            return -1;
-    } else if (strcmp(name, "ring_dt") == 0) {
-        if (set_range(name, value, 1e-6, 10.0, "s", &c.ring_dt, err, errsz))
-            return -1;
-    } else if (strcmp(name, "turning") == 0) {
-        if (strcmp(value, "on") == 0)
-            c.turning = true;
-        else if (strcmp(value, "off") == 0)
-            c.turning = false;
-        else {
-            snprintf(err, errsz, "turning: '%s' is not one of on, off", value);
-            return -1;
-        }
-    } else {
+    const SimSetting *s = sim_setting_find(name);
+    if (!s) {
         snprintf(err, errsz, "unknown parameter '%s'", name);
         return -1;
     }
-    *cfg = c;
-    return 0;
+    char *field = (char *)cfg + s->offset;
+    if (s->kind == SIM_SET_REAL) {
+        double v;
+        if (set_range(name, value, s->min, s->max, s->unit, &v, err, errsz))
+            return -1;
+        memcpy(field, &v, sizeof v);
+        return 0;
+    }
+    for (int i = 0; s->choices[i]; i++) {
+        if (strcmp(value, s->choices[i]) == 0) {
+            if (s->kind == SIM_SET_CHOICE)
+                memcpy(field, &i, sizeof i);
+            else
+                *(bool *)field = i != 0;
+            return 0;
+        }
+    }
+    char list[128];
+    join_choices(s->choices, list, sizeof list);
+    snprintf(err, errsz, "%s: '%s' is not one of %s", name, value, list);
+    return -1;
 }
 
 void sim_apply_config(Sim *sim, const SimConfig *cfg)
@@ -266,24 +301,11 @@ int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t err
 int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz)
 {
     const RobotParam *p = robot_param_find(name);
+    const SimSetting *s = p ? NULL : sim_setting_find(name);
     if (p)
         snprintf(buf, bufsz, "%.10g", robot_get(&sim->robot, p));
-    else if (strcmp(name, "dt") == 0)
-        snprintf(buf, bufsz, "%.10g", sim->cfg.dt);
-    else if (strcmp(name, "variant") == 0)
-        snprintf(buf, bufsz, "%s", planar_variant_name(sim->cfg.variant));
-    else if (strcmp(name, "integrator") == 0)
-        snprintf(buf, bufsz, "%s", sim->cfg.integrator == SIM_RK4 ? "rk4" : "dopri5");
-    else if (strcmp(name, "rtol") == 0)
-        snprintf(buf, bufsz, "%.10g", sim->cfg.adaptive.rtol);
-    else if (strcmp(name, "atol") == 0)
-        snprintf(buf, bufsz, "%.10g", sim->cfg.adaptive.atol);
-    else if (strcmp(name, "tol") == 0)
-        snprintf(buf, bufsz, "%.10g", sim->cfg.expect_tol);
-    else if (strcmp(name, "ring_dt") == 0)
-        snprintf(buf, bufsz, "%.10g", sim->cfg.ring_dt);
-    else if (strcmp(name, "turning") == 0)
-        snprintf(buf, bufsz, "%s", sim->cfg.turning ? "on" : "off");
+    else if (s)
+        sim_setting_format(&sim->cfg, s, buf, bufsz);
     else
         return -1;
     return 0;
@@ -363,7 +385,11 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
 {
     const ModelOps *m = sim_model_find(name);
     if (!m) {
-        snprintf(err, errsz, "unknown model '%s' (models: analytic, arm, tubes)", name);
+        size_t len = (size_t)snprintf(err, errsz, "unknown model '%s' (models:", name);
+        for (int i = 0; sim_models[i] && len < errsz; i++)
+            len += (size_t)snprintf(err + len, errsz - len, "%s %s", i ? "," : "", sim_models[i]->name);
+        if (len < errsz)
+            snprintf(err + len, errsz - len, ")");
         return -1;
     }
     if (!m->init) {
@@ -444,7 +470,7 @@ static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t
     in->gamma1 = q0[PL_GAMMA] + remainder(sim->q[PL_GAMMA] - q0[PL_GAMMA], 2.0 * M_PI);
     in->gamma_dot1 = sim->q[PL_GAMMA_DOT];
     in->gamma_ddot0 = in->gamma_ddot1 = NAN; /* cubic Hermite: works for every planar model */
-    sim->turn.integrator = sim->cfg.integrator == SIM_RK4 ? TURN_RK4 : TURN_DOPRI5;
+    sim->turn.integrator = sim->cfg.integrator;
     sim->turn.adaptive.rtol = sim->cfg.adaptive.rtol;
     sim->turn.adaptive.atol = sim->cfg.adaptive.atol;
     sim->turn.adaptive.h_min = sim->cfg.adaptive.h_min;

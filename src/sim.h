@@ -17,8 +17,6 @@
 
 typedef struct Sim Sim;
 
-typedef enum { SIM_RK4 = 0, SIM_DOPRI5 = 1 } SimIntegrator;
-
 /// A controller above the step (MuJoCo's mjcb_control): sim_step calls `before_step` before each
 /// physics step, sim_sample lets it fill its telemetry columns.  The simulation knows this hook,
 /// not the controllers (the gaits layer, gaits.h, installs itself here).  Every field may be NULL.
@@ -52,8 +50,8 @@ const ModelOps *sim_model_find(const char *name);
 
 typedef struct SimConfig {
     double dt;                ///< physics step, s
-    SimIntegrator integrator; ///< for the analytic model
-    OdeAdaptive adaptive;     ///< tolerances for SIM_DOPRI5
+    OdeMethod integrator;     ///< for the analytic model and the 3D turning model
+    OdeAdaptive adaptive;     ///< tolerances for ODE_DOPRI5
     PlanarVariant variant;    ///< analytic model variant
     double expect_tol;        ///< default absolute tolerance of `expect a == b`
     double ring_dt;           ///< seconds between ring-buffer samples
@@ -111,7 +109,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz);
 /// Switches model, carrying the planar state over.  On error nothing changes.
 int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz);
 
-/// `set NAME VALUE`: a robot parameter or a setting (dt, variant, integrator, rtol, atol, tol).
+/// `set NAME VALUE`: a robot parameter (robot_params) or a setting (sim_settings).
 /// On error returns -1 with a message naming the parameter and its range; nothing changes.
 int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz);
 /// A setting into *cfg alone (for config files applied all at once).  Nothing changes on error.
@@ -122,8 +120,31 @@ int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz);
 /// Replaces the whole robot (preset, config file) after checking it.  Nothing changes on error.
 int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz);
 
-/// Names `set` takes besides robot parameters, ended by NULL.
-extern const char *const sim_setting_names[];
+/// How a setting's value is held in SimConfig.
+typedef enum SimSettingKind {
+    SIM_SET_REAL,   ///< a double in [min, max] (unit)
+    SIM_SET_CHOICE, ///< an int-sized enum: the index of its name in `choices`
+    SIM_SET_SWITCH, ///< a bool: `choices` is {"off", "on"}
+} SimSettingKind;
+
+/// One row of the settings table: the single place a setting's name, kind, range or choices and
+/// help live (like robot_params for the robot).  `set`, `get`, `help set`, config files, the
+/// command line's completion and recordings all read it.
+typedef struct SimSetting {
+    const char *name;
+    SimSettingKind kind;
+    const char *unit;           ///< SIM_SET_REAL: the unit ("" for none)
+    double min, max;            ///< SIM_SET_REAL: the range, inclusive
+    const char *const *choices; ///< SIM_SET_CHOICE, SIM_SET_SWITCH: the names, ended by NULL
+    size_t offset;              ///< of the value in SimConfig
+    const char *help;
+} SimSetting;
+
+/// The settings table, ended by a row with name == NULL.
+extern const SimSetting sim_settings[];
+const SimSetting *sim_setting_find(const char *name);
+/// A setting's value as text, as `set` takes it back.
+void sim_setting_format(const SimConfig *cfg, const SimSetting *s, char *buf, size_t bufsz);
 
 /// `state NAME VALUE`: theta, theta_dot, gamma, gamma_dot or phi, now.
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz);

@@ -597,7 +597,7 @@ void turn_init(TurnModel *m, const Robot *rb)
     m->x[TS_QW] = 1.0;
     m->path = TURN_PATH_GB;
     m->held = true;
-    m->integrator = TURN_RK4;
+    m->integrator = ODE_RK4;
     m->adaptive = ode_adaptive_default();
     m->cache_s = NAN;
     m->arc_a = NAN;
@@ -826,7 +826,7 @@ static void check_stops(TurnModel *m, const Robot *rb, const TurnInputs *in, dou
 static int integrate(TurnModel *m, TurnCtx *c, double t0, double t1, char *err, size_t errsz)
 {
     c->evals = 0;
-    if (m->integrator == TURN_RK4) {
+    if (m->integrator == ODE_RK4) {
         ode_rk4_step(turn_deriv, c, TS_N, t0, m->x, t1 - t0);
     } else if (ode_dopri5(turn_deriv, c, TS_N, t0, t1, m->x, &m->adaptive) != 0) {
         snprintf(err, errsz, "turning model: the adaptive step fell below %g s", m->adaptive.h_min);

@@ -56,8 +56,6 @@ typedef enum TurnPath {
     TURN_PATH_GB = 1, ///< the straight gravity breaker along the axle
 } TurnPath;
 
-typedef enum TurnIntegrator { TURN_RK4 = 0, TURN_DOPRI5 = 1 } TurnIntegrator;
-
 /// The model's inputs for one step.  Start from turn_inputs_default().
 typedef struct TurnInputs {
     TurnFwdMode fwd;
@@ -92,8 +90,8 @@ typedef struct TurnModel {
     bool held;            ///< the turner core is clamped (TURNER_HOLD, a dam or a GB end)
     double u_held;        ///< where, in x[TS_U]'s units
     bool caught;          ///< it was stopped by a dam (catch_s) or a GB end, not by TURNER_HOLD
-    TurnIntegrator integrator;
-    OdeAdaptive adaptive; ///< for TURN_DOPRI5
+    OdeMethod integrator;
+    OdeAdaptive adaptive; ///< for ODE_DOPRI5
     long steps;           ///< steps taken since turn_init
     double drill_torque;  ///< the Coulomb drilling friction's torque on the shell in the last step, N m
     double cache_s, cache_u, cache_a, cache_b; ///< last path coordinate -> parameter conversion

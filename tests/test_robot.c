@@ -150,7 +150,7 @@ static void test_sim_settings(void **state)
     char err[600], buf[64];
     assert_int_equal(sim_init(&sim, err, sizeof err), 0);
     assert_int_equal(sim_set(&sim, "integrator", "dopri5", err, sizeof err), 0);
-    assert_int_equal(sim.cfg.integrator, SIM_DOPRI5);
+    assert_int_equal(sim.cfg.integrator, ODE_DOPRI5);
     assert_int_equal(sim_set(&sim, "integrator", "euler", err, sizeof err), -1);
     assert_non_null(strstr(err, "rk4, dopri5"));
     assert_int_equal(sim_set(&sim, "dt", "0", err, sizeof err), -1);

@@ -128,6 +128,89 @@ static void test_every_command_arity(void **state)
     harness_free(h);
 }
 
+/* `help set`, `help model`, `help preset`, `set` and the errors naming the choices list what the
+ * tables hold, every row of them (`help set` once named 13 of the 21 parameters). */
+static void test_lists_from_tables(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char line[128];
+    assert_int_equal(run(h, "help set\n"), 0);
+    for (const RobotParam *p = robot_params; p->name; p++) {
+        snprintf(line, sizeof line, "\n    %-10s [%g, %g] %s", p->name, p->min, p->max, p->unit);
+        if (!strstr(h->out, line))
+            fail_msg("help set lacks parameter %s ('%s')", p->name, line);
+    }
+    for (const SimSetting *s = sim_settings; s->name; s++) {
+        snprintf(line, sizeof line, "\n    %-10s ", s->name);
+        if (!strstr(h->out, line) || !strstr(h->out, s->help))
+            fail_msg("help set lacks setting %s", s->name);
+        for (int i = 0; s->choices && s->choices[i]; i++)
+            assert_non_null(strstr(strstr(h->out, line), s->choices[i]));
+    }
+    assert_int_equal(run(h, "set\n"), 0);
+    for (const SimSetting *s = sim_settings; s->name; s++) {
+        snprintf(line, sizeof line, "\n  %-9s = ", s->name);
+        if (!strstr(h->out, line))
+            fail_msg("set lacks setting %s", s->name);
+    }
+    /* the usage lines and the errors name every model and preset */
+    char usage[256] = "usage: model [", models[256] = "(models:";
+    for (int i = 0; sim_models[i]; i++) {
+        snprintf(usage + strlen(usage), sizeof usage - strlen(usage), "%s%s", i ? "|" : "", sim_models[i]->name);
+        snprintf(models + strlen(models), sizeof models - strlen(models), "%s %s", i ? "," : "", sim_models[i]->name);
+    }
+    strcat(usage, "]");
+    strcat(models, ")");
+    assert_int_equal(run(h, "help model\n"), 0);
+    assert_non_null(strstr(h->out, usage));
+    for (int i = 0; sim_models[i]; i++)
+        assert_non_null(strstr(h->out, sim_models[i]->help));
+    ASSERT_ERR(h, "model wheels\n", 2, models);
+    char presets[256] = "(presets:";
+    for (const RobotPreset *p = robot_presets; p->name; p++)
+        snprintf(presets + strlen(presets), sizeof presets - strlen(presets), "%s %s", p == robot_presets ? "" : ",",
+                 p->name);
+    strcat(presets, ")");
+    ASSERT_ERR(h, "preset lego\n", 2, presets);
+    assert_int_equal(run(h, "help preset\n"), 0);
+    for (const RobotPreset *p = robot_presets; p->name; p++)
+        assert_non_null(strstr(h->out, p->help));
+    harness_free(h);
+}
+
+/* Every setting reads back as `set` takes it; a choice setting takes each of its names and refuses
+ * others with the list. */
+static void test_settings_table(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256], buf[64], again[64];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    for (const SimSetting *s = sim_settings; s->name; s++) {
+        assert_ptr_equal(sim_setting_find(s->name), s);
+        assert_int_equal(sim_get(&sim, s->name, buf, sizeof buf), 0);
+        SimConfig before = sim.cfg;
+        assert_int_equal(sim_set(&sim, s->name, buf, err, sizeof err), 0);
+        assert_memory_equal(&before, &sim.cfg, sizeof before);
+        if (s->kind == SIM_SET_REAL) {
+            snprintf(buf, sizeof buf, "%.17g", s->max * 2.0 + 1.0);
+            assert_int_equal(sim_set(&sim, s->name, buf, err, sizeof err), -1);
+            assert_non_null(strstr(err, "is outside its range"));
+            continue;
+        }
+        for (int i = 0; s->choices[i]; i++) {
+            assert_int_equal(sim_set(&sim, s->name, s->choices[i], err, sizeof err), 0);
+            assert_int_equal(sim_get(&sim, s->name, again, sizeof again), 0);
+            assert_string_equal(again, s->choices[i]);
+        }
+        assert_int_equal(sim_set(&sim, s->name, "nonesuch", err, sizeof err), -1);
+        assert_non_null(strstr(err, s->choices[0]));
+        assert_int_equal(sim_set(&sim, s->name, buf, err, sizeof err), 0);
+    }
+    sim_free(&sim);
+}
+
 static void test_command_errors(void **state)
 {
     (void)state;
@@ -517,6 +600,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_split),
         cmocka_unit_test(test_every_command_arity),
+        cmocka_unit_test(test_lists_from_tables),
+        cmocka_unit_test(test_settings_table),
         cmocka_unit_test(test_command_errors),
         cmocka_unit_test(test_parse_before_run),
         cmocka_unit_test(test_blocks_and_macros),

@@ -922,7 +922,7 @@ static void test_dopri5_matches_rk4(void **state)
     a.x[TS_GAMMA_DOT] = -3.0;
     turn_place_turner(&a, &rb, TURN_PATH_GB, 0.1, true, TURN_FWD_TORQUE);
     b = a;
-    b.integrator = TURN_DOPRI5;
+    b.integrator = ODE_DOPRI5;
     TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.1);
     for (int i = 0; i < 3000; i++) {
         step_ok(&a, &rb, 1e-3, &in);

@@ -132,8 +132,8 @@ static void add_params(bool settings)
     for (const RobotParam *p = robot_params; p->name; p++)
         cand_add(p->name);
     if (settings)
-        for (int i = 0; sim_setting_names[i]; i++)
-            cand_add(sim_setting_names[i]);
+        for (const SimSetting *s = sim_settings; s->name; s++)
+            cand_add(s->name);
 }
 
 static void add_columns(void)
@@ -220,12 +220,10 @@ static bool arg_candidates(char **words, int nwords, int argpos)
             add_params(true);
             if (name[0] == 'g')
                 add_columns();
-        } else if (argpos == 2 && strcmp(prev, "variant") == 0) {
-            cand_add("consistent");
-            cand_add("thesis");
-        } else if (argpos == 2 && strcmp(prev, "integrator") == 0) {
-            cand_add("rk4");
-            cand_add("dopri5");
+        } else if (argpos == 2) {
+            const SimSetting *s = sim_setting_find(prev);
+            for (int i = 0; s && s->choices && s->choices[i]; i++)
+                cand_add(s->choices[i]);
         }
         return false;
     }
@@ -235,8 +233,8 @@ static bool arg_candidates(char **words, int nwords, int argpos)
         return false;
     }
     if (strcmp(name, "preset") == 0) {
-        for (int i = 0; robot_preset_names[i]; i++)
-            cand_add(robot_preset_names[i]);
+        for (const RobotPreset *p = robot_presets; p->name; p++)
+            cand_add(p->name);
         return false;
     }
     if (strcmp(name, "gait") == 0) {

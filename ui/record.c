@@ -53,10 +53,10 @@ static void write_setup(const Sim *sim, FILE *fp)
             fprintf(fp, "set %s %.17g\n", p->name, robot_get(&sim->robot, p));
     }
     /* every setting, as `set` reads it back */
-    for (int i = 0; sim_setting_names[i]; i++) {
+    for (const SimSetting *s = sim_settings; s->name; s++) {
         char now_v[64];
-        if (sim_get(sim, sim_setting_names[i], now_v, sizeof now_v) == 0)
-            fprintf(fp, "set %s %s\n", sim_setting_names[i], now_v);
+        sim_setting_format(&sim->cfg, s, now_v, sizeof now_v);
+        fprintf(fp, "set %s %s\n", s->name, now_v);
     }
     if (strcmp(sim->model->name, "analytic") != 0)
         fprintf(fp, "model %s\n", sim->model->name);
