@@ -46,8 +46,11 @@ static const char *const air_cycle[][3] = {
 
 static int command(Sim *sim, const char *const w[3], char *err, size_t errsz)
 {
-    return strcmp(w[0], "gate") == 0 ? tubes_gate_command(sim, w[1], w[2], err, errsz)
-                                     : tubes_port_command(sim, w[1], w[2], err, errsz);
+    TnGate fn;
+    TnPort mode;
+    if (strcmp(w[0], "gate") == 0)
+        return tn_gate_fn_parse(w[2], &fn) == 0 ? sim_set_gate(sim, tn_gate_parse(w[1]), fn, err, errsz) : -1;
+    return tn_port_mode_parse(w[2], &mode) == 0 ? sim_set_port(sim, tn_port_parse(w[1]), mode, err, errsz) : -1;
 }
 
 static Result run(const char *model, double dt, int air, int turning, double seconds)

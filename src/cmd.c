@@ -693,9 +693,25 @@ static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
     }
     if (argc != 3)
         return cmd_fail(ctx, "usage: %s %s", argv[0], strcmp(argv[0], "gate") == 0 ? "G1..G4 I|II|III" : "P1..P4 O|S|I|T");
-    int rc = strcmp(argv[0], "gate") == 0
-                 ? tubes_gate_command(ctx->sim, argv[1], argv[2], ctx->err, sizeof ctx->err)
-                 : tubes_port_command(ctx->sim, argv[1], argv[2], ctx->err, sizeof ctx->err);
+    /* names are parsed here, once (tubenet.h's tables); the model gets typed values */
+    int rc;
+    if (strcmp(argv[0], "gate") == 0) {
+        int j = tn_gate_parse(argv[1]);
+        TnGate fn;
+        if (j < 0)
+            return cmd_fail(ctx, "gate: unknown gate '%s' (gates: G1 G2 G3 G4)", argv[1]);
+        if (tn_gate_fn_parse(argv[2], &fn) != 0)
+            return cmd_fail(ctx, "gate G%d: a gate has no function '%s' (%s)", j + 1, argv[2], tn_gate_fn_help);
+        rc = sim_set_gate(ctx->sim, j, fn, ctx->err, sizeof ctx->err);
+    } else {
+        int i = tn_port_parse(argv[1]);
+        TnPort mode;
+        if (i < 0)
+            return cmd_fail(ctx, "port: unknown port '%s' (ports: P1 P2 P3 P4)", argv[1]);
+        if (tn_port_mode_parse(argv[2], &mode) != 0)
+            return cmd_fail(ctx, "port P%d: a port has no mode '%s' (%s)", i + 1, argv[2], tn_port_mode_help);
+        rc = sim_set_port(ctx->sim, i, mode, ctx->err, sizeof ctx->err);
+    }
     return rc == 0 ? CMD_OK : CMD_BAD_INPUT;
 }
 

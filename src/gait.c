@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "drive.h"
-#include "tubes.h"
 
 /* Gate functions and port modes in the tables (tubenet.h's TnGate / TnPort values). */
 enum { K = 0, I = 1, II = 2, III = 3 };          /* gates: K keeps what is set */
@@ -25,11 +24,15 @@ const char gait_mode_letters[] = "abcde";
 
 /* Table 2.2 of the thesis, as it gives it (docs/geometry.md section 9). */
 const GaitTableRow gait_table22[5] = {
-    {'a', {"I", "II", "II", "I"}, {"I", "S", "O", "O"}, "MM"},
-    {'b', {"I", "I", "II", "II"}, {"O", "I", "S", "O"}, "MM"},
-    {'c', {"II", "I", "I", "II"}, {"S", "O", "I", "O"}, "MM"},
-    {'d', {"II", "II", "I", "I"}, {"S", "O", "I", "O"}, "GB"},
-    {'e', {"II", "I", "I", "II"}, {"I", "T", "S", "T"}, "EP"},
+#define G_(f) TN_GATE_##f
+#define P_(m) TN_PORT_##m
+    {'a', {G_(I), G_(II), G_(II), G_(I)}, {P_(I), P_(S), P_(O), P_(O)}, "MM"},
+    {'b', {G_(I), G_(I), G_(II), G_(II)}, {P_(O), P_(I), P_(S), P_(O)}, "MM"},
+    {'c', {G_(II), G_(I), G_(I), G_(II)}, {P_(S), P_(O), P_(I), P_(O)}, "MM"},
+    {'d', {G_(II), G_(II), G_(I), G_(I)}, {P_(S), P_(O), P_(I), P_(O)}, "GB"},
+    {'e', {G_(II), G_(I), G_(I), G_(II)}, {P_(I), P_(T), P_(S), P_(T)}, "EP"},
+#undef G_
+#undef P_
 };
 
 /* ---- the gaits' tables ---------------------------------------------------------------------
@@ -284,31 +287,6 @@ void gait_reset(GaitRun *r)
     memset(r, 0, sizeof *r);
 }
 
-bool gait_sensor_view(const Sim *sim, SensorView *v)
-{
-    memset(v, 0, sizeof *v);
-    const Sensors *s = tubes_sensors(sim);
-    if (!s)
-        return false;
-    for (int j = 0; j < GAIT_NJ; j++) {
-        v->junction[j] = s->junction[j];
-        v->port[j] = s->port[j];
-    }
-    v->att = s->att;
-    v->rate = s->rate;
-    v->acc[0] = s->acc[0];
-    v->acc[1] = s->acc[1];
-    v->grav[0] = s->grav[0];
-    v->grav[1] = s->grav[1];
-    v->yaw_rate = sensors_yaw_gyro(&sim->turn, &sim->robot, sim->cfg.turning);
-    return true;
-}
-
-static const char *const gate_text[] = {"", "I", "II", "III"};
-static const char *const port_text[] = {"O", "S", "I", "T"};
-static const char *const gate_name[] = {"G1", "G2", "G3", "G4"};
-static const char *const port_name[] = {"P1", "P2", "P3", "P4"};
-
 /* Sets a state's gates and ports (ports off instead when `coast`) through the commands' functions. */
 static void apply_state(Sim *sim, GaitRun *r, bool coast)
 {
@@ -317,9 +295,9 @@ static void apply_state(Sim *sim, GaitRun *r, bool coast)
     for (int j = 0; j < GAIT_NJ; j++) {
         int gj = r->def->mirror ? mirror_gate[j] : j, pj = r->def->mirror ? mirror_port[j] : j;
         if (st->gate[j] != K)
-            tubes_gate_command(sim, gate_name[gj], gate_text[st->gate[j]], err, sizeof err);
+            sim_set_gate(sim, gj, (TnGate)st->gate[j], err, sizeof err);
         if (st->port[j] != KP)
-            tubes_port_command(sim, port_name[pj], port_text[coast ? PO : st->port[j]], err, sizeof err);
+            sim_set_port(sim, pj, (TnPort)(coast ? PO : st->port[j]), err, sizeof err);
     }
     r->model_gen = sim->model_gen;
 }
@@ -332,7 +310,7 @@ static void apply_ports(Sim *sim, GaitRun *r, bool off)
     for (int j = 0; j < GAIT_NJ; j++) {
         int pj = r->def->mirror ? mirror_port[j] : j;
         if (st->port[j] != KP && st->port[j] != PO)
-            tubes_port_command(sim, port_name[pj], port_text[off ? PO : st->port[j]], err, sizeof err);
+            sim_set_port(sim, pj, (TnPort)(off ? PO : st->port[j]), err, sizeof err);
     }
 }
 
@@ -465,7 +443,7 @@ void gait_tick(GaitRun *r, Sim *sim)
 {
     if (!r || !r->def)
         return;
-    if (!tubes_active(sim) || sim->t < r->t_last - 1e-12) {
+    if (!sim_has_gates(sim) || sim->t < r->t_last - 1e-12) {
         finish(sim, r, "gait: stopped (the model was switched or reset)");
         return;
     }
@@ -476,7 +454,7 @@ void gait_tick(GaitRun *r, Sim *sim)
         r->coasting = false; /* the push level re-pulses from here */
     }
     SensorView v;
-    gait_sensor_view(sim, &v);
+    sim_sensor_view(sim, &v);
     const GaitState *st = &r->def->states[r->state];
     if (r->def->states == forward_states)
         lead_governor(r, &v);
@@ -592,7 +570,7 @@ int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, c
             snprintf(err + n, errsz - n, ")");
         return -1;
     }
-    if (!tubes_active(sim)) {
+    if (!sim_has_gates(sim)) {
         snprintf(err, errsz, "gait %s: the %s model has no gates or ports: gaits need `model tubes`", name,
                  sim->model->name);
         return -1;
@@ -766,9 +744,9 @@ int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t er
                 j = mirror_gate[k]; /* its own inverse */
                 pjx = mirror_port[k];
             }
-            gn += (size_t)snprintf(g + gn, sizeof g - gn, "%s%s", k ? " " : "", st->gate[j] ? gate_text[st->gate[j]] : "-");
+            gn += (size_t)snprintf(g + gn, sizeof g - gn, "%s%s", k ? " " : "", st->gate[j] ? tn_gate_fn_name(st->gate[j]) : "-");
             pn += (size_t)snprintf(p + pn, sizeof p - pn, "%s%s", k ? " " : "",
-                                   st->port[pjx] >= 0 ? port_text[st->port[pjx]] : "-");
+                                   st->port[pjx] >= 0 ? tn_port_mode_name(st->port[pjx]) : "-");
         }
         ADD("  %d. %s%s%c%s\n       gates %s  ports %s  %s; %s", i + 1, st->name, st->mode ? "  [mode " : "",
             st->mode ? gait_mode_letters[st->mode - 1] : ' ', st->mode ? "]" : "", g, p, exit_text(st, d->mirror, ex, sizeof ex),
@@ -782,8 +760,10 @@ int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t er
         ADD("Table 2.2 (thesis), gates G1-G4, ports P1-P4, core:\n");
         for (int m = 0; m < 5; m++) {
             const GaitTableRow *t = &gait_table22[m];
-            ADD("  %c  %-3s %-3s %-3s %-3s  %s %s %s %s  %s\n", t->mode, t->gate[0], t->gate[1], t->gate[2], t->gate[3],
-                t->port[0], t->port[1], t->port[2], t->port[3], t->core);
+            ADD("  %c  %-3s %-3s %-3s %-3s  %s %s %s %s  %s\n", t->mode, tn_gate_fn_name(t->gate[0]),
+                tn_gate_fn_name(t->gate[1]), tn_gate_fn_name(t->gate[2]), tn_gate_fn_name(t->gate[3]),
+                tn_port_mode_name(t->port[0]), tn_port_mode_name(t->port[1]), tn_port_mode_name(t->port[2]),
+                tn_port_mode_name(t->port[3]), t->core);
         }
         ADD("Our reading: a, b, c as given (the core driven P1 -> P2 -> P3 -> P1); d (GB) and e (EP) as the repeat\n"
             "of a delayed step: d releases the core with J3, J4 closed, e lets it back to J1 (docs/gaits.md).%s\n",

@@ -2,10 +2,10 @@
  *
  * A gait is a table of states named as the thesis names them (Step 1..Step 6 of the forward
  * algorithm of ch. 2.2.1, cycle modes a-e of Table 2.2).  Each state sets the four gates and the
- * four ports through tubes_gate_command / tubes_port_command (the functions behind the `gate` and
- * `port` commands, so nothing bypasses their validation) and names its exit condition.  Exit
- * conditions read ONLY a SensorView: the circular sensor bits, the IMU and the gravity sensor,
- * never the true state.  The open-loop gait (`forward-timed`) reads only the clock.
+ * four ports through the typed actuators sim_set_gate / sim_set_port (the functions behind the
+ * `gate` and `port` commands, so nothing bypasses their validation) and names its exit condition.
+ * Exit conditions read ONLY a SensorView (sim_sensor_view): the circular sensor bits, the IMU and
+ * the gravity sensor, never the true state.  The open-loop gait (`forward-timed`) reads only the clock.
  *
  * The engine's state is a GaitRun, owned by the gaits layer (gaits.h), which ticks it once per
  * physics step before the model from the simulation's control hook.  Nothing here knows the
@@ -76,12 +76,12 @@ extern const GaitDef gait_defs[];
 int gait_count(void);
 const GaitDef *gait_find(const char *name);
 
-/// Table 2.2 as the thesis gives it (rows a..e): gate functions as text, port modes as text and
-/// the core's location, for `gait explain` and the dashboard.
+/// Table 2.2 as the thesis gives it (rows a..e): gate functions, port modes (names: tubenet.h's
+/// tn_gate_fn_name, tn_port_mode_name) and the core's location, for `gait explain` and the dashboard.
 typedef struct GaitTableRow {
     char mode;
-    const char *gate[GAIT_NJ];
-    const char *port[GAIT_NJ];
+    TnGate gate[GAIT_NJ];
+    TnPort port[GAIT_NJ];
     const char *core;
 } GaitTableRow;
 extern const GaitTableRow gait_table22[5];
@@ -138,7 +138,5 @@ void gait_describe(const GaitRun *r, const Sim *sim, char *buf, size_t bufsz);
 /// `gait explain NAME` text.  Returns 0, or -1 with a message.
 int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz);
 
-/// The sensors as a controller sees them (false when the tube model does not run).
-bool gait_sensor_view(const Sim *sim, SensorView *v);
 
 #endif

@@ -7,7 +7,6 @@
 #include <string.h>
 
 #include "gait.h"
-#include "tubes.h"
 #include "turning.h"
 
 /* The HT ports' push on the turner core, per kg of core: above the gravity along the GB at the
@@ -216,25 +215,19 @@ const char *gait_turn_step_name(int index, int step)
     return tg_defs[index - 1].steps[step].name;
 }
 
-static double yaw_gyro(const Sim *sim)
-{
-    return sensors_yaw_gyro(&sim->turn, &sim->robot, sim->cfg.turning);
-}
-
 /* The IMU's three gyros: how fast the shell turns, whatever the axis, rad/s. */
-static double gyro_norm(const Sim *sim)
+static double gyro_norm(const SensorView *v)
 {
-    const double *w = sim->turn.x + TS_WX;
-    return sim->cfg.turning ? sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) : 0.0;
+    const double *w = v->gyro;
+    return sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 }
 
 /* The speed over the floor from the IMU's gyros and attitude: R times the shell's angular
  * velocity about horizontal axes (rolling without slip), m/s.  (The rolling rate about the axle
  * alone overstates it once the ball leans.) */
-static double floor_speed(const Sim *sim)
+static double floor_speed(const Sim *sim, const SensorView *v)
 {
-    const double *w = sim->turn.x + TS_WX;
-    return sim->robot.R * hypot(w[0], w[1]);
+    return sim->robot.R * hypot(v->gyro[0], v->gyro[1]);
 }
 
 /* ---- actuators: the HT's ports push the core along a path, a dam (or a GB end) stops it ---- */
@@ -257,19 +250,12 @@ static void core_to(Sim *sim, TgRun *r, double y)
     r->core_y = y;
 }
 
-/* The dam's (or the GB end's) contact switch: the core rests against it. */
-static bool core_stopped(const Sim *sim)
-{
-    return sim->turn.caught;
-}
 
 /* The cross-section a port's pressure acts on: the core's. */
 static double ang_port_area(const Robot *rb)
 {
     return M_PI * rb->rc * rb->rc;
 }
-
-static double ht_sensor(const Sim *sim, TurnPath *path);
 
 static void enter(Sim *sim, TgRun *r, int step)
 {
@@ -335,13 +321,13 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
     /* the forwarder: the forward gait for turn and heading (kept if it runs), nothing otherwise */
     bool fwd = d->kind == TG_TURN_L || d->kind == TG_TURN_R || d->kind == TG_HEADING;
     SensorView sv;
-    bool rolling = gait_sensor_view(sim, &sv) && fabs(sv.rate) > 1.0; /* (a reset leaves a stale gait) */
+    bool rolling = sim_sensor_view(sim, &sv) && fabs(sv.rate) > 1.0; /* (a reset leaves a stale gait) */
     if (fwd && !(forward_runs(fwd_run, sim) && rolling)) {
         GaitOptions opt = {0};
         if (gait_start(fwd_run, sim, "forward", &opt, err, errsz) != 0)
             return -1;
     } else if (!fwd) {
-        if (!tubes_active(sim)) {
+        if (!sim_has_gates(sim)) {
             snprintf(err, errsz, "gait %s: needs `model tubes`", d->name);
             return -1;
         }
@@ -349,18 +335,17 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
     }
     /* a reset since the last tick zeroes the IMU heading now (the tick would take the new gait for
      * the victim of that reset) */
-    double gyro = yaw_gyro(sim);
     if (!r->have_gyro || sim->t < r->t_last - 1e-12)
         r->psi = 0.0;
     r->have_gyro = true;
-    r->gyro_prev = gyro;
+    r->gyro_prev = sv.yaw_rate;
     r->t_last = sim->t;
     r->def = d;
     r->radius = radius;
     r->target = isfinite(deg) ? deg * M_PI / 180.0 : 0.0;
     r->psi0 = r->psi;
     r->offset = 0.0;
-    r->core_y = sim->turn.path == TURN_PATH_GB ? sim->turn.x[TS_U] : 0.0;
+    r->core_y = sv.ht_path == TURN_PATH_GB ? sv.ht_s : 0.0; /* the HT core sensor */
     r->t_ctl = -1.0;
     r->integ = 0.0;
     r->moves = 0;
@@ -379,10 +364,10 @@ void gait_turn_cancel(GaitTurnRun *r, Sim *sim)
         snprintf(r->last, sizeof r->last, "gait %s: ended", r->def->name);
         r->def = NULL;
         if (sim->turn_in.turner == TURNER_PUSH) { /* the ports close, the dams nearest the core hold it */
-            TurnPath path;
-            double s = ht_sensor(sim, &path);
+            SensorView v;
+            sim_sensor_view(sim, &v);
             char err[160];
-            sim_turner(sim, TURNER_HOLD, path, s, NAN, err, sizeof err);
+            sim_turner(sim, TURNER_HOLD, v.ht_path, v.ht_s, NAN, err, sizeof err);
         }
     }
 }
@@ -450,27 +435,19 @@ static double ang_size_of(double push)
     return ang_size[ANG_N - 1];
 }
 
-/* The HT's core sensor: the path the turner core is on and its coordinate there (MM arc length
- * or GB y, m). */
-static double ht_sensor(const Sim *sim, TurnPath *path)
-{
-    TurnOutputs o;
-    turn_outputs(&sim->turn, &sim->robot, &o);
-    *path = (TurnPath)o.ht_path;
-    return o.ht_s;
-}
-
 /* One tick of a leg: push the core along `path` (sense +1 or -1 in its coordinate) towards
  * `target`, at up to `push` N/kg, braking on the core sensor so that it arrives at a walking
  * pace.  While the core still sits at the junction on the other path it is pressed into the
  * junction (sense `press` in that path's coordinate) so that the gate turns it.  Returns true
  * once the stop at the target holds it. */
-static bool ang_leg(Sim *sim, TgRun *r, TurnPath path, double target, double sense, double press, double push,
-                    double ts)
+static bool ang_leg(Sim *sim, TgRun *r, const SensorView *sv, TurnPath path, double target, double sense,
+                    double press, double push, double ts)
 {
     const double L = turn_ht_length(&sim->robot), dt = sim->cfg.dt;
-    TurnPath on;
-    double s = ht_sensor(sim, &on);
+    /* the HT's core sensor: the path the turner core is on and its coordinate there (MM arc
+     * length or GB y, m) */
+    TurnPath on = sv->ht_path;
+    double s = sv->ht_s;
     double ds = isfinite(r->leg_s) ? remainder(s - r->leg_s, L) : 0.0;
     r->leg_s = s;
     double v = sense * ds / dt, rem = 1.0; /* not on the path yet: full push */
@@ -485,7 +462,7 @@ static bool ang_leg(Sim *sim, TgRun *r, TurnPath path, double target, double sen
     char err[160];
     double force = on == path ? sense * acc : press * push;
     sim_turner(sim, TURNER_PUSH, path, force * sim->robot.mt, target, err, sizeof err);
-    return ts > 0.01 && on == path && core_stopped(sim);
+    return ts > 0.01 && on == path && sv->ht_stopped; /* the dam's (or GB end's) contact switch */
 }
 
 /* What the moves so far say of a move at kpa on this half: its measured size over the tabled one,
@@ -603,7 +580,7 @@ static void angular_tick(Sim *sim, TgRun *r, const SensorView *v, double ts)
     double push = r->mv_kpa * 1e3 * ang_port_area(&sim->robot) / sim->robot.mt; /* N/kg */
     switch (r->step) {
     case 0: {
-        bool rest = gyro_norm(sim) < TG_ANG_REST && fabs(v->yaw_rate) < 0.5 * TG_ANG_REST;
+        bool rest = gyro_norm(v) < TG_ANG_REST && fabs(v->yaw_rate) < 0.5 * TG_ANG_REST;
         if (!rest)
             r->t_ok = -1.0;
         else if (r->t_ok < 0.0)
@@ -613,19 +590,19 @@ static void angular_tick(Sim *sim, TgRun *r, const SensorView *v, double ts)
         break;
     }
     case 1:
-        if (ang_leg(sim, r, TURN_PATH_GB, start * a, start, start, push, ts)) {
+        if (ang_leg(sim, r, v, TURN_PATH_GB, start * a, start, start, push, ts)) {
             r->leg_s = NAN;
             enter(sim, r, 2);
         }
         break;
     case 2:
-        if (ang_leg(sim, r, TURN_PATH_MM, -start * 0.25 * L, -(double)r->mv_sense, start, push, ts)) {
+        if (ang_leg(sim, r, v, TURN_PATH_MM, -start * 0.25 * L, -(double)r->mv_sense, start, push, ts)) {
             r->leg_s = NAN;
             enter(sim, r, 3);
         }
         break;
     case 3:
-        if (ang_leg(sim, r, TURN_PATH_GB, 0.0, start, -(double)r->mv_sense, push, ts)) {
+        if (ang_leg(sim, r, v, TURN_PATH_GB, 0.0, start, -(double)r->mv_sense, push, ts)) {
             char err[160];
             sim_turner(sim, TURNER_HOLD, TURN_PATH_GB, 0.0, NAN, err, sizeof err); /* the dam holds it at C */
             r->core_y = 0.0;
@@ -639,7 +616,9 @@ static void angular_tick(Sim *sim, TgRun *r, const SensorView *v, double ts)
 void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
 {
     /* the IMU heading: the gyro integrated; a reset (time going back) zeroes it */
-    double gyro = yaw_gyro(sim);
+    SensorView v;
+    bool tubes = sim_sensor_view(sim, &v);
+    double gyro = v.yaw_rate;
     if (!r->have_gyro || sim->t < r->t_last - 1e-12) {
         r->psi = 0.0;
         r->have_gyro = true;
@@ -654,8 +633,7 @@ void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
     r->t_last = sim->t;
     if (!r->def)
         return;
-    SensorView v;
-    if (!sim->cfg.turning || !gait_sensor_view(sim, &v)) {
+    if (!sim->cfg.turning || !tubes) {
         snprintf(r->last, sizeof r->last, "gait %s: stopped (needs model tubes and the 3D model)", r->def->name);
         r->def = NULL;
         return;
@@ -683,7 +661,7 @@ void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
             r->t_ctl = sim->t;
             double d = a;
             if (r->radius > 0.0) {
-                double speed = floor_speed(sim), kappa = speed > 0.05 ? fabs(v.yaw_rate) / speed : 0.0;
+                double speed = floor_speed(sim, &v), kappa = speed > 0.05 ? fabs(v.yaw_rate) / speed : 0.0;
                 double f = h / (TG_RADIUS_FILTER + h);
                 r->kappa = r->step == 2 ? r->kappa + f * (kappa - r->kappa) : kappa;
                 if (r->step == 2 && r->t_ok >= 0.0 && sim->t - r->t_ok > TG_RADIUS_FILTER)
@@ -694,13 +672,13 @@ void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
                 if (d >= a && r->step == 2 && !r->done) { /* said once a turn */
                     r->done = true;
                     snprintf(r->last, sizeof r->last, "gait %s radius %g: tighter than the axle end turns at %.2f m/s",
-                             r->def->name, r->radius, floor_speed(sim));
+                             r->def->name, r->radius, floor_speed(sim, &v));
                 }
                 d = fmin(d, a);
             }
             r->offset = side * d;
             core_to(sim, r, side * d);
-            if (r->step == 1 && core_stopped(sim))
+            if (r->step == 1 && v.ht_stopped)
                 enter(sim, r, 2);
         }
         break;
@@ -740,7 +718,7 @@ void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
         } else if (r->step == 1) {
             r->offset = side * a;
             core_to(sim, r, side * a);
-            if (core_stopped(sim))
+            if (v.ht_stopped)
                 enter(sim, r, 2);
         }
         break;

@@ -74,11 +74,29 @@ void sensors_update_imu(Sensors *s, double dt, double theta, double theta_dot, d
     }
 }
 
-double sensors_yaw_gyro(const TurnModel *turn, const Robot *rb, bool on)
+void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const Robot *rb, bool on)
 {
+    memset(v, 0, sizeof *v);
+    if (s) {
+        for (int j = 0; j < SENSOR_NJ; j++) {
+            v->junction[j] = s->junction[j];
+            v->port[j] = s->port[j];
+        }
+        v->att = s->att;
+        v->rate = s->rate;
+        v->acc[0] = s->acc[0];
+        v->acc[1] = s->acc[1];
+        v->grav[0] = s->grav[0];
+        v->grav[1] = s->grav[1];
+    }
     if (!on)
-        return 0.0;
+        return;
     TurnOutputs o;
     turn_outputs(turn, rb, &o);
-    return o.yaw_rate;
+    v->yaw_rate = o.yaw_rate;
+    for (int k = 0; k < 3; k++)
+        v->gyro[k] = turn->x[TS_WX + k];
+    v->ht_path = (TurnPath)o.ht_path;
+    v->ht_s = o.ht_s;
+    v->ht_stopped = turn->caught;
 }

@@ -22,15 +22,20 @@
 
 #define SENSOR_NJ TN_NJ ///< junction and port rings: 4 of each
 
-/// What a closed-loop controller may read: filled from the tube model's sensors, never the state.
+/// What a closed-loop controller may read: the tube model's sensors and the IMU, never the state.
 typedef struct SensorView {
     bool junction[SENSOR_NJ]; ///< circular sensors at J1..J4
     bool port[SENSOR_NJ];     ///< circular sensors at P1..P4
-    double att;             ///< rad, IMU attitude (thesis sense)
-    double rate;            ///< rad/s, IMU rolling rate
-    double acc[2];          ///< m/s^2, IMU specific force in the shell frame
-    double grav[2];         ///< gravity sensor: unit vector of gravity in the shell frame
-    double yaw_rate;        ///< rad/s, IMU yaw-rate gyro: the heading's rate (0 without the 3D model)
+    double att;               ///< rad, IMU attitude (thesis sense)
+    double rate;              ///< rad/s, IMU rolling rate
+    double acc[2];            ///< m/s^2, IMU specific force in the shell frame
+    double grav[2];           ///< gravity sensor: unit vector of gravity in the shell frame
+    /* the 3D turning model's sensors (all 0 while it is off) */
+    double yaw_rate;          ///< rad/s, IMU yaw-rate gyro: the heading's rate
+    double gyro[3];           ///< rad/s, the IMU's three gyros: the shell's angular velocity (world axes)
+    TurnPath ht_path;         ///< the HT core sensor: the path the turner core is on
+    double ht_s;              ///< m, and where on it (ht_s of TurnOutputs)
+    bool ht_stopped;          ///< the dams' (and GB ends') contact switch: the turner core rests against one
 } SensorView;
 
 /// The tube model's sensor state.
@@ -46,6 +51,10 @@ typedef struct Sensors {
     bool have_prev;
 } Sensors;
 
+/// Fills v's planar part from the tube model's sensors s (NULL: all 0) and its 3D part from the
+/// turning model (`on` false: all 0; the IMU is in the shell whatever the planar model).
+void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const Robot *rb, bool on);
+
 void sensors_init(Sensors *s, uint64_t seed);
 
 /// The circular sensors' bits for the core at graph position pos.
@@ -55,10 +64,6 @@ void sensors_update_rings(Sensors *s, const TnGeom *g, const TnPos *pos);
 /// angle in Box2D's sense (ccw, rad), centre velocity (m/s, world) after a step of dt, gravity g.
 void sensors_update_imu(Sensors *s, double dt, double theta, double theta_dot, double shell_angle,
                         const double v[2], double g, double noise);
-
-/// The IMU's yaw-rate gyro: the rate of the heading, rad/s, from the 3D turning model (0 while
-/// it is off, `on` false).
-double sensors_yaw_gyro(const TurnModel *turn, const Robot *rb, bool on);
 
 /// One standard normal deviate from the generator (Box-Muller on a xorshift64*).
 double sensors_gauss(uint64_t *state);

@@ -536,6 +536,40 @@ int sim_turner_command(const Sim *sim, char *buf, size_t bufsz)
     return !(in->turner == TURNER_HOLD && in->path == TURN_PATH_GB && in->hold_s == 0.0);
 }
 
+/* ---- actuators and sensors ------------------------------------------------------------- */
+
+static int no_gates(const Sim *sim, const char *what, char *err, size_t errsz)
+{
+    snprintf(err, errsz, "%s: the %s model has no gates or ports: they need `model tubes`", what, sim->model->name);
+    return -1;
+}
+
+bool sim_has_gates(const Sim *sim)
+{
+    return sim->model->set_gate && sim->model->sensors && sim->model->sensors(sim);
+}
+
+int sim_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz)
+{
+    if (!sim_has_gates(sim))
+        return no_gates(sim, "gate", err, errsz);
+    return sim->model->set_gate(sim, j, fn, err, errsz);
+}
+
+int sim_set_port(Sim *sim, int i, TnPort mode, char *err, size_t errsz)
+{
+    if (!sim_has_gates(sim) || !sim->model->set_port)
+        return no_gates(sim, "port", err, errsz);
+    return sim->model->set_port(sim, i, mode, err, errsz);
+}
+
+bool sim_sensor_view(const Sim *sim, SensorView *v)
+{
+    const Sensors *s = sim->model->sensors ? sim->model->sensors(sim) : NULL;
+    sensors_view(v, s, &sim->turn, &sim->robot, sim->cfg.turning);
+    return s != NULL;
+}
+
 /* ---- stepping and telemetry ------------------------------------------------------------ */
 
 void sim_sample(const Sim *sim, TmSample *s)

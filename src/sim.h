@@ -11,7 +11,9 @@
 #include "ode.h"
 #include "planar.h"
 #include "robot.h"
+#include "sensors.h"
 #include "telemetry.h"
+#include "tubenet.h"
 #include "turning.h"
 #include "warn.h"
 
@@ -42,6 +44,13 @@ typedef struct ModelOps {
     int (*sync_state)(Sim *sim, char *err, size_t errsz);
     /// Fills the model's telemetry columns (the planar ones are filled by sim itself).
     void (*fill)(const Sim *sim, TmSample *s);
+    /* Actuators and sensors, typed (NULL: the model has none; see sim_set_gate). */
+    /// Gate j (0..3) to function fn.  Returns 0, or -1 with a message and nothing changed.
+    int (*set_gate)(Sim *sim, int j, TnGate fn, char *err, size_t errsz);
+    /// Port i (0..3) to mode.  Returns 0, or -1 with a message and nothing changed.
+    int (*set_port)(Sim *sim, int i, TnPort mode, char *err, size_t errsz);
+    /// The sensors after the last step (circular sensors, IMU, gravity sensor), or NULL.
+    const Sensors *(*sensors)(const Sim *sim);
 } ModelOps;
 
 /// The models, ended by a row with name == NULL.  A model whose init is NULL is not built yet.
@@ -157,6 +166,17 @@ int sim_turner(Sim *sim, TurnerMode mode, TurnPath path, double value, double ca
 /// The `turner` command line that restores the turner core's mode (for recordings).  Returns 1 when
 /// it differs from the default (parked: `turner hold centre`), else 0; buf always gets the line.
 int sim_turner_command(const Sim *sim, char *buf, size_t bufsz);
+
+/// The actuators, typed (names are parsed once, at the command line: tubenet.h's tables): gate j
+/// (0..3) to function fn, port i (0..3) to mode.  Returns 0, or -1 with a message and nothing
+/// changed (a model without gates: "gate: the analytic model has no gates or ports ...").
+int sim_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz);
+int sim_set_port(Sim *sim, int i, TnPort mode, char *err, size_t errsz);
+/// Does the model have gates and ports (and a scene built)?
+bool sim_has_gates(const Sim *sim);
+/// What a controller reads: the model's sensors and the 3D model's IMU (sensors.h).  Returns
+/// false (v all 0) when the model has no sensors.
+bool sim_sensor_view(const Sim *sim, SensorView *v);
 
 /// Installs a controller (freeing the one installed before, if any).
 void sim_set_control(Sim *sim, const SimControl *control);

@@ -1,7 +1,63 @@
 #include "tubenet.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
+#include <strings.h>
+
+/* ---- names ------------------------------------------------------------------------------- */
+
+static const char *const gate_fn_names[] = {[TN_GATE_I] = "I", [TN_GATE_II] = "II", [TN_GATE_III] = "III"};
+static const char *const port_mode_names[] = {[TN_PORT_O] = "O", [TN_PORT_S] = "S", [TN_PORT_I] = "I", [TN_PORT_T] = "T"};
+const char tn_gate_fn_help[] = "I: all closed, II: MM ring through, III: both arcs to the GB spoke";
+const char tn_port_mode_help[] = "O off, S suction, I injection, T via the tank";
+
+const char *tn_gate_fn_name(int fn)
+{
+    return fn >= TN_GATE_I && fn <= TN_GATE_III ? gate_fn_names[fn] : "?";
+}
+
+const char *tn_port_mode_name(int mode)
+{
+    return mode >= TN_PORT_O && mode <= TN_PORT_T ? port_mode_names[mode] : "?";
+}
+
+int tn_gate_fn_parse(const char *text, TnGate *fn)
+{
+    for (int f = TN_GATE_I; f <= TN_GATE_III; f++)
+        if (strcasecmp(text, gate_fn_names[f]) == 0) {
+            *fn = (TnGate)f;
+            return 0;
+        }
+    return -1;
+}
+
+int tn_port_mode_parse(const char *text, TnPort *mode)
+{
+    for (int m = TN_PORT_O; m <= TN_PORT_T; m++)
+        if (strcasecmp(text, port_mode_names[m]) == 0) {
+            *mode = (TnPort)m;
+            return 0;
+        }
+    return -1;
+}
+
+static int parse_index(const char *text, char letter)
+{
+    if (toupper((unsigned char)text[0]) != letter || text[1] < '1' || text[1] > '0' + TN_NJ || text[2] != '\0')
+        return -1;
+    return text[1] - '1';
+}
+
+int tn_gate_parse(const char *text)
+{
+    return parse_index(text, 'G');
+}
+
+int tn_port_parse(const char *text)
+{
+    return parse_index(text, 'P');
+}
 
 static double wrap_pi(double a)
 {

@@ -30,6 +30,21 @@
 typedef enum TnGate { TN_GATE_I = 1, TN_GATE_II = 2, TN_GATE_III = 3 } TnGate;
 typedef enum TnPort { TN_PORT_O = 0, TN_PORT_S = 1, TN_PORT_I = 2, TN_PORT_T = 3 } TnPort;
 
+/// The one table of the actuators' names (commands, gaits, messages, the dashboard): a gate's
+/// function by TnGate ("I", "II", "III"; "?" for anything else), a port's mode by TnPort ("O",
+/// "S", "I", "T"; "?" likewise).
+const char *tn_gate_fn_name(int fn);
+const char *tn_port_mode_name(int mode);
+/// The choices with what each does, for messages: "I: all closed, II: ...".
+extern const char tn_gate_fn_help[];
+extern const char tn_port_mode_help[];
+/// Names to values, case-insensitive: a function ("II"), a mode ("S"), a gate ("G1".."G4") or a
+/// port ("P1".."P4").  Return 0 (the index 0..3 for a gate or port), or -1 for no such name.
+int tn_gate_fn_parse(const char *text, TnGate *fn);
+int tn_port_mode_parse(const char *text, TnPort *mode);
+int tn_gate_parse(const char *text);
+int tn_port_parse(const char *text);
+
 /// Sizes of the network, m.
 typedef struct TnGeom {
     double r;     ///< m, ring centre-line radius (= spoke length)

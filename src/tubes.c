@@ -1,11 +1,9 @@
 #include "tubes.h"
 
-#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "air.h"
 #include "b2floor.h"
@@ -707,17 +705,7 @@ static void tubes_fill(const Sim *sim, TmSample *s)
     s->v[TM_PY] = rb->Ms * m->sv.y;
 }
 
-const ModelOps tubes_model_ops = {
-    .name = "tubes",
-    .help = "Box2D tube network: free core, gates G1-G4, air ports P1-P4, sensors (docs/geometry.md)",
-    .init = tubes_init,
-    .destroy = tubes_destroy,
-    .step = tubes_step,
-    .sync_state = tubes_sync,
-    .fill = tubes_fill,
-};
-
-/* ---- commands and queries ----------------------------------------------------------------- */
+/* ---- actuators and queries ---------------------------------------------------------------- */
 
 static int no_gates(const Sim *sim, const char *what, char *err, size_t errsz)
 {
@@ -726,32 +714,10 @@ static int no_gates(const Sim *sim, const char *what, char *err, size_t errsz)
     return -1;
 }
 
-static int parse_index(const char *text, char letter)
+static int tubes_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz)
 {
-    if (toupper((unsigned char)text[0]) != letter || text[1] < '1' || text[1] > '4' || text[2] != '\0')
-        return -1;
-    return text[1] - '1';
-}
-
-int tubes_gate_command(Sim *sim, const char *gate, const char *function, char *err, size_t errsz)
-{
-    int j = parse_index(gate, 'G');
-    if (j < 0) {
-        snprintf(err, errsz, "gate: unknown gate '%s' (gates: G1 G2 G3 G4)", gate);
-        return -1;
-    }
-    TnGate fn;
-    if (strcasecmp(function, "I") == 0)
-        fn = TN_GATE_I;
-    else if (strcasecmp(function, "II") == 0)
-        fn = TN_GATE_II;
-    else if (strcasecmp(function, "III") == 0)
-        fn = TN_GATE_III;
-    else {
-        snprintf(err, errsz,
-                 "gate G%d: a gate has no function '%s' (I: all closed, II: MM ring through, III: both "
-                 "arcs to the GB spoke)",
-                 j + 1, function);
+    if (j < 0 || j >= TN_NJ || fn < TN_GATE_I || fn > TN_GATE_III) {
+        snprintf(err, errsz, "gate: no gate %d or function %d", j + 1, (int)fn);
         return -1;
     }
     if (!tubes_active(sim))
@@ -765,25 +731,16 @@ int tubes_gate_command(Sim *sim, const char *gate, const char *function, char *e
     return 0;
 }
 
-int tubes_port_command(Sim *sim, const char *port, const char *mode, char *err, size_t errsz)
+static int tubes_set_port(Sim *sim, int i, TnPort mode, char *err, size_t errsz)
 {
-    int i = parse_index(port, 'P');
-    if (i < 0) {
-        snprintf(err, errsz, "port: unknown port '%s' (ports: P1 P2 P3 P4)", port);
-        return -1;
-    }
-    static const char modes[] = "OSIT"; /* in TnPort order */
-    const char *hit = mode[0] && !mode[1] ? strchr(modes, toupper((unsigned char)mode[0])) : NULL;
-    if (!hit) {
-        snprintf(err, errsz,
-                 "port P%d: a port has no mode '%s' (O off, S suction, I injection, T via the tank)", i + 1,
-                 mode);
+    if (i < 0 || i >= TN_NJ || mode < TN_PORT_O || mode > TN_PORT_T) {
+        snprintf(err, errsz, "port: no port %d or mode %d", i + 1, (int)mode);
         return -1;
     }
     if (!tubes_active(sim))
         return no_gates(sim, "port", err, errsz);
     Tubes *m = sim->model_data;
-    m->air.mode[i] = (TnPort)(hit - modes);
+    m->air.mode[i] = mode;
     return 0;
 }
 
@@ -792,14 +749,13 @@ int tubes_describe(const Sim *sim, const char *what, char *buf, size_t bufsz, ch
     if (!tubes_active(sim))
         return no_gates(sim, what, err, errsz);
     const Tubes *m = sim->model_data;
-    static const char *const fn[] = {"?", "I", "II", "III"};
-    static const char *const md[] = {"O", "S", "I", "T"};
     size_t n = 0;
     for (int j = 0; j < TN_NJ && n < bufsz; j++)
-        n += (size_t)snprintf(buf + n, bufsz - n, "G%d %s%s  ", j + 1, fn[m->gate[j]],
+        n += (size_t)snprintf(buf + n, bufsz - n, "G%d %s%s  ", j + 1, tn_gate_fn_name(m->gate[j]),
                               m->pending & (1u << j) ? " (closing: waits for the core)" : "");
     for (int i = 0; i < TN_NJ && n < bufsz; i++)
-        n += (size_t)snprintf(buf + n, bufsz - n, "P%d %s %.0f Pa  ", i + 1, md[m->air.mode[i]], m->air.p[i]);
+        n += (size_t)snprintf(buf + n, bufsz - n, "P%d %s %.0f Pa  ", i + 1, tn_port_mode_name(m->air.mode[i]),
+                              m->air.p[i]);
     if (n < bufsz)
         snprintf(buf + n, bufsz - n, "tank %.0f Pa", m->air.p_tank);
     return 0;
@@ -876,3 +832,16 @@ int tubes_place_core(Sim *sim, double x, double y, double vx, double vy, char *e
     sensors_update_rings(&m->sens, &m->geom, &m->pos);
     return 0;
 }
+
+const ModelOps tubes_model_ops = {
+    .name = "tubes",
+    .help = "Box2D tube network: free core, gates G1-G4, air ports P1-P4, sensors (docs/geometry.md)",
+    .init = tubes_init,
+    .destroy = tubes_destroy,
+    .step = tubes_step,
+    .sync_state = tubes_sync,
+    .fill = tubes_fill,
+    .set_gate = tubes_set_gate,
+    .set_port = tubes_set_port,
+    .sensors = tubes_sensors,
+};

@@ -18,13 +18,9 @@ extern const ModelOps tubes_model_ops;
 /// True when sim runs the tube model.
 bool tubes_active(const Sim *sim);
 
-/// `gate G1..G4 I|II|III` (case-insensitive).  Returns 0, or -1 with a message and nothing
-/// changed: unknown gate, a function a gate does not have, or a model without gates.  A closing
-/// edge the core still overlaps waits until the core has left it (telemetry `gpend`).
-int tubes_gate_command(Sim *sim, const char *gate, const char *function, char *err, size_t errsz);
-
-/// `port P1..P4 O|S|I|T` (case-insensitive).  Returns 0, or -1 with a message, nothing changed.
-int tubes_port_command(Sim *sim, const char *port, const char *mode, char *err, size_t errsz);
+/* Its actuators (gates, ports) are set through ModelOps (sim_set_gate / sim_set_port, typed); its
+ * sensors are read through ModelOps.sensors (sim_sensor_view).  A closing gate edge the core still
+ * overlaps waits until the core has left it (telemetry `gpend`). */
 
 /// One line describing the gates and ports now (for `gate` / `port` without arguments; `what`
 /// names the command in the message).  Returns 0, or -1 with a message when the model has none.

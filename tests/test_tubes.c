@@ -50,13 +50,17 @@ static void run(Sim *sim, double seconds)
 static void gate(Sim *sim, const char *g, const char *f)
 {
     char err[256];
-    must(tubes_gate_command(sim, g, f, err, sizeof err), "gate", err);
+    TnGate fn;
+    assert_int_equal(tn_gate_fn_parse(f, &fn), 0);
+    must(sim_set_gate(sim, tn_gate_parse(g), fn, err, sizeof err), "gate", err);
 }
 
 static void port(Sim *sim, const char *p, const char *md)
 {
     char err[256];
-    must(tubes_port_command(sim, p, md, err, sizeof err), "port", err);
+    TnPort mode;
+    assert_int_equal(tn_port_mode_parse(md, &mode), 0);
+    must(sim_set_port(sim, tn_port_parse(p), mode, err, sizeof err), "port", err);
 }
 
 static TmSample sample(const Sim *sim)
@@ -661,10 +665,61 @@ static void test_torque_drive_matches_analytic(void **state)
     assert_true(phi_max[1] < 0.6); /* the core swings about the bottom, as in the analytic model */
 }
 
+/* The one name table: every function and mode reads back to itself, in either case; other words
+ * and other models are refused with nothing changed. */
+static void test_actuator_names_and_typed_setters(void **state)
+{
+    (void)state;
+    for (int f = TN_GATE_I; f <= TN_GATE_III; f++) {
+        TnGate g;
+        char lower[8];
+        snprintf(lower, sizeof lower, "%s", tn_gate_fn_name(f));
+        for (char *c = lower; *c; c++)
+            *c = (char)(*c - 'A' + 'a');
+        assert_int_equal(tn_gate_fn_parse(tn_gate_fn_name(f), &g), 0);
+        assert_int_equal(g, f);
+        assert_int_equal(tn_gate_fn_parse(lower, &g), 0);
+        assert_int_equal(g, f);
+    }
+    for (int m = TN_PORT_O; m <= TN_PORT_T; m++) {
+        TnPort p;
+        assert_int_equal(tn_port_mode_parse(tn_port_mode_name(m), &p), 0);
+        assert_int_equal(p, m);
+    }
+    TnGate g;
+    TnPort p;
+    assert_int_equal(tn_gate_fn_parse("IV", &g), -1);
+    assert_int_equal(tn_port_mode_parse("OS", &p), -1);
+    assert_int_equal(tn_gate_parse("g3"), 2);
+    assert_int_equal(tn_gate_parse("G5"), -1);
+    assert_int_equal(tn_port_parse("P1"), 0);
+    assert_int_equal(tn_port_parse("P"), -1);
+    assert_string_equal(tn_gate_fn_name(0), "?");
+
+    Sim sim;
+    char err[256];
+    must(sim_init(&sim, err, sizeof err), "init", err);
+    must(sim_set_model(&sim, "analytic", err, sizeof err), "model analytic", err);
+    assert_int_equal(sim_set_gate(&sim, 0, TN_GATE_III, err, sizeof err), -1);
+    assert_non_null(strstr(err, "the analytic model has no gates or ports"));
+    assert_false(sim_has_gates(&sim));
+    must(sim_set_model(&sim, "tubes", err, sizeof err), "model tubes", err);
+    assert_true(sim_has_gates(&sim));
+    must(sim_set_gate(&sim, 1, TN_GATE_III, err, sizeof err), "gate", err);
+    must(sim_set_port(&sim, 3, TN_PORT_T, err, sizeof err), "port", err);
+    assert_int_equal(sim_set_gate(&sim, 4, TN_GATE_I, err, sizeof err), -1);
+    TmSample s;
+    sim_sample(&sim, &s);
+    assert_int_equal((int)s.v[telemetry_find("g2")], TN_GATE_III);
+    assert_int_equal((int)s.v[telemetry_find("p4m")], TN_PORT_T);
+    sim_free(&sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_graph_rules),
+        cmocka_unit_test(test_actuator_names_and_typed_setters),
         cmocka_unit_test(test_soak_core_stays_in_the_tubes),
         cmocka_unit_test(test_gate_I_stops_the_core),
         cmocka_unit_test(test_gate_II_passes_the_ring),

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cmdline.h"
+#include "tubenet.h"
 #include "keys.h"
 #include "messages.h"
 #include "record.h"
@@ -237,8 +238,6 @@ static CmdStatus ui_cmd_cycle(CmdCtx *ctx, int argc, char **argv)
     if (argc != 3 || (strcmp(argv[1], "gate") != 0 && strcmp(argv[1], "port") != 0))
         return cmd_fail(ctx, "usage: cycle gate G1..G4 | cycle port P1..P4");
     bool gate = argv[1][0] == 'g';
-    static const char *const gate_f[] = {"I", "II", "III"};
-    static const char *const port_m[] = {"O", "S", "I", "T"};
     int n = gate ? 3 : 4;
     int col = find_state_col(argv[1], argv[2]);
     int cur = 0;
@@ -249,7 +248,7 @@ static CmdStatus ui_cmd_cycle(CmdCtx *ctx, int argc, char **argv)
         cur = (int)lround(s.v[col]) - (gate ? 1 : 0);
     }
     int next = ((cur + 1) % n + n) % n;
-    char *args[3] = {argv[1], argv[2], (char *)(gate ? gate_f[next] : port_m[next])};
+    char *args[3] = {argv[1], argv[2], (char *)(gate ? tn_gate_fn_name(TN_GATE_I + next) : tn_port_mode_name(TN_PORT_O + next))};
     if (ui->rec)
         rec_gap(ui);
     CmdStatus cs = cmd_dispatch(ctx, 3, args);

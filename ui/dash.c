@@ -290,13 +290,11 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
 
     int ty = r.y + 1 + ch;
     char line[128];
-    static const char *const roman[] = {"?", "I", "II", "III"};
-    static const char *const modes = "OSIT";
     if (any_gate) {
         size_t n = (size_t)snprintf(line, sizeof line, "G");
         for (int i = 0; i < 4 && n < sizeof line; i++) {
             int v = ival(sval(s, gates[i]));
-            int k = snprintf(line + n, sizeof line - n, " %s", gates[i] < 0 ? "-" : roman[v >= 1 && v <= 3 ? v : 0]);
+            int k = snprintf(line + n, sizeof line - n, " %s", gates[i] < 0 ? "-" : tn_gate_fn_name(v));
             n += k > 0 ? (size_t)k : 0;
         }
         put_clip(ty++, r.x + 1, cw, line);
@@ -305,8 +303,8 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
         size_t n = (size_t)snprintf(line, sizeof line, "P");
         for (int i = 0; i < 4 && n < sizeof line; i++) {
             int v = ival(sval(s, ports[i]));
-            char m = ports[i] < 0 ? '-' : (v >= 0 && v <= 3 ? modes[v] : '?');
-            int k = snprintf(line + n, sizeof line - n, press[i] >= 0 && cw >= 26 ? " %c%.0fk" : " %c", m,
+            const char *m = ports[i] < 0 ? "-" : tn_port_mode_name(v);
+            int k = snprintf(line + n, sizeof line - n, press[i] >= 0 && cw >= 26 ? " %s%.0fk" : " %s", m,
                              sval(s, press[i]) / 1000.0);
             n += k > 0 ? (size_t)k : 0;
         }
@@ -678,8 +676,10 @@ static void draw_gait(Ui *ui, const TmSample *s, Rect r)
     put_clip(y++, x, w, "  G1  G2  G3  G4  P1P2P3P4 core");
     for (int k = 0; k < 5 && y < bottom; k++) {
         const GaitTableRow *t = &gait_table22[k];
-        snprintf(buf, sizeof buf, "%c %-3s %-3s %-3s %-3s %s %s %s %s %s", t->mode, t->gate[0], t->gate[1], t->gate[2],
-                 t->gate[3], t->port[0], t->port[1], t->port[2], t->port[3], t->core);
+        snprintf(buf, sizeof buf, "%c %-3s %-3s %-3s %-3s %s %s %s %s %s", t->mode, tn_gate_fn_name(t->gate[0]),
+                 tn_gate_fn_name(t->gate[1]), tn_gate_fn_name(t->gate[2]), tn_gate_fn_name(t->gate[3]),
+                 tn_port_mode_name(t->port[0]), tn_port_mode_name(t->port[1]), tn_port_mode_name(t->port[2]),
+                 tn_port_mode_name(t->port[3]), t->core);
         bool cur = m == k + 1;
         if (cur)
             ink_on(C_HIGHLIGHT, 0);
