@@ -39,6 +39,16 @@ typedef struct Arm {
     double fn, ft;          ///< N, the floor's normal (up) and friction (+x) force over the last step
 } Arm;
 
+/* The core's inertia about its centre as the rig gives it to Box2D: Ic, but at least
+ * ARM_MIN_IC_RATIO mc r^2.  Box2D works out the inertia about the centre as (Ic + mc r^2) - mc r^2
+ * in float, so a smaller Ic (Ic = 0, a point-mass core, is in Ic's range) is lost in rounding;
+ * the floor changes the arm's inertia about the pivot by 1e-4 of itself. */
+#define ARM_MIN_IC_RATIO 1e-4
+static double arm_core_inertia(const Robot *rb)
+{
+    return fmax(rb->Ic, ARM_MIN_IC_RATIO * rb->mc * rb->r * rb->r);
+}
+
 static double wall_s(void)
 {
     struct timespec ts;
@@ -113,9 +123,7 @@ static int arm_init(Sim *sim, char *err, size_t errsz)
     m->arm = b2s_body_create(m->world, &bd, err, errsz);
     if (!m->arm.id)
         goto fail;
-    b2sMassData md = {.mass = rb->mc, .center = {0, -rb->r}, .inertia = rb->Ic + rb->mc * rb->r * rb->r};
-    if (rb->Ic <= 0.0)
-        md.inertia *= 1.0 + 1e-9; /* Box2D needs a positive inertia about the centre */
+    b2sMassData md = {.mass = rb->mc, .center = {0, -rb->r}, .inertia = arm_core_inertia(rb) + rb->mc * rb->r * rb->r};
     if (b2s_body_set_mass_data(m->arm, &md) != B2S_OK) {
         snprintf(err, errsz, "arm rig: Box2D refused the core's mass data (Ic = %g)", rb->Ic);
         goto fail;
@@ -241,7 +249,7 @@ static void arm_fill(const Sim *sim, TmSample *s)
     /* energy measured from the rig's bodies, with the same zero as the analytic model's
      * (shell centre at height R, core potential -mc g r cos phi) */
     double ke = 0.5 * rb->Ms * (v.x * v.x + v.y * v.y) + 0.5 * rb->Is * ws * ws +
-                0.5 * rb->mc * (vc.x * vc.x + vc.y * vc.y) + 0.5 * rb->Ic * wa * wa;
+                0.5 * rb->mc * (vc.x * vc.x + vc.y * vc.y) + 0.5 * arm_core_inertia(rb) * wa * wa;
     double pe = rb->Ms * rb->g * (c.y - rb->R) + rb->mc * rb->g * (cc.y - rb->R);
     s->v[TM_ENERGY] = ke + pe;
 }

@@ -1,6 +1,5 @@
 #include "cmd.h"
 
-#include <ini.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -9,6 +8,7 @@
 
 #include "expr.h"
 #include "gaits.h"
+#include "infile.h"
 #include "outfile.h"
 #include "script.h"
 #include "tubes.h"
@@ -524,8 +524,10 @@ typedef struct ConfigLoad {
     SimConfig cfg;
     char err[600];
     int bad;
+    int line, robot_line; ///< the line being read; the last that set a [robot] key
 } ConfigLoad;
 
+/* Called for each `[SECTION]` line (name NULL) and each `name = value` line; 0 stops the file. */
 static int config_handler(void *user, const char *section, const char *name, const char *value)
 {
     ConfigLoad *cl = user;
@@ -533,7 +535,17 @@ static int config_handler(void *user, const char *section, const char *name, con
         return 1; /* report the first error only */
     int rc = 0;
     char *end;
-    if (strcmp(section, "robot") == 0) {
+    if (!name) {
+        if (strcmp(section, "robot") != 0 && strcmp(section, "sim") != 0) {
+            snprintf(cl->err, sizeof cl->err, "unknown section [%s] (sections: [robot], [sim])", section);
+            rc = -1;
+        }
+    } else if (!section[0]) {
+        snprintf(cl->err, sizeof cl->err, "'%s = %s' is outside any section: put it under [robot] or [sim]", name,
+                 value);
+        rc = -1;
+    } else if (strcmp(section, "robot") == 0) {
+        cl->robot_line = cl->line;
         if (strcmp(name, "preset") == 0) {
             rc = robot_preset(value, &cl->robot, cl->err, sizeof cl->err);
         } else {
@@ -545,11 +557,8 @@ static int config_handler(void *user, const char *section, const char *name, con
                 rc = robot_set(&cl->robot, name, v, cl->err, sizeof cl->err);
             }
         }
-    } else if (strcmp(section, "sim") == 0) {
-        rc = sim_config_set(&cl->cfg, name, value, cl->err, sizeof cl->err);
     } else {
-        snprintf(cl->err, sizeof cl->err, "unknown section [%s] (sections: robot, sim)", section);
-        rc = -1;
+        rc = sim_config_set(&cl->cfg, name, value, cl->err, sizeof cl->err);
     }
     if (rc != 0) {
         cl->bad = 1;
@@ -558,26 +567,105 @@ static int config_handler(void *user, const char *section, const char *name, con
     return 1;
 }
 
-int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz)
+static char *trim(char *a, char *b) /* [a, b) without blanks at either end, NUL-terminated */
 {
-    ConfigLoad cl = {.robot = sim->robot, .cfg = sim->cfg};
-    int line = ini_parse(path, config_handler, &cl);
-    if (line < 0) {
-        snprintf(err, errsz, "%s: cannot open the config file", path);
+    while (a < b && (*a == ' ' || *a == '\t' || *a == '\r'))
+        a++;
+    while (b > a && (b[-1] == ' ' || b[-1] == '\t' || b[-1] == '\r'))
+        b--;
+    *b = '\0';
+    return a;
+}
+
+/* The INI lines of TEXT (split in place), one by one: blank lines and lines starting with ; or #
+ * are skipped, a ; or # after a blank starts a comment, `[NAME]` opens a section, `NAME = VALUE`
+ * (or `NAME: VALUE`) goes to the handler with the current section.  Every line is a line of its
+ * own (no continuation lines, no length limit).  Returns 0, or the number of the first line that
+ * is not valid INI or that the handler refused (*syntax says which). */
+static int ini_walk(char *text, ConfigLoad *cl, int *syntax)
+{
+    char section[128] = "";
+    cl->line = 0;
+    *syntax = 0;
+    for (char *p = text; p && *p;) {
+        char *nl = strchr(p, '\n'), *end = nl ? nl : p + strlen(p);
+        cl->line++;
+        for (char *q = p; q < end; q++)
+            if ((*q == ';' || *q == '#') && (q == p || q[-1] == ' ' || q[-1] == '\t')) {
+                end = q; /* a comment to the end of the line */
+                break;
+            }
+        char *s = trim(p, end);
+        p = nl ? nl + 1 : NULL;
+        if (!*s)
+            continue;
+        size_t len = strlen(s);
+        if (s[0] == '[') {
+            if (s[len - 1] != ']' || len - 2 >= sizeof section) {
+                *syntax = 1;
+                return cl->line;
+            }
+            char *name = trim(s + 1, s + len - 1);
+            snprintf(section, sizeof section, "%s", name);
+            if (!config_handler(cl, section, NULL, NULL))
+                return cl->line;
+            continue;
+        }
+        char *eq = strpbrk(s, "=:");
+        char *name = eq ? trim(s, eq) : NULL;
+        if (!eq || !*name) {
+            *syntax = 1;
+            return cl->line;
+        }
+        if (!config_handler(cl, section, name, trim(eq + 1, s + len)))
+            return cl->line;
+    }
+    return 0;
+}
+
+int cmd_load_config_text(Sim *sim, const char *file, const char *text, size_t len, char *err, size_t errsz)
+{
+    int line, col;
+    if (infile_find_nul(text, len, &line, &col)) {
+        snprintf(err, errsz, "%s:%d: a NUL byte at column %d: not a text file?", file, line, col);
         return -1;
     }
+    size_t bom = infile_bom(text, len);
+    char *copy = malloc(len - bom + 1);
+    if (!copy) {
+        snprintf(err, errsz, "%s: out of memory", file);
+        return -1;
+    }
+    memcpy(copy, text + bom, len - bom);
+    copy[len - bom] = '\0';
+    ConfigLoad cl = {.robot = sim->robot, .cfg = sim->cfg};
+    int syntax;
+    line = ini_walk(copy, &cl, &syntax);
+    free(copy);
     if (line > 0) {
-        snprintf(err, errsz, "%s:%d: %s", path, line, cl.bad ? cl.err : "not a valid INI line");
+        snprintf(err, errsz, "%s:%d: %s", file, line,
+                 syntax ? "not a valid INI line (expected [SECTION], NAME = VALUE or a ; comment)" : cl.err);
         return -1;
     }
     if (robot_check(&cl.robot, cl.err, sizeof cl.err) != 0) {
-        snprintf(err, errsz, "%s: %s", path, cl.err);
+        snprintf(err, errsz, "%s:%d: %s", file, cl.robot_line ? cl.robot_line : 1, cl.err);
         return -1;
     }
     if (sim_set_robot(sim, &cl.robot, err, errsz) != 0)
         return -1;
     sim_apply_config(sim, &cl.cfg);
     return 0;
+}
+
+int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz)
+{
+    char *text;
+    size_t len;
+    if (infile_read(path, "the config file", CMD_MAX_CONFIG, false, &text, &len, err, errsz) != 0)
+        return -1;
+    int rc = cmd_load_config_text(sim, path, text, len, err, errsz);
+    free(text);
+    return rc;
 }
 
 int cmd_session_start(CmdCtx *ctx, const char *config, const char *const *sets, int nsets, char *err,

@@ -136,6 +136,13 @@ int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out);
 /// On error returns -1 with "--set NAME=VALUE: ..." or the config file's message.
 int cmd_session_start(CmdCtx *ctx, const char *config, const char *const *sets, int nsets, char *err,
                       size_t errsz);
+
+#define CMD_MAX_CONFIG ((size_t)1 << 20) ///< largest config file, bytes
+
+/// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
+/// Only a regular file of at most CMD_MAX_CONFIG bytes is read.
 int cmd_load_config(Sim *sim, const char *path, char *err, size_t errsz);
+/// The same from LEN bytes of TEXT, named FILE in messages.
+int cmd_load_config_text(Sim *sim, const char *file, const char *text, size_t len, char *err, size_t errsz);
 
 #endif

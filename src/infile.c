@@ -26,18 +26,42 @@ static const char *kind_of(mode_t mode)
         return "a block device";
     if (S_ISSOCK(mode))
         return "a socket";
-    return "not a regular file";
+    return "a special file";
 }
 
-int infile_read(const char *path, size_t limit, char **text, size_t *len, char *err, size_t errsz)
+bool infile_find_nul(const char *text, size_t len, int *line, int *column)
+{
+    const char *nul = memchr(text, '\0', len);
+    if (!nul)
+        return false;
+    const char *bol = text;
+    *line = 1;
+    for (const char *q = text; q < nul; q++)
+        if (*q == '\n') {
+            ++*line;
+            bol = q + 1;
+        }
+    *column = (int)(nul - bol) + 1;
+    return true;
+}
+
+size_t infile_bom(const char *text, size_t len)
+{
+    return len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+}
+
+int infile_read(const char *path, const char *what, size_t limit, bool allow_pipe, char **text, size_t *len,
+                char *err, size_t errsz)
 {
     *text = NULL;
     *len = 0;
     int is_stdin = strcmp(path, "-") == 0;
+    if (is_stdin)
+        path = "<stdin>"; /* for messages */
     /* O_NONBLOCK: opening a FIFO nobody writes to does not hang; cleared below for the read */
     int fd = is_stdin ? STDIN_FILENO : open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0) {
-        snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errsz, "%s: cannot open %s: %s", path, what, strerror(errno));
         return -1;
     }
     struct stat st;
@@ -45,8 +69,9 @@ int infile_read(const char *path, size_t limit, char **text, size_t *len, char *
         snprintf(err, errsz, "%s: cannot read it: %s", path, strerror(errno));
         goto fail;
     }
-    if (!is_stdin && !S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode)) {
-        snprintf(err, errsz, "%s: %s, not a file: refused", path, kind_of(st.st_mode));
+    if (!is_stdin && !S_ISREG(st.st_mode) && !(allow_pipe && S_ISFIFO(st.st_mode))) {
+        snprintf(err, errsz, "%s: %s, not a regular file: refused as %s", path,
+                 S_ISFIFO(st.st_mode) ? "a pipe" : kind_of(st.st_mode), what);
         goto fail;
     }
     if (!is_stdin) {
@@ -57,7 +82,8 @@ int infile_read(const char *path, size_t limit, char **text, size_t *len, char *
     char limit_text[32];
     infile_size_text(limit, limit_text, sizeof limit_text);
     if (S_ISREG(st.st_mode) && (unsigned long long)st.st_size > (unsigned long long)limit) {
-        snprintf(err, errsz, "%s: %lld bytes, over %s: refused", path, (long long)st.st_size, limit_text);
+        snprintf(err, errsz, "%s: %lld bytes, over %s: refused as %s", path, (long long)st.st_size, limit_text,
+                 what);
         goto fail;
     }
     size_t cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 2 : 4096, n = 0;
@@ -91,7 +117,7 @@ int infile_read(const char *path, size_t limit, char **text, size_t *len, char *
         }
         n += (size_t)got;
         if (n > limit) {
-            snprintf(err, errsz, "%s: over %s: refused", path, limit_text);
+            snprintf(err, errsz, "%s: over %s: refused as %s", path, limit_text, what);
             free(buf);
             goto fail;
         }

@@ -408,21 +408,12 @@ int interp_load(Interp *in, const char *file, const char *text)
 
 int interp_load_mem(Interp *in, const char *file, const char *text, size_t len)
 {
-    if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) { /* a UTF-8 byte-order mark */
-        text += 3;
-        len -= 3;
-    }
-    const char *nul = memchr(text, '\0', len);
-    if (nul) { /* binary input: say where, rather than stop reading there */
-        int line = 1;
-        const char *bol = text;
-        for (const char *q = text; q < nul; q++)
-            if (*q == '\n') {
-                line++;
-                bol = q + 1;
-            }
-        snprintf(in->err, sizeof in->err, "%s:%d: a NUL byte at column %d: not a text file?", file, line,
-                 (int)(nul - bol) + 1);
+    size_t bom = infile_bom(text, len); /* a UTF-8 byte-order mark */
+    text += bom;
+    len -= bom;
+    int line, col;
+    if (infile_find_nul(text, len, &line, &col)) { /* binary input: say where, rather than stop there */
+        snprintf(in->err, sizeof in->err, "%s:%d: a NUL byte at column %d: not a text file?", file, line, col);
         return -1;
     }
     if (in->depth == SCRIPT_MAX_DEPTH) {
@@ -473,7 +464,7 @@ int interp_load_file(Interp *in, const char *path)
 {
     char *buf;
     size_t len;
-    if (infile_read(path, SCRIPT_MAX_FILE, &buf, &len, in->err, sizeof in->err) != 0)
+    if (infile_read(path, "the macro file", SCRIPT_MAX_FILE, true, &buf, &len, in->err, sizeof in->err) != 0)
         return -1;
     int rc = interp_load_mem(in, strcmp(path, "-") == 0 ? "<stdin>" : path, buf, len);
     free(buf);

@@ -87,5 +87,19 @@ if [ "$got" != 130 ] || [ "$rows" -lt 100 ] || [ -n "$(tail -c1 "$sig/s.csv")" ]
     echo "macro FAIL  SIGINT: exit $got, $rows rows, last t $last_t (wanted $want_t)"; cat "$sig/err"; fail=1
 fi
 
+# Options: a repeated --headless or --config is refused, not the last one silently taken; a config
+# that is not a regular file (a device that never ends, a directory) is refused at once.
+opt="$scratch/opt"; mkdir -p "$opt"
+printf 'model analytic\n' > "$opt/m.rr"; printf '[robot]\nzeta = 0.5\n' > "$opt/a.ini"; cp "$opt/a.ini" "$opt/b.ini"
+for args in "--headless m.rr --headless m.rr" "--config a.ini --config b.ini --headless m.rr" \
+            "--config /dev/zero --headless m.rr" "--config . --headless m.rr"; do
+    n=$((n + 1))
+    # shellcheck disable=SC2086
+    (cd "$opt" && timeout 10 "$bin" $args >/dev/null 2>err); got=$?
+    if [ "$got" != 2 ] || ! grep -q "given twice\|not a regular file" "$opt/err"; then
+        echo "macro FAIL  rollroller $args: exit $got, wanted 2 and a reason"; cat "$opt/err"; fail=1
+    fi
+done
+
 [ $fail = 0 ] && echo "macro ok    $n macro files and checks"
 exit $fail

@@ -123,7 +123,7 @@ static void test_config_file(void **state)
     } bad[] = {
         {"[robot]\nzeta = 0.5\nMs = -3\n", ":3: Ms = -3 is outside its range"},
         {"[robot]\nzeta = fast\n", ":2: zeta: 'fast' is not a number"},
-        {"[robot]\nzeta = 0.1\n[engine]\nx = 1\n", ":4: unknown section [engine]"},
+        {"[robot]\nzeta = 0.1\n[engine]\nx = 1\n", ":3: unknown section [engine]"}, /* at its header */
         {"[sim]\ndt = 1\n", ":2: dt = 1 is outside its range"},
         {"[sim]\nvariant = other\n", ":2: variant: 'other' is not one of consistent, thesis"},
         {"[robot]\nthis line has no equals\n", ":2: not a valid INI line"},

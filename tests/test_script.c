@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cmd.h"
@@ -595,6 +596,95 @@ static void test_play_loop_memory(void **state)
     harness_free(h);
 }
 
+/* Loads an INI file of TEXT; returns cmd_load_config's code, with its message in ERR. */
+static int load_ini(Harness *h, const char *name, const char *text, size_t len, char *err, size_t errsz)
+{
+    char path[160];
+    snprintf(path, sizeof path, "%s/%s", scratch_dir(), name);
+    write_file(path, text, len);
+    err[0] = '\0';
+    return cmd_load_config(&h->sim, path, err, errsz);
+}
+
+#define ASSERT_INI_ERR(h, name, text, msg)                                                         \
+    do {                                                                                           \
+        char err_[800];                                                                            \
+        int rc_ = load_ini((h), (name), (text), sizeof(text) - 1, err_, sizeof err_);              \
+        if (rc_ != -1 || !strstr(err_, (msg)))                                                     \
+            fail_msg("%s: rc %d, message '%s' lacks '%s'", (name), rc_, err_, (msg));              \
+    } while (0)
+
+/* INI errors name the line that is wrong, and say what is wrong with it. */
+static void test_config_lines(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char err[800];
+    /* a syntax error, then a bad value: the syntax error's line with its own message */
+    ASSERT_INI_ERR(h, "syntax_then_bad.ini", "[robot]\nthis is not ini\nMs = -3\n",
+                   "syntax_then_bad.ini:2: not a valid INI line");
+    /* a key before any section (before: "unknown section []") */
+    ASSERT_INI_ERR(h, "bad_section.ini", "Ms = 3\n", "bad_section.ini:1: 'Ms = 3' is outside any section");
+    /* a long comment line is one line (before: read as several, the error came lines later) */
+    char text[1200];
+    memset(text, ' ', sizeof text);
+    memcpy(text, "[robot]\n;", 9);
+    snprintf(text + 1000, sizeof text - 1000, "\nMs = -3\n");
+    assert_int_equal(load_ini(h, "long.ini", text, strlen(text), err, sizeof err), -1);
+    assert_non_null(strstr(err, "long.ini:3: Ms = -3 is outside its range"));
+    /* nor is a long value cut: "5 ... x" is not a number (before: cut to "5" and taken) */
+    memcpy(text, "[robot]\nzeta = 5", 16);
+    memset(text + 16, ' ', 400);
+    snprintf(text + 416, sizeof text - 416, "x\n");
+    assert_int_equal(load_ini(h, "longvalue.ini", text, strlen(text), err, sizeof err), -1);
+    assert_non_null(strstr(err, "longvalue.ini:2: zeta: '5"));
+    /* an indented line is a line of its own, not the previous value's continuation */
+    static const char indent[] = "[robot]\nzeta = 0.5\n[sim]\ndt = 5e-4\n   variant = thesis\n";
+    assert_int_equal(load_ini(h, "indent.ini", indent, sizeof indent - 1, err, sizeof err), 0);
+    assert_true(h->sim.robot.zeta == 0.5 && h->sim.cfg.dt == 5e-4);
+    /* an unknown section is refused at its header, even with no keys under it */
+    ASSERT_INI_ERR(h, "rbot.ini", "[robot]\nzeta = 0.5\n[rbot]\n", "rbot.ini:3: unknown section [rbot]");
+    /* a robot that is inconsistent as a whole is reported at the last [robot] line */
+    ASSERT_INI_ERR(h, "whole.ini", "[robot]\nR = 0.36\n; the tube outside the shell\nr = 0.5\n[sim]\ndt = 1e-3\n",
+                   "whole.ini:4: ");
+    /* a NUL byte is refused with its line and column; a byte-order mark is skipped */
+    ASSERT_INI_ERR(h, "nul.ini", "[robot]\nzeta = 0.5\0\n", "nul.ini:2: a NUL byte at column 11");
+    static const char bom[] = "\xEF\xBB\xBF[robot]\nzeta = 0.25 ; comment\n";
+    assert_int_equal(load_ini(h, "bom.ini", bom, sizeof bom - 1, err, sizeof err), 0);
+    assert_true(h->sim.robot.zeta == 0.25);
+    harness_free(h);
+}
+
+/* What is not a regular file is refused at once (before: /dev/zero hung at 100 % CPU, a
+ * directory loaded nothing and succeeded), and the read is bounded. */
+static void test_config_not_a_file(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char err[800];
+    alarm(20); /* a hang fails the test instead of stalling the suite */
+    assert_int_equal(cmd_load_config(&h->sim, "/dev/zero", err, sizeof err), -1);
+    assert_non_null(strstr(err, "/dev/zero: a character device, not a regular file"));
+    assert_int_equal(cmd_load_config(&h->sim, "/dev/full", err, sizeof err), -1);
+    assert_int_equal(cmd_load_config(&h->sim, scratch_dir(), err, sizeof err), -1);
+    assert_non_null(strstr(err, "a directory, not a regular file"));
+    char fifo[160];
+    snprintf(fifo, sizeof fifo, "%s/fifo.ini", scratch_dir());
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(cmd_load_config(&h->sim, fifo, err, sizeof err), -1);
+    assert_non_null(strstr(err, "a pipe, not a regular file"));
+    unlink(fifo);
+    size_t big = CMD_MAX_CONFIG + 1;
+    char *text = malloc(big);
+    assert_non_null(text);
+    memset(text, ';', big);
+    assert_int_equal(load_ini(h, "big.ini", text, big, err, sizeof err), -1);
+    assert_non_null(strstr(err, "over 1 MiB"));
+    free(text);
+    alarm(0);
+    harness_free(h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -615,6 +705,8 @@ int main(void)
         cmocka_unit_test(test_nul_and_bom),
         cmocka_unit_test(test_file_size_limit),
         cmocka_unit_test(test_play_loop_memory),
+        cmocka_unit_test(test_config_lines),
+        cmocka_unit_test(test_config_not_a_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -32,6 +32,11 @@ static int run(int argc, char **argv, const char **sets)
         } else if (strcmp(argv[i], "--version") == 0) {
             puts("rollroller 0.1");
             return 0;
+        } else if ((strcmp(argv[i], "--headless") == 0 && i + 1 < argc && macro) ||
+                   (strcmp(argv[i], "--config") == 0 && i + 1 < argc && config)) {
+            fprintf(stderr, "rollroller: %s given twice ('%s', then '%s'): give it once\n", argv[i],
+                    argv[i][2] == 'h' ? macro : config, argv[i + 1]);
+            return 2;
         } else if (strcmp(argv[i], "--headless") == 0 && i + 1 < argc) {
             headless = 1;
             macro = argv[++i];
