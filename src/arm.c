@@ -27,6 +27,7 @@
 #define ARM_SCALE 10.0
 #define ARM_VEL_ITERS 20
 #define ARM_POS_ITERS 10
+#define ARM_ZETA_CAP 0.5    /* a viscous torque removes at most this share of its rate per step */
 
 typedef struct Arm {
     b2sWorld world;
@@ -195,11 +196,20 @@ static int arm_recentre(Arm *m)
 static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
 {
     Arm *m = sim->model_data;
-    double zeta = sim->robot.zeta;
+    const Robot *rb = &sim->robot;
     /* generalized forces Q_gamma = tau - zeta gamma_dot, Q_theta = -zeta theta_dot, as a torque
-     * T_c on the arm and T_s on the shell (clockwise positive): Q_gamma = T_c, Q_theta = T_s + T_c */
-    double tc = tau - zeta * sim->q[PL_GAMMA_DOT];
-    double ts = -tc - zeta * sim->q[PL_THETA_DOT];
+     * T_c on the arm and T_s on the shell (clockwise positive): Q_gamma = T_c, Q_theta = T_s + T_c.
+     * Explicit, a viscous torque diverges once it takes more than the whole rate in a step (a
+     * light core: zeta dt > Ic + mc r^2); so each removes at most half its rate per step for the
+     * inertia it acts on (the arm against the shell, the shell alone: the floor only adds to
+     * them).  Unchanged wherever it was stable with margin (the defaults by a factor of 50). */
+    double i_arm = rb->Ic + rb->mc * rb->r * rb->r;
+    double i_rel = 1.0 / (1.0 / i_arm + 1.0 / rb->Is);
+    double zg = fmin(rb->zeta, ARM_ZETA_CAP * i_rel / dt), zt = fmin(rb->zeta, ARM_ZETA_CAP * rb->Is / dt);
+    double q0[PL_N];
+    memcpy(q0, sim->q, sizeof q0);
+    double tc = tau - zg * q0[PL_GAMMA_DOT];
+    double ts = -tc - zt * q0[PL_THETA_DOT];
     int rc = b2s_body_apply_torque(m->arm, -tc, true);
     rc |= b2s_body_apply_torque(m->shell, -ts, true);
     double t0 = wall_s();
@@ -218,12 +228,10 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
         snprintf(err, errsz, "arm rig: re-centring failed");
         return -1;
     }
-    for (int i = 0; i < PL_N; i++) {
-        if (!isfinite(sim->q[i])) {
-            snprintf(err, errsz, "the arm rig diverged at t = %g s (try a smaller dt)", sim->t);
-            return -1;
-        }
-    }
+    /* the energy budget: each torque times the mean of the rates it acts on */
+    double gm = 0.5 * (q0[PL_GAMMA_DOT] + sim->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + sim->q[PL_THETA_DOT]);
+    sim->work += tau * gm * dt;
+    sim->dissipated += (zg * q0[PL_GAMMA_DOT] * gm + zt * q0[PL_THETA_DOT] * tm) * dt;
     return 0;
 }
 

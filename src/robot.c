@@ -32,6 +32,8 @@ const RobotParam robot_params[] = {
     {"tank_V", "m^3", 1e-5, 1.0, OFF(tank_V), 0, "tube model: air tank volume (default 2 L)"},
     {"crr", "", 0.0, 0.5, OFF(crr), 0, "tube model: rolling resistance, torque crr N R (default 0)"},
     {"imu_noise", "", 0.0, 1.0, OFF(imu_noise), 0, "tube model: IMU noise std (rad, rad/s, x9.8 m/s^2)"},
+    {"mu_core", "", 0.0, 2.0, OFF(mu_core), 0, "tube model: core-wall Coulomb friction, liner included (default 0.3)"},
+    {"liner_damping", "", 0.0, 1.0, OFF(liner_damping), 0, "tube model: damping ratio of the outer wall's liner (default 0.3)"},
     {NULL, NULL, 0, 0, 0, 0, NULL},
 };
 
@@ -54,6 +56,7 @@ Robot robot_default(void)
     Robot robot = {
         .R = 0.36, .Ms = 3.0, .mc = 1.0, .r = 0.317, .rc = 0.0215, .zeta = 0.8, .g = 9.8,
         .mu_drill = 9.4e-4, .mu_floor = 0.4, .clearance = 0.002, .p_supply = 6000.0, .p_suction = 6000.0, .t_rise = 0.03, .tank_V = 2e-3,
+        .mu_core = 0.3, .liner_damping = 0.3,
     };
     robot_update_derived(&robot);
     return robot;

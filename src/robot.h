@@ -33,6 +33,8 @@ typedef struct Robot {
     double tank_V;    ///< tube model: air tank volume, m^3
     double crr;       ///< tube model: rolling-resistance coefficient of the shell on the floor
     double imu_noise; ///< tube model: IMU noise, rad, rad/s and (x 9.8) m/s^2 standard deviation
+    double mu_core;   ///< tube model: Coulomb friction of the core on the liner and the walls
+    double liner_damping; ///< tube model: damping ratio of the outer wall's spring liner
     bool Is_set; ///< Is was given explicitly, so it no longer follows Ms and R
     bool Ic_set; ///< Ic was given explicitly, so it no longer follows mc and r
     bool mt_set; ///< mt was given explicitly, so it no longer follows mc

@@ -31,6 +31,18 @@ static void analytic_deriv(double t, const double *x, double *dx, void *vctx)
     planar_accel(ctx->coef, x, tau, &dx[PL_THETA_DOT], &dx[PL_GAMMA_DOT]);
 }
 
+void planar_budget(Sim *sim, const double *q0, double tau, double dt)
+{
+    /* the power of the drive and of the viscous friction, by the trapezoid rule over the step */
+    const double *q1 = sim->q;
+    double z = sim->robot.zeta;
+    sim->work += tau * 0.5 * (q0[PL_GAMMA_DOT] + q1[PL_GAMMA_DOT]) * dt;
+    sim->dissipated += z * 0.5 *
+                       (q0[PL_THETA_DOT] * q0[PL_THETA_DOT] + q0[PL_GAMMA_DOT] * q0[PL_GAMMA_DOT] +
+                        q1[PL_THETA_DOT] * q1[PL_THETA_DOT] + q1[PL_GAMMA_DOT] * q1[PL_GAMMA_DOT]) *
+                       dt;
+}
+
 static int analytic_init(Sim *sim, char *err, size_t errsz)
 {
     (void)sim, (void)err, (void)errsz;
@@ -62,6 +74,8 @@ static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errs
 {
     AnalyticCtx ctx = {
         .coef = &sim->coef, .drive = sim->drive.kind == DRIVE_STEPS ? &sim->drive : NULL, .tau = tau};
+    double q0[PL_N];
+    memcpy(q0, sim->q, sizeof q0);
     if (sim->cfg.integrator == ODE_RK4) {
         ode_rk4_step(analytic_deriv, &ctx, PL_N, sim->t, sim->q, dt);
     } else if (ode_dopri5(analytic_deriv, &ctx, PL_N, sim->t, sim->t + dt, sim->q, &sim->cfg.adaptive) != 0) {
@@ -69,12 +83,9 @@ static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errs
                  sim->cfg.adaptive.h_min, sim->t);
         return -1;
     }
-    for (int i = 0; i < PL_N; i++) {
-        if (!isfinite(sim->q[i])) {
-            snprintf(err, errsz, "the analytic model diverged at t = %g s (try a smaller dt)", sim->t);
-            return -1;
-        }
-    }
+    if (watch_check_state(sim, err, errsz) != 0)
+        return SIM_MODEL_INVALID;
+    planar_budget(sim, q0, tau, dt);
     analytic_check_floor(sim, sim->t + dt, tau);
     return 0;
 }
@@ -272,8 +283,10 @@ int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *er
 
 void sim_apply_config(Sim *sim, const SimConfig *cfg)
 {
-    if (cfg->dt != sim->cfg.dt)
+    if (cfg->dt != sim->cfg.dt) {
         sim_rebase_time(sim);
+        watch_rebase(&sim->watch); /* the tube model's liner stiffness follows dt */
+    }
     sim->cfg = *cfg;
     sim_refresh(sim);
 }
@@ -328,6 +341,7 @@ int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
         }
     }
     sim_refresh(sim);
+    watch_rebase(&sim->watch);
     return 0;
 }
 
@@ -367,6 +381,8 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     sim->log_next_t = log_next_after(sim);
     sim->drive = (Drive){.kind = DRIVE_CONST, .value = 0.0};
     sim->tau = 0.0;
+    sim->work = sim->dissipated = 0.0;
+    watch_rebase(&sim->watch);
     sim->cfg.adaptive.h = 0.0;
     tm_ring_clear(&sim->ring);
     tm_stats_reset(&sim->stats);
@@ -413,6 +429,7 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
     if (old->destroy)
         old->destroy(sim);
     sim->model_data = new_data;
+    watch_rebase(&sim->watch);
     return 0;
 }
 
@@ -446,6 +463,7 @@ int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t er
         return -1;
     }
     turn_sync_planar(&sim->turn, q[PL_THETA] - old[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
+    watch_rebase(&sim->watch);
     return 0;
 }
 
@@ -594,6 +612,8 @@ void sim_sample(const Sim *sim, TmSample *s)
     s->v[TM_YC] = rb->R - rb->r * cos(phi);
     s->v[TM_ENERGY] = planar_energy(&sim->coef, q);
     s->v[TM_POWER] = planar_power(&sim->coef, q, sim->tau);
+    s->v[TM_WORK] = sim->work;
+    s->v[TM_DISSIPATED] = sim->dissipated;
     turning_fill(sim, s);
     if (sim->model->fill)
         sim->model->fill(sim, s);
@@ -618,12 +638,25 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
     sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);
     double q0[PL_N];
     memcpy(q0, sim->q, sizeof q0);
-    if (sim->model->step(sim, dt, sim->tau, err, errsz) != 0)
+    int rc = sim->model->step(sim, dt, sim->tau, err, errsz);
+    if (rc == SIM_MODEL_INVALID) {
+        sim->watch.stopped = true;
+        return SIM_INVALID;
+    }
+    if (rc != 0)
         return SIM_ERROR;
+    if (watch_check_state(sim, err, errsz) != 0) {
+        sim->watch.stopped = true;
+        return SIM_INVALID;
+    }
     if (sim->cfg.turning && turning_step(sim, q0, dt, err, errsz) != 0)
         return SIM_ERROR;
     sim->steps++;
     sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;
+    if (watch_check(sim, err, errsz) != 0) {
+        sim->watch.stopped = true;
+        return SIM_INVALID;
+    }
     bool want_ring = sim->steps == sim->ring_next;
     bool want_log = sim->log.open && sim->t + LOG_SLACK * dt >= sim->log_next_t;
     if (want_ring)

@@ -16,6 +16,7 @@
 #include "tubenet.h"
 #include "turning.h"
 #include "warn.h"
+#include "watch.h"
 
 typedef struct Sim Sim;
 
@@ -32,13 +33,18 @@ typedef struct SimControl {
 
 /// A physics model: the analytic planar model, and later the Box2D rigs.  Every model keeps the
 /// planar state sim->q = [theta, theta_dot, gamma, gamma_dot] current after each step.
+/// What a model's step returns when its state left what it can represent (the run stops, exit 1).
+#define SIM_MODEL_INVALID (-2)
+
 typedef struct ModelOps {
     const char *name;
     const char *help;
     /// Builds the model from sim->robot and sim->q.  Returns 0 or -1 with a message.
     int (*init)(Sim *sim, char *err, size_t errsz);
     void (*destroy)(Sim *sim);
-    /// Advances by dt seconds with drive torque tau (held over the step).  Returns 0 or -1.
+    /// Advances by dt seconds with drive torque tau (held over the step).  Returns 0, -1 on an
+    /// error, or SIM_MODEL_INVALID with "t = ... s: what" when the state left what the model holds.
+    /// It adds the step's energy to sim->work and sim->dissipated.
     int (*step)(Sim *sim, double dt, double tau, char *err, size_t errsz);
     /// Called after sim->q was written by `state` or `reset`; the model moves its bodies to match.
     int (*sync_state)(Sim *sim, char *err, size_t errsz);
@@ -81,6 +87,9 @@ struct Sim {
     long steps_base;
     Drive drive;
     double tau;         ///< torque applied in the last step, N m
+    double work;        ///< J since the last reset: put in by the drive torque and the air
+    double dissipated;  ///< J since the last reset: taken by the modelled frictions
+    WatchState watch;   ///< the watchdog's reference (watch.h)
     PlanarCoef coef;    ///< cached from robot and variant
     TmRing ring;
     long ring_every;    ///< steps between ring samples
@@ -106,7 +115,8 @@ struct Sim {
     volatile sig_atomic_t *interrupt;
 };
 
-typedef enum { SIM_OK = 0, SIM_ERROR = -1, SIM_INTERRUPTED = -2 } SimStatus;
+/// SIM_INVALID: the model's state left what it can represent (watch.h); the message says what.
+typedef enum { SIM_OK = 0, SIM_ERROR = -1, SIM_INTERRUPTED = -2, SIM_INVALID = -3 } SimStatus;
 
 /// Initializes with the default robot and the analytic model.  Returns 0 or -1.
 int sim_init(Sim *sim, char *err, size_t errsz);
@@ -182,6 +192,11 @@ bool sim_sensor_view(const Sim *sim, SensorView *v);
 void sim_set_control(Sim *sim, const SimControl *control);
 
 /// One physics step.
+/// Adds a planar step from q0 to sim->q under drive tau to sim->work and sim->dissipated: the drive's
+/// power tau gamma_dot and the viscous friction's zeta (theta_dot^2 + gamma_dot^2), trapezoid rule.
+void planar_budget(Sim *sim, const double *q0, double tau, double dt);
+
+/// One physics step.  SIM_INVALID: the watchdog stopped it (watch.h); err says what happened.
 SimStatus sim_step(Sim *sim, char *err, size_t errsz);
 /// Steps for `seconds` (rounded to whole steps).  Polls sim->interrupt.
 SimStatus sim_run(Sim *sim, double seconds, char *err, size_t errsz);

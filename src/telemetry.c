@@ -82,6 +82,8 @@ const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_TGAIT_STEP] = {"tgait_step", "", "the turning gait's step, 1-based (gait explain lists them), 0 none"},
     [TM_DRILL] = {"drill", "N m", "drilling friction torque of the floor on the shell, about the vertical"},
     [TM_FT] = {"ft", "N", "friction force of the floor on the shell, along +x (analytic: what rolling needs)"},
+    [TM_WORK] = {"work", "J", "energy put in by the drive torque and the air since the last reset"},
+    [TM_DISSIPATED] = {"dissipated", "J", "energy the modelled frictions took since the last reset"},
 };
 
 int telemetry_find(const char *name)

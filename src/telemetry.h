@@ -83,6 +83,8 @@ typedef enum TmCol {
     TM_TGAIT_STEP, ///< its step, 1-based, 0 none
     TM_DRILL,      ///< the contact's drilling friction torque on the shell (3D model), N m
     TM_FT,         ///< friction force of the floor on the shell, along +x, N (beside TM_FN)
+    TM_WORK,       ///< energy put in by the drive torque and the air since the last reset, J
+    TM_DISSIPATED, ///< energy taken by the modelled frictions since the last reset, J
     TM_COUNT
 } TmCol;
 

@@ -41,7 +41,6 @@
 #define RECENTRE_M 8.0
 #define FLOOR_HALF 1e3
 #define FLOOR_FRICTION 1.0
-#define CORE_FRICTION 0.3                   /* copper on nylon 12 */
 #define BACKSTOP_GAP 0.5e-3                 /* m beyond the liner */
 #define BACKSTOP_STEP (3.75 * M_PI / 180.0) /* rad between its vertices (96 to the turn) */
 #define BACKSTOP_HALF 6                     /* segments each side of its centre: it spans +-22.5 degrees */
@@ -49,8 +48,12 @@
 #define PIE_STEP (5.0 * M_PI / 180.0)       /* rad between the inner-wall vertices */
 #define LINER_WDT 0.9                       /* liner natural frequency times dt (stable below 2) */
 #define LINER_WMAX 3000.0                   /* rad/s: the stiffest liner */
-#define LINER_ZETA 0.3                      /* its damping ratio */
 #define OVERLAP_MARGIN 0.5e-3               /* m: a closing edge waits while the core is this close */
+#define IMPACT_SPEED 0.01                   /* m/s: Box2D's resting threshold (b2_velocityThreshold) here */
+#define ZETA_CAP 0.5                        /* the viscous friction removes at most this share per sub-step */
+#define SUB_TRAVEL 0.25                     /* a sub-step moves the core at most this many rc */
+#define SUB_SINK 0.25e-3                    /* m: the liner's sink under load a sub-step allows */
+#define SUB_MAX 64                          /* sub-steps a step may take; beyond, the run stops */
 
 enum { CAT_FLOOR = 0x0001, CAT_SHELL = 0x0002, CAT_WALL = 0x0004, CAT_CORE = 0x0008 };
 
@@ -66,6 +69,7 @@ typedef struct Tubes {
     double m_pts[TN_NJ][3][2];  ///< m, shell frame: the mouth edge's polyline
     double sp_pts[TN_NJ][2][2]; ///< m, shell frame: the splitter as it stands
     double Ms, Is;              ///< the shell's mass and inertia (restored after fixture changes)
+    double mu_core;             ///< the core's Coulomb friction on the walls (robot mu_core)
     int air_next;               ///< the tube the air drives the core into at the node ahead, or -1
     TnGeom geom;
     AirParams airp;
@@ -79,14 +83,24 @@ typedef struct Tubes {
     double theta, gamma;       ///< rad, accumulated in double (thesis sense)
     double last_sa, last_beta; ///< rad, shell angle and core body angle after the last step
     double loc[2];             ///< m, core centre in the shell frame
-    double f_air_s;            ///< N, air force along the tube
+    double f_air_s;            ///< N, the air's push along the tube (its sign steers the splitters)
+    double f_air_applied;      ///< N, the component along the tube of the force applied (column f_air)
     double fn;                 ///< N, floor normal force over the last step
     bool contact;
-    double liner_pe; ///< J, energy in the liner spring
+    double liner_k;  ///< N/m, the liner's stiffness in the last sub-step
+    int substeps;    ///< sub-steps the last step took
+    double diss[TUBES_DISS_N]; ///< J since the build, by term (tubes.h)
     /* the bodies' state after the last step (world, SI) */
     b2sVec2 sp, sv, cp, cv;
     double sa, sw, ca, cw;
 } Tubes;
+
+/* The liner's natural frequency at sub-step h of a step cut into n (rad/s): capped at LINER_WMAX
+ * for whole steps, as the model was tuned; sub-steps make it as stiff as their step allows. */
+static double liner_w(double h, int n)
+{
+    return n > 1 ? LINER_WDT / h : fmin(LINER_WDT / h, LINER_WMAX);
+}
 
 static double wrap_pi(double a)
 {
@@ -115,10 +129,10 @@ static void tubes_destroy(Sim *sim)
 
 /* ---- building the scene ------------------------------------------------------------------ */
 
-static b2sFixtureDef wall_def(void)
+static b2sFixtureDef wall_def(const Tubes *m)
 {
     b2sFixtureDef fd = b2s_fixture_default_def();
-    fd.friction = CORE_FRICTION;
+    fd.friction = m->mu_core;
     fd.filter.category_bits = CAT_WALL;
     fd.filter.mask_bits = CAT_CORE;
     return fd;
@@ -127,7 +141,7 @@ static b2sFixtureDef wall_def(void)
 static int build_walls(Tubes *m, char *err, size_t errsz)
 {
     const TnGeom *g = &m->geom;
-    b2sFixtureDef fd = wall_def();
+    b2sFixtureDef fd = wall_def(m);
     b2sVec2 v[256];
 
     /* the four pie quadrants inside the inner wall, between spokes k and k + 1 */
@@ -227,7 +241,7 @@ static int place_backstop(Tubes *m, double at, char *err, size_t errsz)
     cd.next_vertex = v2(p);
     if (m->backstop.id)
         b2s_fixture_destroy(m->backstop);
-    b2sFixtureDef fd = wall_def();
+    b2sFixtureDef fd = wall_def(m);
     m->backstop = b2s_fixture_create_chain(m->shell, &fd, &cd, err, errsz);
     m->backstop_at = at;
     if (!m->backstop.id)
@@ -288,7 +302,7 @@ static int apply_gate(Tubes *m, int j)
         drop(&m->sp_fix[j]);
         changed = true;
     }
-    b2sFixtureDef fd = wall_def();
+    b2sFixtureDef fd = wall_def(m);
     if (want_m && !m->m_fix[j][0].id) {
         if (mouth_distance(m, j) > clear) {
             for (int i = 0; i < 2; i++)
@@ -477,6 +491,9 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
     }
     m->Ms = rb->Ms;
     m->Is = rb->Is;
+    m->mu_core = rb->mu_core;
+    double mu = rb->mc * rb->Ms / (rb->mc + rb->Ms), w1 = liner_w(sim->cfg.dt, 1);
+    m->liner_k = mu * w1 * w1;
     m->air_next = -1;
     m->airp = air_params(rb->p_supply, rb->p_suction, rb->t_rise, rb->tank_V, g);
     air_reset(&m->air, &m->airp);
@@ -502,7 +519,7 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
     m->core = b2s_body_create(m->world, &bd, err, errsz);
     b2sFixtureDef fd = b2s_fixture_default_def();
     fd.density = 1.0;
-    fd.friction = CORE_FRICTION;
+    fd.friction = rb->mu_core;
     fd.filter.category_bits = CAT_CORE;
     fd.filter.mask_bits = CAT_WALL;
     if (!m->core.id || !b2s_fixture_create_circle(m->core, &fd, (b2sVec2){0, 0}, g->rc, err, errsz).id)
@@ -545,15 +562,101 @@ static int recentre(Tubes *m)
     return rc;
 }
 
-static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
+/* How many sub-steps a step needs so that Box2D and the liner hold the core (docs/geometry.md,
+ * "Limits"): the core moves at most SUB_TRAVEL rc against the shell per sub-step (Box2D 2.4 has
+ * no speculative contacts: a thin gate edge is only met while the core overlaps it), and the
+ * liner's sink under the core's load stays below SUB_SINK.  v_est is the relative speed the core
+ * may reach by the end of the step; the load is gravity plus the centripetal acceleration on the
+ * ring, felt through the reduced mass (1 + mc / Ms). */
+static int substeps_needed(const Tubes *m, const Robot *rb, double dt, double v_est)
 {
-    Tubes *m = sim->model_data;
+    const TnGeom *g = &m->geom;
+    double n_travel = v_est * dt / (SUB_TRAVEL * g->rc);
+    double load = (1.0 + rb->mc / rb->Ms) * (rb->g + v_est * v_est / g->r);
+    double w1 = fmin(LINER_WDT / dt, LINER_WMAX);
+    double n_sink = load / (w1 * w1) <= SUB_SINK ? 1.0 : sqrt(load / SUB_SINK) * dt / LINER_WDT;
+    double n = ceil(fmax(1.0, fmax(n_travel, n_sink)));
+    return n > SUB_MAX ? SUB_MAX + 1 : (int)n;
+}
+
+/* The bodies' state at the start of a sub-step (world, SI). */
+typedef struct BodyState {
+    b2sVec2 sp, sv;
+    double sw;
+    b2sVec2 cp, cv;
+    double cw;
+} BodyState;
+
+/* Velocity of the point p of a body at position x moving with v, w (world).  Before and after a
+ * step the same material point has the lever arm of the body's position after it. */
+static b2sVec2 point_velocity(b2sVec2 x, b2sVec2 v, double w, b2sVec2 p)
+{
+    return (b2sVec2){v.x - w * (p.y - x.y), v.y + w * (p.x - x.x)};
+}
+
+/* J a contact's impulses took: friction's work on the mean slip (vx, vy: the relative velocity
+ * of the other body's point, mean of the step's start and end), and in an impact (an approach
+ * faster than Box2D's resting threshold, 1 cm/s at our scale; vn0, vn1 the normal relative
+ * velocity at the start and the end, negative approaching) the normal impulse's work on the mean
+ * normal velocity (restitution 0: about the approach's kinetic energy).  A resting contact's normal
+ * impulse only holds the body up; what Box2D's solver leaves of its velocity is numerical (the
+ * residual). */
+static double impulse_loss(const b2sContactInfo *ci, double vn0, double vn1, double vx, double vy)
+{
+    b2sVec2 nn = ci->normal, tt = {nn.y, -nn.x};
+    double lost = -ci->tangent_impulse * (tt.x * vx + tt.y * vy);
+    if (vn0 < -IMPACT_SPEED)
+        lost -= ci->normal_impulse * 0.5 * (vn0 + vn1);
+    return lost;
+}
+
+/* J Box2D's contacts took in the sub-step that ended now: each contact impulse (normal and
+ * friction) times the mean of the relative velocity of the two points at the contact before and
+ * after the step, for the shell on the floor (its impulses are also summed into *floor_impulse)
+ * and the core on the walls and closed gates.  Restitution is 0: an impact loses the normal part
+ * of the relative motion, and a contact that slips loses its friction's work. */
+static double contact_losses(Tubes *m, const BodyState *b0, double *floor_impulse)
+{
+    b2sContactInfo ci[8];
+    double lost = 0.0;
+    int n = b2s_body_get_contacts(m->floor, ci, 8);
+    m->contact = false;
+    for (int i = 0; i < n && i < 8; i++) {
+        if (ci[i].point_count == 0 || ci[i].other.id != m->shell.id)
+            continue;
+        m->contact = true;
+        *floor_impulse += ci[i].normal_impulse;
+        b2sVec2 p = ci[i].point, nn = ci[i].normal;
+        b2sVec2 v0 = point_velocity(m->sp, b0->sv, b0->sw, p), v1 = point_velocity(m->sp, m->sv, m->sw, p);
+        double vx = 0.5 * (v0.x + v1.x), vy = 0.5 * (v0.y + v1.y);
+        lost += impulse_loss(&ci[i], nn.x * v0.x + nn.y * v0.y, nn.x * v1.x + nn.y * v1.y, vx, vy);
+    }
+    n = b2s_body_get_contacts(m->core, ci, 8);
+    for (int i = 0; i < n && i < 8; i++) {
+        if (ci[i].point_count == 0)
+            continue;
+        b2sVec2 p = ci[i].point, nn = ci[i].normal;
+        /* the shell's point relative to the core's: the impulse pushes the shell along +normal */
+        b2sVec2 s0 = point_velocity(m->sp, b0->sv, b0->sw, p), s1 = point_velocity(m->sp, m->sv, m->sw, p);
+        b2sVec2 c0 = point_velocity(m->cp, b0->cv, b0->cw, p), c1 = point_velocity(m->cp, m->cv, m->cw, p);
+        double vx = 0.5 * (s0.x + s1.x - c0.x - c1.x), vy = 0.5 * (s0.y + s1.y - c0.y - c1.y);
+        lost += impulse_loss(&ci[i], nn.x * (s0.x - c0.x) + nn.y * (s0.y - c0.y),
+                             nn.x * (s1.x - c1.x) + nn.y * (s1.y - c1.y), vx, vy);
+    }
+    return lost;
+}
+
+/* The forces of one sub-step on core and shell (shell frame), what they will do (for the energy
+ * budget) and Box2D's step.  Returns 0 or -1. */
+static int substep(Sim *sim, Tubes *m, double h, int n, double tau, double *floor_impulse)
+{
     const Robot *rb = &sim->robot;
     const TnGeom *g = &m->geom;
     double vrel[2];
     core_local(m, m->loc, vrel);
     m->pos = tn_locate(g, m->loc[0], m->loc[1], m->pos.edge, closed_mouths(m));
-    if (follow_backstop(m, err, errsz) != 0)
+    char ignore[128];
+    if (follow_backstop(m, ignore, sizeof ignore) != 0)
         return -1;
     if (m->pending)
         for (int j = 0; j < TN_NJ; j++)
@@ -574,76 +677,175 @@ static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
     } else {
         tn_edge_point(g, m->pos.edge, 0.0, NULL, t);
     }
-    double f[2];
-    air_force(&m->air, &m->airp, g, m->gate, &m->pos, m->loc, &m->cache, f, &m->f_air_s, &m->air_next);
+    double fa[2], fd[2] = {0.0, 0.0};
+    air_force(&m->air, &m->airp, g, m->gate, &m->pos, m->loc, &m->cache, fa, &m->f_air_s, &m->air_next);
+    /* the column: the applied force's component along the tube (within 2 w of a node the force
+     * aims at the tube ahead, so it is less than the push p A exp(-L / 1 m) there) */
+    m->f_air_applied = fa[0] * t[0] + fa[1] * t[1];
     update_splitter_sides(m);
     /* `torque`: tau about the centre, clockwise for tau > 0 (thesis sense): tau / rho across the
      * radius on the ring; in a spoke the tube takes it (tau / r across the spoke, on its wall) */
     if (tau != 0.0) {
         if (arc && rho > 0.5 * g->r) {
-            f[0] += tau / rho * ur[1];
-            f[1] -= tau / rho * ur[0];
+            fd[0] = tau / rho * ur[1];
+            fd[1] = -tau / rho * ur[0];
         } else {
-            f[0] += tau / g->r * t[1];
-            f[1] -= tau / g->r * t[0];
+            fd[0] = tau / g->r * t[1];
+            fd[1] = -tau / g->r * t[0];
         }
     }
-    /* zeta: the arm rig's viscous torque zeta gamma_dot, as a force along the tube */
+    /* zeta: the arm rig's viscous torque zeta gamma_dot, as a force (zeta / r^2) v_t along the
+     * tube.  Explicit, it diverges once it would take more than the whole relative velocity in a
+     * sub-step (mc below zeta h / (2 r^2), about 4 g at the defaults: the core left the tube and
+     * the energy rose to 80 J).  So it is capped to remove at most half of v_t per sub-step for the
+     * relative motion's effective mass m_t (core, shell and the shell's turn about its centre; the
+     * floor and the core's spin only add mass, so the cap never reverses v_t): unchanged where it
+     * was stable with margin (zeta h / r^2 < m_t / 2: every core above about 16 g at the defaults),
+     * a relaxation within a few sub-steps where the core is so light that the true one is faster
+     * still.  Stable for every value `set` accepts. */
     double v_t = vrel[0] * t[0] + vrel[1] * t[1];
     double cz = rb->zeta / (g->r * g->r);
-    f[0] -= cz * v_t * t[0];
-    f[1] -= cz * v_t * t[1];
+    double lever = m->loc[0] * t[1] - m->loc[1] * t[0];
+    double m_t = 1.0 / (1.0 / rb->mc + 1.0 / rb->Ms + lever * lever / rb->Is);
+    double cz_eff = fmin(cz, ZETA_CAP * m_t / h);
+    double fz[2] = {-cz_eff * v_t * t[0], -cz_eff * v_t * t[1]};
+    /* the shell's viscous torque -zeta theta_dot about its centre, capped in the same way */
+    double zs_eff = fmin(rb->zeta, ZETA_CAP * rb->Is / h);
+    double torque_core = 0.0, torque_shell = -zs_eff * m->sw;
     /* the liner: the smooth outer wall */
-    double torque_core = 0.0, torque_shell = -rb->zeta * m->sw;
-    m->liner_pe = 0.0;
+    double fl[2] = {0.0, 0.0}, f_damp = 0.0, ft = 0.0, slip0 = 0.0, vr0 = 0.0;
     double delta = rho - (g->r + g->c);
+    double mu = rb->mc * rb->Ms / (rb->mc + rb->Ms);
+    double wk = liner_w(h, n), k = mu * wk * wk;
+    m->liner_k = k;
     if (delta > 0.0) {
         /* stiffness and damping for the relative motion of core and shell (reduced mass mu) */
-        double mu = rb->mc * rb->Ms / (rb->mc + rb->Ms);
-        double wk = fmin(LINER_WDT / dt, LINER_WMAX), k = mu * wk * wk, d = 2.0 * LINER_ZETA * mu * wk;
-        double vr = vrel[0] * ur[0] + vrel[1] * ur[1];
-        double fnl = k * delta + d * vr;
-        m->liner_pe = 0.5 * k * delta * delta;
+        double d = 2.0 * rb->liner_damping * mu * wk;
+        vr0 = vrel[0] * ur[0] + vrel[1] * ur[1];
+        double fnl = k * delta + d * vr0;
         if (fnl > 0.0) {
+            f_damp = fnl - k * delta; /* the damper's part (it cannot pull: clamped at 0) */
             double tc[2] = {-ur[1], ur[0]}; /* ccw tangent */
             double vt = vrel[0] * tc[0] + vrel[1] * tc[1];
-            double slip = vt + g->rc * m->cw - (g->r + g->w - rho) * m->sw;
-            /* regularized Coulomb friction: removes half the slip per step, at most mu_c N; the slip's
-             * effective mass counts the ball's spin (I = 2/5 mc rc^2) and the shell */
+            slip0 = vt + g->rc * m->cw - (g->r + g->w - rho) * m->sw;
+            /* regularized Coulomb friction: removes half the slip per sub-step, at most mu_core N; the
+             * slip's effective mass counts the ball's spin (I = 2/5 mc rc^2) and the shell */
             double lw = g->r + g->w;
             double m_eff = 1.0 / (3.5 / rb->mc + 1.0 / rb->Ms + lw * lw / rb->Is);
-            double ct = 0.5 * m_eff / dt, ft = -ct * slip, cap = CORE_FRICTION * fnl;
-            ft = fmin(fmax(ft, -cap), cap);
-            f[0] += -fnl * ur[0] + ft * tc[0];
-            f[1] += -fnl * ur[1] + ft * tc[1];
+            double ct = 0.5 * m_eff / h, cap = rb->mu_core * fnl;
+            ft = fmin(fmax(-ct * slip0, -cap), cap);
+            fl[0] = -fnl * ur[0] + ft * tc[0];
+            fl[1] = -fnl * ur[1] + ft * tc[1];
             torque_core += g->rc * ft;
             torque_shell -= (g->r + g->w - rho) * ft;
+        } else {
+            f_damp = -k * delta; /* clamped: the damper holds the spring off */
         }
     }
     /* rolling resistance: a torque crr N R against the shell's rotation, never reversing it */
+    double tr = 0.0;
     if (rb->crr > 0.0 && m->fn > 0.0) {
         double J = rb->Is + (rb->Ms + rb->mc) * rb->R * rb->R;
-        double tr = fmin(rb->crr * m->fn * rb->R, fabs(m->sw) * J / dt);
+        tr = fmin(rb->crr * m->fn * rb->R, fabs(m->sw) * J / h);
         torque_shell -= m->sw > 0.0 ? tr : -tr;
     }
+    double f[2] = {fa[0] + fd[0] + fz[0] + fl[0], fa[1] + fd[1] + fz[1] + fl[1]};
     double c = cos(m->sa), s = sin(m->sa);
     b2sVec2 fw = {c * f[0] - s * f[1], s * f[0] + c * f[1]};
+    double sw0 = m->sw;
+    BodyState b0 = {m->sp, m->sv, m->sw, m->cp, m->cv, m->cw};
     int rc = b2s_body_apply_force_to_center(m->core, fw, true);
     rc |= b2s_body_apply_torque(m->core, torque_core, true);
     rc |= b2s_body_apply_force(m->shell, (b2sVec2){-fw.x, -fw.y}, m->cp, true);
     rc |= b2s_body_apply_torque(m->shell, torque_shell, true);
-
-    rc |= b2s_world_step(m->world, dt, VEL_ITERS, POS_ITERS);
-    if (rc != 0) {
-        snprintf(err, errsz, "tube model: Box2D step failed");
+    rc |= b2s_world_step(m->world, h, VEL_ITERS, POS_ITERS);
+    if (rc != 0)
         return -1;
-    }
     read_bodies(m);
+
+    /* the energy budget over the sub-step: each force times the mean of the relative velocities
+     * it acts on at the start and the end (exact for Box2D's update of a constant force) */
+    double vrel1[2], loc1[2];
+    core_local(m, loc1, vrel1);
+    double vm[2] = {0.5 * (vrel[0] + vrel1[0]), 0.5 * (vrel[1] + vrel1[1])};
+    double swm = 0.5 * (sw0 + m->sw);
+    double work = (fa[0] + fd[0]) * vm[0] + (fa[1] + fd[1]) * vm[1];
+    double diss_zeta = -(fz[0] * vm[0] + fz[1] * vm[1]) + zs_eff * sw0 * swm;
+    double diss_liner = 0.0;
+    if (delta > 0.0) {
+        double vr1 = vrel1[0] * ur[0] + vrel1[1] * ur[1];
+        diss_liner = f_damp * 0.5 * (vr0 + vr1);
+        if (ft != 0.0) {
+            double tc[2] = {-ur[1], ur[0]};
+            double rho1 = hypot(loc1[0], loc1[1]);
+            double slip1 = vrel1[0] * tc[0] + vrel1[1] * tc[1] + g->rc * m->cw - (g->r + g->w - rho1) * m->sw;
+            diss_liner += -ft * 0.5 * (slip0 + slip1);
+        }
+    }
+    double diss_crr = tr * fabs(swm);
+    sim->work += work * h;
+    sim->dissipated += (diss_zeta + diss_liner + diss_crr) * h;
+    m->diss[TUBES_DISS_ZETA] += diss_zeta * h;
+    m->diss[TUBES_DISS_LINER] += diss_liner * h;
+    m->diss[TUBES_DISS_CRR] += diss_crr * h;
+    double diss_contacts = contact_losses(m, &b0, floor_impulse);
+    m->diss[TUBES_DISS_CONTACTS] += diss_contacts;
+    sim->dissipated += diss_contacts;
+    return 0;
+}
+
+static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
+{
+    Tubes *m = sim->model_data;
+    const Robot *rb = &sim->robot;
+    const TnGeom *g = &m->geom;
+    double vrel[2];
+    core_local(m, m->loc, vrel);
+    /* the speed the core may reach in this step: now, plus what the air (its pressures are held
+     * over the step) and the drive can add; viscous friction that acts in full at the sub-step
+     * chosen holds it below the terminal speed (f + mc g) / (zeta / r^2) */
+    double f_max = 0.0;
+    for (int i = 0; i < TN_NJ; i++)
+        f_max += fabs(m->air.p[i]);
+    f_max = f_max * m->airp.bore + 2.0 * fabs(tau) / g->r;
+    double v0 = hypot(vrel[0], vrel[1]), v_est = v0 + (f_max / rb->mc + rb->g) * dt;
+    double cz = rb->zeta / (g->r * g->r), rho = hypot(m->loc[0], m->loc[1]);
+    double m_t = 1.0 / (1.0 / rb->mc + 1.0 / rb->Ms + rho * rho / rb->Is);
+    double v_fr = cz > 0.0 ? fmax(v0, (f_max + rb->mc * rb->g) / cz) : INFINITY;
+    int n = substeps_needed(m, rb, dt, fmin(v_est, v_fr));
+    while (n <= SUB_MAX) {
+        double v_n = cz <= ZETA_CAP * m_t * n / dt ? fmin(v_est, v_fr) : v_est;
+        int need = substeps_needed(m, rb, dt, v_n);
+        if (need <= n)
+            break;
+        n = need < n + 1 ? n + 1 : need;
+    }
+    if (n > SUB_MAX) {
+        double h = dt / SUB_MAX, w = LINER_WDT / h;
+        double sink = (1.0 + rb->mc / rb->Ms) * rb->g / (w * w);
+        if (sink > SUB_SINK)
+            snprintf(err, errsz,
+                     "t = %.6g s: a core of mc = %g kg in a shell of Ms = %g kg sinks %.2g mm into the outer wall's "
+                     "liner under its weight even at %d sub-steps (the tube model holds %.2g mm); set a smaller "
+                     "dt or a less extreme mass ratio",
+                     sim->t, rb->mc, rb->Ms, 1e3 * sink, SUB_MAX, 1e3 * SUB_SINK);
+        else
+            snprintf(err, errsz,
+                     "t = %.6g s: the core may reach %.3g m/s against its tube in one step, more than the tube "
+                     "model holds at dt = %g s (%d sub-steps of rc/4 each); set a smaller dt, or less pressure "
+                     "or a heavier core",
+                     sim->t, v_est, dt, SUB_MAX);
+        return SIM_MODEL_INVALID;
+    }
+    m->substeps = n;
+    double h = dt / n, impulse = 0.0;
+    for (int i = 0; i < n; i++)
+        if (substep(sim, m, h, n, tau, &impulse) != 0) {
+            snprintf(err, errsz, "tube model: Box2D step failed");
+            return -1;
+        }
     write_q(sim, m);
-    b2sContactInfo ci;
-    int n = b2s_body_get_contacts(m->floor, &ci, 1);
-    m->contact = n > 0 && ci.point_count > 0;
-    m->fn = m->contact ? ci.normal_impulse / dt : 0.0;
+    m->fn = impulse / dt;
     m->pos = tn_locate(g, m->loc[0], m->loc[1], m->pos.edge, closed_mouths(m));
     sensors_update_rings(&m->sens, g, &m->pos);
     double v[2] = {m->sv.x, m->sv.y};
@@ -655,14 +857,21 @@ static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
     }
     for (int i = 0; i < PL_N; i++) {
         if (!isfinite(sim->q[i]) || !isfinite(m->cp.x) || !isfinite(m->cp.y)) {
-            snprintf(err, errsz, "the tube model diverged at t = %g s (try a smaller dt)", sim->t);
-            return -1;
+            snprintf(err, errsz, "t = %.6g s: the tube model's state is no longer finite (try a smaller dt)", sim->t);
+            return SIM_MODEL_INVALID;
         }
     }
     return 0;
 }
 
 /* ---- telemetry ---------------------------------------------------------------------------- */
+
+/* J in the liner's spring now. */
+static double liner_energy(const Tubes *m)
+{
+    double delta = hypot(m->loc[0], m->loc[1]) - (m->geom.r + m->geom.c);
+    return delta > 0.0 ? 0.5 * m->liner_k * delta * delta : 0.0;
+}
 
 static void tubes_fill(const Sim *sim, TmSample *s)
 {
@@ -676,7 +885,7 @@ static void tubes_fill(const Sim *sim, TmSample *s)
     double ke = 0.5 * rb->Ms * (m->sv.x * m->sv.x + m->sv.y * m->sv.y) + 0.5 * rb->Is * m->sw * m->sw +
                 0.5 * rb->mc * (m->cv.x * m->cv.x + m->cv.y * m->cv.y) +
                 0.5 * 0.4 * rb->mc * m->geom.rc * m->geom.rc * m->cw * m->cw;
-    double pe = rb->Ms * rb->g * (m->sp.y - rb->R) + rb->mc * rb->g * (m->cp.y - rb->R) + m->liner_pe;
+    double pe = rb->Ms * rb->g * (m->sp.y - rb->R) + rb->mc * rb->g * (m->cp.y - rb->R) + liner_energy(m);
     s->v[TM_ENERGY] = ke + pe;
     s->v[TM_CORE_SX] = m->loc[0];
     s->v[TM_CORE_SY] = m->loc[1];
@@ -692,7 +901,7 @@ static void tubes_fill(const Sim *sim, TmSample *s)
     }
     s->v[TM_GPEND] = m->pending;
     s->v[TM_PTANK] = m->air.p_tank;
-    s->v[TM_F_AIR] = m->f_air_s;
+    s->v[TM_F_AIR] = m->f_air_applied;
     s->v[TM_IMU_ATT] = m->sens.att;
     s->v[TM_IMU_RATE] = m->sens.rate;
     s->v[TM_IMU_AX] = m->sens.acc[0];
@@ -788,6 +997,14 @@ double tubes_wall_gap(const Sim *sim)
     return gap;
 }
 
+int tubes_dissipation(const Sim *sim, double out[TUBES_DISS_N])
+{
+    if (!tubes_active(sim))
+        return -1;
+    memcpy(out, ((const Tubes *)sim->model_data)->diss, sizeof(double) * TUBES_DISS_N);
+    return 0;
+}
+
 double tubes_box2d_seconds(const Sim *sim)
 {
     b2sProfile prof;
@@ -830,6 +1047,7 @@ int tubes_place_core(Sim *sim, double x, double y, double vx, double vy, char *e
         return -1;
     release_overlapped(m);
     sensors_update_rings(&m->sens, &m->geom, &m->pos);
+    watch_rebase(&sim->watch); /* moved by hand: the energy is measured anew */
     return 0;
 }
 

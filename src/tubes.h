@@ -47,4 +47,15 @@ int tubes_shell_velocity(const Sim *sim, double v[2], double *omega);
 /// shell frame), for tests and demos.  The shell is left where it is.  Returns 0 or -1.
 int tubes_place_core(Sim *sim, double x, double y, double vx, double vy, char *err, size_t errsz);
 
+/// The dissipative terms of the tube model (docs/geometry.md, "Energy budget"), each with its
+/// setting: viscous `zeta` (the core along its tube and the shell's turn), the outer wall's liner
+/// (its Coulomb friction `mu_core` and damping ratio `liner_damping`), rolling resistance `crr`,
+/// and Box2D's contacts (restitution 0: impacts on the walls, gates and floor; friction `mu_core`
+/// on the walls, 1.0 on the floor, which takes nothing while the shell rolls).
+typedef enum { TUBES_DISS_ZETA, TUBES_DISS_LINER, TUBES_DISS_CRR, TUBES_DISS_CONTACTS, TUBES_DISS_N } TubesDissTerm;
+
+/// J each term took since the model was built (the column `dissipated` is their sum since the
+/// last reset).  Returns 0, or -1 when the tube model does not run.
+int tubes_dissipation(const Sim *sim, double out[TUBES_DISS_N]);
+
 #endif

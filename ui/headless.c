@@ -76,7 +76,8 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
             drain_warnings(&sim, &in);
             if (a == ADV_ERROR) {
                 fprintf(stderr, "%s\n", in.err);
-                status = 2;
+                /* the watchdog stopped a well-formed run: its result failed, as an expect does */
+                status = sim.watch.stopped ? 1 : 2;
             } else if (a == ADV_INTERRUPTED) {
                 char where[600];
                 interp_where(&in, where, sizeof where);
