@@ -209,6 +209,16 @@ else fail "a 1x1 terminal, then back to 100x30: it redraws, the line typed at 1x
 typeline 'reset all'
 typeline 'pause off'
 
+# the watchdog: a state the model cannot hold stops the clock with the message (issue 11.1)
+typeline 'model tubes'
+typeline 'set Ms 0.01'
+typeline 'set mc 1000'
+if wait_for "$S" 'sinks 0.3 mm into the outer wall' 5 && wait_for "$S" 'paused after the error' 2; then
+    pass "watchdog: a core the tube model cannot hold pauses the dashboard with the reason"
+else fail "watchdog: a core the tube model cannot hold pauses the dashboard with the reason" "$(screen "$S")"; fi
+typeline 'reset all'
+typeline 'pause off'
+
 # play: each scenario macro ends in the same state as --headless
 macros=$(ls scripts/*.rr 2>/dev/null)
 if [ -z "$macros" ]; then
