@@ -44,13 +44,17 @@ static TmSample sample(const Sim *sim)
 static void port(Sim *sim, const char *p, const char *md)
 {
     char err[256];
-    must(tubes_port_command(sim, p, md, err, sizeof err), "port", err);
+    TnPort mode;
+    assert_int_equal(tn_port_mode_parse(md, &mode), 0);
+    must(sim_set_port(sim, tn_port_parse(p), mode, err, sizeof err), "port", err);
 }
 
 static void gate(Sim *sim, const char *g, const char *f)
 {
     char err[256];
-    must(tubes_gate_command(sim, g, f, err, sizeof err), "gate", err);
+    TnGate fn;
+    assert_int_equal(tn_gate_fn_parse(f, &fn), 0);
+    must(sim_set_gate(sim, tn_gate_parse(g), fn, err, sizeof err), "gate", err);
 }
 
 /* Steps for `seconds`; returns the status of the first step that was not SIM_OK (err says why). */
