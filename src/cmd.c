@@ -12,6 +12,7 @@
 #include "outfile.h"
 #include "script.h"
 #include "tubes.h"
+#include "follow.h"
 
 /* ---- helpers ---------------------------------------------------------------------------- */
 
@@ -230,7 +231,7 @@ static bool changes_sim(const Command *c, int argc, char **argv)
         return argc >= 3;
     if (argc == 1)
         return strcmp(c->name, "reset") == 0;
-    return !(strcmp(c->name, "gait") == 0 && strcmp(argv[1], "explain") == 0);
+    return !(strcmp(c->name, "gait") == 0 && (strcmp(argv[1], "explain") == 0 || strcmp(argv[1], "trace") == 0));
 }
 
 /* The handlers a front end registered, by row index (cmd_register). */
@@ -369,6 +370,8 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
 {
     char text[CMD_MAX_LINE + 1], why[600];
     bool wait_until = strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0;
+    bool pause_when = strcmp(c->name, "pause") == 0 && argc > 2 && strcmp(argv[1], "when") == 0 &&
+                      !(argc == 3 && strcmp(argv[2], "off") == 0);
     if (strcmp(c->name, "echo") == 0) {
         char out[1];
         return join_whole(text, sizeof text, argv + 1, argc - 1, "echo", err, errsz) != 0 ||
@@ -376,9 +379,9 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
                    ? -1
                    : 0;
     }
-    if (strcmp(c->name, "expect") != 0 && !wait_until)
+    if (strcmp(c->name, "expect") != 0 && !wait_until && !pause_when)
         return 0;
-    int first = wait_until ? 2 : 1, last = wait_until ? cmd_wait_expr_end(argc, argv) : argc;
+    int first = wait_until || pause_when ? 2 : 1, last = wait_until ? cmd_wait_expr_end(argc, argv) : argc;
     if (join_whole(text, sizeof text, argv + first, last - first, c->name, err, errsz) != 0)
         return -1;
     if (expr_check(text, why, sizeof why) != 0) {
@@ -813,6 +816,8 @@ static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
             cmd_printf(ctx, OUT_INFO, "%s", line);
         return CMD_OK;
     }
+    if (strcmp(argv[1], "trace") == 0)
+        return follow_trace_command(ctx, argc, argv);
     if (strcmp(argv[1], "explain") == 0) {
         if (argc != 3)
             return cmd_fail(ctx, "usage: gait explain NAME");
@@ -1063,8 +1068,30 @@ static CmdStatus do_play(CmdCtx *ctx, int argc, char **argv)
     return CMD_OK;
 }
 
+/* step gait [timeout S]: runs to the next state change of the running gait and prints it */
+CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv)
+{
+    double timeout = 60.0;
+    if (argc != 2 && !(argc == 4 && strcmp(argv[2], "timeout") == 0))
+        return cmd_fail(ctx, "usage: step gait [timeout S]");
+    if (argc == 4 && cmd_number(ctx, "step gait timeout", argv[3], &timeout) != 0)
+        return CMD_BAD_INPUT;
+    if (!(timeout > 0.0 && timeout <= ctx->max_run_s))
+        return cmd_fail(ctx, "step gait: timeout must be in (0, %g] s", ctx->max_run_s);
+    if (!ctx->follow)
+        return cmd_fail(ctx, "step gait: not available here");
+    if (follow_arm_gait(ctx->follow, ctx, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    ctx->advance = (CmdAdvance){.seconds = timeout, .gait = true};
+    return CMD_ADVANCE;
+}
+
 static CmdStatus do_step(CmdCtx *ctx, int argc, char **argv)
 {
+    if (argc >= 2 && strcmp(argv[1], "gait") == 0)
+        return cmd_step_gait(ctx, argc, argv);
+    if (argc > 2)
+        return cmd_fail(ctx, "usage: step [N | gait [timeout S]]");
     double n = 1.0;
     if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
         return CMD_BAD_INPUT;
@@ -1079,6 +1106,17 @@ static CmdStatus do_record(CmdCtx *ctx, int argc, char **argv)
     (void)argc;
     (void)argv;
     return cmd_fail(ctx, "record: only the dashboard records (it writes what is typed and keyed there)");
+}
+
+/* pause: headless, only `pause when` does something (the dashboard registers its own, which hands
+ * `when` here too) */
+static CmdStatus do_pause(CmdCtx *ctx, int argc, char **argv)
+{
+    if (argc >= 2 && strcmp(argv[1], "when") == 0)
+        return follow_pause_when(ctx, argc, argv);
+    if (argc > 2 || (argc == 2 && strcmp(argv[1], "on") != 0 && strcmp(argv[1], "off") != 0))
+        return cmd_fail(ctx, "usage: pause [on|off] | pause when EXPR | pause when off");
+    return CMD_OK;
 }
 
 static CmdStatus do_ui(CmdCtx *ctx, int argc, char **argv)
@@ -1118,13 +1156,15 @@ const Command cmd_table[] = {
      "  O off, S suction, I injection, T injection/suction through the tank; pressures follow with the\n"
      "  time constant t_rise (parameters p_supply, p_suction, t_rise, tank_V)",
      do_gate, CMD_F_STATE},
-    {"gait", "[NAME [cycles N] [speed S] [push P] | stop | explain NAME]", 0, 7,
+    {"gait", "[NAME [cycles N] [speed S] [push P] | stop | explain NAME | trace on|off]", 0, 7,
      "run a gait (model tubes); alone: what runs now",
      "  gaits: forward reverse (closed loop, Table 2.2), forward-timed (open loop, the Adams run),\n"
      "         circulate (the normal method), jump, stop\n"
      "  turning (the 3D model, docs/gaits.md \"Turning gaits\"): turn-left|turn-right [radius R],\n"
      "         heading DEG (closed loop on the IMU), angular DEG [push KPA], slide-left|slide-right\n"
      "  cycles N   stop after N cycles        speed S   trim the push to hold |theta_dot| at S, rad/s\n"
+     "  gait trace on|off   print each state change: time, step and Table 2.2 mode left and entered, and\n"
+     "             the event that ended it (the sensor that lit, a timeout); `gait trace` shows the setting\n"
      "  push P     the pushing ports' level, a valve duty in (0, 1] of p_supply / p_suction (default 1)\n"
      "  gait explain NAME   the algorithm, its states (what each sets, when it ends) and Table 2.2.\n"
      "  See docs/gaits.md.",
@@ -1172,9 +1212,21 @@ const Command cmd_table[] = {
      CMD_F_FILES | CMD_F_UI},
     {"speed", "[SCALE|up|down]", 0, 1, "the dashboard's time scale, 1/64 to 64 (1 = real time)", NULL, do_ui,
      CMD_F_UI},
-    {"pause", "[on|off]", 0, 1, "pause or resume the dashboard's clock (and a macro playing)", NULL, do_ui,
-     CMD_F_UI},
-    {"step", "[N]", 0, 1, "N physics steps (the dashboard pauses first); headless: run N steps", NULL, do_step, 0},
+    {"pause", "[on|off] | when EXPR | when off", 0, -1,
+     "pause or resume the dashboard's clock (and a macro playing); a breakpoint",
+     "  pause when EXPR   a breakpoint: the dashboard pauses when EXPR becomes true and says which fired;\n"
+     "                    headless, the run stops there with that message (exit 0).  Checked every step.\n"
+     "                    example: pause when gait_step == 4 and s_p3 == 1\n"
+     "  pause when        list the breakpoints      pause when off   clear them\n"
+     "  headless, pause / pause on|off do nothing: a lesson's pauses only stop the dashboard",
+     do_pause, CMD_F_UI},
+    {"step", "[N | gait [timeout S]]", 0, 3, "N physics steps, or to the next gait state change (the dashboard pauses)",
+     "  step N            N physics steps (the dashboard pauses first); headless: runs N steps\n"
+     "  step gait         runs until the running gait (planar or turning) changes state, prints the change\n"
+     "                    (as the trace does) and pauses the dashboard; headless it goes on with the next\n"
+     "                    line.  No change within the timeout (default 60 s) counts as a failed expect.\n"
+     "                    Key: g",
+     do_step, 0},
     {"bind", "KEY [COMMAND...]", 1, -1, "the dashboard: bind KEY to a command line ('-' unbinds), or show it",
      "  KEY: a character, ^X, Up Down Left Right Space Tab Enter Esc Backspace Del Ins Home End PgUp PgDn F1..F12",
      do_ui, CMD_F_UI},

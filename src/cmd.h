@@ -25,12 +25,14 @@ typedef enum OutKind { OUT_INFO, OUT_ERROR } OutKind;
 
 typedef struct Interp Interp;
 typedef struct CmdCtx CmdCtx;
+typedef struct Follow Follow;
 
 /// A request for simulated time to pass, filled by `run` and `wait`.
 typedef struct CmdAdvance {
     double seconds;     ///< how long, s (with `until`: the timeout)
     bool until;         ///< stop early when `cond` holds
     char cond[CMD_MAX_LINE + 1]; ///< the condition, an expression (whole: never cut)
+    bool gait;          ///< `step gait`: stop at the next gait state change (ctx->follow armed)
 } CmdAdvance;
 
 struct CmdCtx {
@@ -39,6 +41,8 @@ struct CmdCtx {
     /// Where output goes: stdout/stderr headless, the message area in the dashboard.
     void (*print)(void *user, OutKind kind, const char *text);
     void *print_user;
+    /// Breakpoints, `step gait` and the gait trace (follow.h), checked after every step; NULL: none.
+    Follow *follow;
     /// Handed to the handlers a front end registered (cmd_register): the dashboard's Ui.
     void *ui_user;
     char err[1024];        ///< the message of the last CMD_BAD_INPUT / CMD_EXPECT_FAILED
@@ -129,6 +133,10 @@ int cmd_edit_distance(const char *a, const char *b);
 
 /// Parses a finite number; on error fills ctx->err naming WHAT.  Returns 0 or -1.
 int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out);
+
+/// `step gait [timeout S]` (argv[0] "step"): arms ctx->follow and asks for time to pass until the next
+/// gait state change (CMD_ADVANCE), or fails when no gait runs.  The dashboard's `step` calls it too.
+CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv);
 
 /// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
 /// The start of a session: loads CONFIG (or NULL), then applies each "NAME=VALUE" of SETS as

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "drive.h"
+#include "air.h"
 
 /* Gate functions and port modes in the tables (tubenet.h's TnGate / TnPort values). */
 enum { K = 0, I = 1, II = 2, III = 3 };          /* gates: K keeps what is set */
@@ -19,6 +20,13 @@ enum { KP = -1, PO = 0, PS = 1, PI = 2, PT = 3 }; /* ports: KP keeps */
 /* `speed S`: the push trim's gains (duty per rad/s of error; per rad/s s) */
 #define GAIT_TRIM_KP 0.4
 #define GAIT_TRIM_KI 0.4
+/* A step of forward/reverse trimmed to `speed S` may take this many times the quarter turn at S */
+#define GAIT_SLOW_MARGIN 2.5
+/* rad/s: below this rolling rate the port the core reaches injects only once the core has left its ring */
+#define GAIT_HOLD_BELOW 1.0
+/* rad: the lead the push cap holds the core at (push_cap); 1.1 - 1.57 all hold, 1.45 loses nothing
+ * at 6 and 8 kPa */
+#define GAIT_LEAD_CAP 1.45
 
 const char gait_mode_letters[] = "abcde";
 
@@ -260,6 +268,8 @@ typedef struct GaitRun {
     bool pwm_on;              ///< the pushing ports are on this step
     double lead_cap;          ///< forward/reverse: the duty the lead governor allows (0..1)
     double lead;              ///< rad, the core's lead ahead of the downward vertical at the last ring
+    int held_port;            ///< forward/reverse: the port (table index) the core has just reached,
+                              ///< held off until its ring reads 0, or -1
     unsigned rings;           ///< the ring bits at the last tick (J1..J4, then P1..P4)
     double t_start;           ///< s, sim time the gait began
     bool passed;              ///< jump spin-up: the junction ahead's ring has read 1 in this state
@@ -267,6 +277,7 @@ typedef struct GaitRun {
     double vz, hz, hz_max;    ///< jump: the IMU's dead reckoning of the shell's rise: m/s, m, m
     double jump_h, jump_t;
     char last[256];
+    char why[128];            ///< what ended the last state (the trace, step gait)
 } GaitRun;
 
 static const int mirror_gate[GAIT_NJ] = {0, 3, 2, 1};
@@ -275,6 +286,28 @@ static const int mirror_port[GAIT_NJ] = {3, 2, 1, 0};
 GaitRun *gait_run_new(void)
 {
     return calloc(1, sizeof(GaitRun));
+}
+
+/* The push of a pushing mode with full valves, N: the port behind injecting p_supply and the one
+ * ahead sucking p_suction, each through a quarter ring's half (air.h: p A exp(-L / AIR_ATT_LEN)),
+ * the core midway between them. */
+static double mode_push(const Robot *rb)
+{
+    double bore = M_PI * rb->rc * rb->rc, half = 0.25 * M_PI * rb->r;
+    return bore * (rb->p_supply + rb->p_suction) * exp(-half / AIR_ATT_LEN);
+}
+
+/* Why the push must be capped (forward, reverse).  The air holds the core at its lead L against
+ * its weight and zeta's drag on it, F = mc g sin L + zeta w / r (the core runs round the shell at
+ * the rolling rate w); in steady rolling the weight's moment drives the ball against zeta, mc g r
+ * sin L = zeta w, so F = 2 mc g sin L there.  No lead balances a push above mc g + zeta w / r: the
+ * core is carried over the top, behind the contact point, and the ball slows, stalls and rolls back
+ * (at 16 kPa 0.45 rad/s mean, at 20 kPa -0.15).  So the duty is capped at the push that holds the
+ * core at GAIT_LEAD_CAP at the rate the IMU reads: from rest mc g sin L, rising as the ball speeds up. */
+static double push_cap(const Robot *rb, double rate)
+{
+    double hold = rb->mc * rb->g * sin(GAIT_LEAD_CAP) + rb->zeta * fabs(rate) / rb->r, full = mode_push(rb);
+    return full > hold ? hold / full : 1.0;
 }
 
 void gait_run_free(GaitRun *r)
@@ -297,7 +330,7 @@ static void apply_state(Sim *sim, GaitRun *r, bool coast)
         if (st->gate[j] != K)
             sim_set_gate(sim, gj, (TnGate)st->gate[j], err, sizeof err);
         if (st->port[j] != KP)
-            sim_set_port(sim, pj, (TnPort)(coast ? PO : st->port[j]), err, sizeof err);
+            sim_set_port(sim, pj, (TnPort)(coast || j == r->held_port ? PO : st->port[j]), err, sizeof err);
     }
     r->model_gen = sim->model_gen;
 }
@@ -310,7 +343,7 @@ static void apply_ports(Sim *sim, GaitRun *r, bool off)
     for (int j = 0; j < GAIT_NJ; j++) {
         int pj = r->def->mirror ? mirror_port[j] : j;
         if (st->port[j] != KP && st->port[j] != PO)
-            sim_set_port(sim, pj, (TnPort)(off ? PO : st->port[j]), err, sizeof err);
+            sim_set_port(sim, pj, (TnPort)(off || j == r->held_port ? PO : st->port[j]), err, sizeof err);
     }
 }
 
@@ -322,7 +355,23 @@ static void enter(Sim *sim, GaitRun *r, int state)
     r->passed = false;
     r->t_cond = -1.0;
     r->coasting = false;
+    r->held_port = -1;
     apply_state(sim, r, false);
+}
+
+/* Forward, reverse: the state after the core reached port `arrived` injects there.  The core is in
+ * the port's ring, maybe not yet past the port: a slow core pushed there falls back behind the port,
+ * whose injection then pushes it back against the gate closed behind it (at speed 0.42 the ball
+ * stalled so and rolled back).  So below GAIT_HOLD_BELOW that port stays off, the suction ahead
+ * drawing the core on, until its ring reads 0: the core has left it forwards. */
+static void enter_after_port(Sim *sim, GaitRun *r, int state, int arrived, double rate)
+{
+    enter(sim, r, state);
+    if (r->def->states == forward_states && arrived >= 0 && r->def->states[state].port[arrived] == PI &&
+        fabs(rate) < GAIT_HOLD_BELOW) {
+        r->held_port = arrived;
+        apply_state(sim, r, false);
+    }
 }
 
 static void finish(Sim *sim, GaitRun *r, const char *why)
@@ -337,6 +386,27 @@ static bool sensor(const GaitRun *r, const SensorView *v, GaitExit x, int arg)
     if (x == GX_PORT)
         return v->port[r->def->mirror ? mirror_port[arg] : arg];
     return v->junction[r->def->mirror ? mirror_gate[arg] : arg];
+}
+
+static const char *exit_text(const GaitState *st, bool mirror, char *buf, size_t bufsz);
+
+/* What ended state st: its exit condition as it held ("the ring at P2 reads 1"), or its timeout
+ * after timed_out s (0: it did not time out). */
+static void set_why(GaitRun *r, const GaitState *st, double timed_out)
+{
+    char buf[96];
+    if (timed_out) {
+        snprintf(r->why, sizeof r->why, "timeout after %g s (it waited %s)", timed_out,
+                 exit_text(st, r->def->mirror, buf, sizeof buf));
+        return;
+    }
+    const char *x = exit_text(st, r->def->mirror, buf, sizeof buf);
+    if (strncmp(x, "until ", 6) == 0)
+        x += 6;
+    if (st->exit == GX_TIME)
+        snprintf(r->why, sizeof r->why, "its time, %g s", st->val);
+    else
+        snprintf(r->why, sizeof r->why, "%s", x);
 }
 
 /* Does the state's exit condition hold now?  Reads only the sensors (and the clock). */
@@ -458,8 +528,10 @@ void gait_tick(GaitRun *r, Sim *sim)
     const GaitState *st = &r->def->states[r->state];
     if (r->def->states == forward_states)
         lead_governor(r, &v);
-    if (r->def->states == jump_states && jump_throw(sim, r, &v))
+    if (r->def->states == jump_states && jump_throw(sim, r, &v)) {
+        snprintf(r->why, sizeof r->why, "the junction ahead of the core came into the throw window (gravity sensor)");
         return;
+    }
     if (st->exit == GX_AIRBORNE || st->exit == GX_LANDED) {
         /* dead reckoning on the IMU: the vertical acceleration is the specific force against
          * gravity's direction (the gravity sensor) less g, integrated twice from the throw; the
@@ -478,14 +550,20 @@ void gait_tick(GaitRun *r, Sim *sim)
      * modulator at the physics step; the ports' pressures follow with t_rise (30 ms), so the core
      * feels duty * p_supply (and duty * p_suction) with a ripple of about dt / t_rise.  With
      * `speed S` a PI trim on the IMU rate (low-passed over 0.5 s) sets the duty. */
+    bool fwd = r->def->states == forward_states;
+    double cap = fwd ? fmin(r->lead_cap, push_cap(&sim->robot, v.rate)) : 1.0;
+    if (r->held_port >= 0 && !sensor(r, &v, GX_PORT, r->held_port)) { /* the core has left the ring */
+        r->held_port = -1;
+        apply_ports(sim, r, r->coasting && !r->pwm_on);
+    }
     if (r->opt.speed > 0.0) {
         double dt = sim->cfg.dt, e;
         r->rate_f += (fabs(v.rate) - r->rate_f) * fmin(1.0, dt / 0.5);
         e = r->opt.speed - r->rate_f;
-        r->trim_i = fmin(1.0, fmax(0.0, r->trim_i + GAIT_TRIM_KI * e * dt));
+        r->trim_i = fmin(cap, fmax(0.0, r->trim_i + GAIT_TRIM_KI * e * dt)); /* no wind-up above the cap */
         r->duty = fmin(1.0, fmax(0.0, r->trim_i + GAIT_TRIM_KP * e));
     }
-    double duty = fmin(r->duty, r->lead_cap);
+    double duty = fmin(r->duty, cap);
     if (st->coast && duty < 1.0) {
         r->pwm_acc += duty;
         bool on = r->pwm_acc >= 1.0;
@@ -502,6 +580,7 @@ void gait_tick(GaitRun *r, Sim *sim)
         apply_ports(sim, r, false);
     }
     if (exit_holds(sim, r, &v)) {
+        set_why(r, st, 0.0);
         if (st->cycle_end) {
             r->cycles++;
             r->retries = 0;
@@ -526,14 +605,19 @@ void gait_tick(GaitRun *r, Sim *sim)
             finish(sim, r, why);
             return;
         }
-        enter(sim, r, st->next);
+        enter_after_port(sim, r, st->next, st->exit == GX_PORT ? st->arg : -1, v.rate);
         return;
     }
-    if (st->timeout > 0.0 && sim->t - r->t_enter >= st->timeout - 1e-9) {
+    /* trimmed to a low speed, a step takes a quarter turn at that speed: its timeout grows to fit */
+    double timeout = st->timeout;
+    if (fwd && st->coast && r->opt.speed > 0.0)
+        timeout = fmax(timeout, GAIT_SLOW_MARGIN * 0.5 * M_PI / r->opt.speed);
+    if (timeout > 0.0 && sim->t - r->t_enter >= timeout - 1e-9) {
+        set_why(r, st, timeout);
         if (st->on_timeout == GAIT_DONE) {
             char why[256];
             snprintf(why, sizeof why, "gait %s: %s did not end within %g s; gait ended", r->def->name, st->name,
-                     st->timeout);
+                     timeout);
             finish(sim, r, why);
         } else if (st->on_timeout == GAIT_RETRY) {
             r->retries++;
@@ -542,7 +626,7 @@ void gait_tick(GaitRun *r, Sim *sim)
                 snprintf(why, sizeof why,
                          "gait %s: gave up: %s did not reach its sensor within %g s, %d times in a row (weak push "
                          "or too much friction); ports off",
-                         r->def->name, st->name, st->timeout, r->retries);
+                         r->def->name, st->name, timeout, r->retries);
                 const GaitDef *stop = gait_find("stop");
                 r->def = stop;
                 r->opt = (GaitOptions){0};
@@ -585,6 +669,12 @@ int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, c
     r->cycles = r->retries = 0;
     r->duty = r->opt.push > 0.0 ? r->opt.push : 1.0;
     r->trim_i = r->duty;
+    r->held_port = -1;
+    if (r->opt.speed > 0.0 && d->states == forward_states) {
+        /* the trim starts where the steady state needs it: F = 2 zeta S / r (push_cap's balance) */
+        double need = 2.0 * sim->robot.zeta * r->opt.speed / sim->robot.r / mode_push(&sim->robot);
+        r->trim_i = fmin(r->duty, fmax(0.02, need));
+    }
     r->rate_f = 0.0;
     r->pwm_acc = 0.0;
     r->pwm_on = true;
@@ -597,6 +687,7 @@ int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, c
     r->vz = r->hz = r->hz_max = 0.0;
     r->jump_h = r->jump_t = 0.0;
     r->last[0] = '\0';
+    snprintf(r->why, sizeof r->why, "gait %s started", name);
     enter(sim, r, 0);
     return 0;
 }
@@ -653,10 +744,11 @@ void gait_cancel(GaitRun *r)
 void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st)
 {
     memset(st, 0, sizeof *st);
-    st->last = "";
+    st->last = st->why = "";
     if (!r)
         return;
     st->last = r->last;
+    st->why = r->why;
     st->jump_h = r->jump_h;
     st->jump_t = r->jump_t;
     if (!r->def)

@@ -129,6 +129,7 @@ typedef struct GaitStatus {
     /// m; and the time it was off the floor, s
     double jump_h, jump_t;
     const char *last;   ///< the last message (gave up, finished), or ""
+    const char *why;    ///< what ended the state before this one ("the ring at P2 read 1", a timeout), or ""
 } GaitStatus;
 
 /// What r runs now (r may be NULL: none).

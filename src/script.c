@@ -9,6 +9,7 @@
 
 #include "expr.h"
 #include "infile.h"
+#include "follow.h"
 
 /* ---- lexer ------------------------------------------------------------------------------ */
 
@@ -648,10 +649,28 @@ AdvanceStatus interp_advance(Interp *in, double budget_s)
             return ADV_ERROR;
         }
         in->adv_left -= dt;
+        if (ctx->follow && follow_active(ctx->follow)) {
+            FollowHit h = follow_after_step(ctx->follow, ctx);
+            if (h == FOLLOW_GAIT && ctx->advance.gait) { /* the front end says what changed */
+                in->adv_pending = false;
+                return ADV_DONE;
+            }
+            if (h == FOLLOW_BREAK)
+                return ADV_BREAK;
+        }
     }
     if (allow < want)
         return ADV_MORE;
     in->adv_pending = false;
+    if (ctx->advance.gait) {
+        char where[600];
+        interp_where(in, where, sizeof where);
+        if (ctx->follow)
+            ctx->follow->gait_armed = false;
+        in->expect_failures++;
+        cmd_printf(ctx, OUT_ERROR, "%s: step gait: no gait state change in %g s (t = %.6g s)", where,
+                   ctx->advance.seconds, sim->t);
+    }
     if (ctx->advance.until) {
         ExprResult r;
         if (expr_eval(ctx->advance.cond, sim, &r, why, sizeof why) != 0) {

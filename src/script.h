@@ -109,7 +109,8 @@ typedef enum AdvanceStatus {
     ADV_DONE = 0,        ///< the pending run/wait is over: call interp_resume
     ADV_MORE = 1,        ///< budget used up, more to go
     ADV_ERROR = -1,      ///< the model failed: interp->err holds "FILE:LINE: message"
-    ADV_INTERRUPTED = -2 ///< sim->interrupt was raised
+    ADV_INTERRUPTED = -2, ///< sim->interrupt was raised
+    ADV_BREAK = 2        ///< a `pause when` breakpoint fired (ctx->follow->msg); the run/wait is still pending
 } AdvanceStatus;
 
 /// Carries out the pending run/wait for at most `budget_s` simulated seconds (headless: all of

@@ -95,7 +95,7 @@ start() {
     cat > "$d/run.sh" <<EOS
 cd '$TOP'
 stty -g > '$d/stty.before'
-env XDG_STATE_HOME='$T/state' LANG=C.UTF-8 LC_ALL=C.UTF-8 $* sh -c 'echo \$\$ > "\$1"; exec "\$2"' sh '$d/pid' '$BIN' 2> '$d/stderr'
+env XDG_STATE_HOME='$T/state' LANG=C.UTF-8 LC_ALL=C.UTF-8 $* sh -c 'echo \$\$ > "\$1"; shift; exec "\$@"' sh '$d/pid' '$BIN' ${START_ARGS:-} 2> '$d/stderr'
 echo \$? > '$d/rc'
 stty -g > '$d/stty.after'
 exec sleep 120
@@ -450,6 +450,42 @@ start "$s" 80 24 TERM=no-such-terminal
 if wait_file "$T/$s/rc" 5 && [ "$(cat "$T/$s/rc")" = 2 ] && grep -q -- "--headless" "$T/$s/stderr"; then
     pass "an unusable TERM: says to use --headless, exits 2"
 else fail "an unusable TERM: says to use --headless, exits 2" "rc $(cat "$T/$s/rc" 2>/dev/null): $(cat "$T/$s/stderr")"; fi
+
+# ---- teaching (issue 13 s4): --play, step gait (g), pause when, gait trace ---------------------
+s=teach
+START_ARGS="--play scripts/lessons/forward.rr" start "$s" 120 40
+S_main=$S; S=$s
+if wait_for "$s" 'PLAY scripts/lessons/forward.rr' 10 && wait_for "$s" 'Step 1 \(mode e\): every gate II' 5 &&
+   wait_for "$s" 'PAUSED' 3; then pass "--play FILE: the dashboard opens playing the lesson, paused at its first stop"
+else fail "--play FILE: the dashboard opens playing the lesson, paused at its first stop" "$(screen "$s")"; fi
+tm send-keys -t "$s" p
+if wait_for "$s" 'Step 2: suction at P1 draws' 10 && wait_for "$s" 'paused at the gait.s state change' 3 &&
+   screen "$s" | grep -q 'PAUSED' && [ "$(sim_t "$(screen "$s")")" = "0.301" ]; then
+    pass "lesson: p runs to the gait's next state change (t = 0.301 s) and pauses there"
+else fail "lesson: p runs to the gait's next state change (t = 0.301 s) and pauses there" "$(screen "$s")"; fi
+tm send-keys -t "$s" g
+if wait_for "$s" 'forward 3 \(Step 3, mode a\)' 10 && wait_for "$s" 'Step 3, mode a \(X = alpha\)' 3 &&
+   [ "$(sim_t "$(screen "$s")")" = "1.045" ]; then pass "lesson: g steps to the next change (the P1 ring lit, t = 1.045 s)"
+else fail "lesson: g steps to the next change (the P1 ring lit, t = 1.045 s)" "$(screen "$s")"; fi
+tm send-keys -t "$s" Escape
+wait_for "$s" 'stopped at t' 5
+typeline 'pause when theta_dot > 2'
+tm send-keys -t "$s" p
+if wait_for "$s" 'pause when theta_dot > 2: true at t = [0-9.]+ s .*paused' 15 && screen "$s" | grep -q PAUSED; then
+    pass "pause when: the dashboard pauses when the expression becomes true and says which fired"
+else fail "pause when: the dashboard pauses when the expression becomes true and says which fired" "$(screen "$s")"; fi
+typeline 'pause when off'
+typeline 'gait trace on'
+tm send-keys -t "$s" g
+if wait_for "$s" 'trace: t = [0-9.]+ s: forward [0-9] .* -> forward [0-9]' 10; then
+    pass "gait trace on: each state change in the message area"
+else fail "gait trace on: each state change in the message area" "$(screen "$s")"; fi
+tm send-keys -t "$s" q
+tm kill-session -t "$s" 2>/dev/null
+S=$S_main
+out=$("$BIN" --play no-such-file.rr 2>&1 >/dev/null); rc=$?
+if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'cannot read'; then pass "--play: a file it cannot read exits 2 before the dashboard opens"
+else fail "--play: a file it cannot read exits 2 before the dashboard opens" "exit $rc: $out"; fi
 
 echo "e2e: $((checks - fails)) of $checks checks passed"
 [ "$fails" -eq 0 ]

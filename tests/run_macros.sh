@@ -1,6 +1,7 @@
 #!/bin/sh
 # Macro tests, run headless:
-#  - every scripts/*.rr (the thesis scenarios and demos) must exit 0: their `expect` lines hold;
+#  - every scripts/*.rr (the thesis scenarios and demos) and scripts/lessons/*.rr (the guided
+#    lessons) must exit 0: their `expect` lines hold;
 #  - every tests/macros/*.rr states what must happen in its header:
 #        # exit: N              the exit status
 #        # stderr: TEXT         a line of stderr must contain TEXT (may repeat)
@@ -14,7 +15,7 @@ fail=0; n=0
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 
-for f in scripts/*.rr; do
+for f in scripts/*.rr scripts/lessons/*.rr; do
     [ -e "$f" ] || continue
     n=$((n + 1))
     if out=$("$bin" --headless "$f" 2>&1); then :; else

@@ -153,8 +153,8 @@ static void test_weak_push_repeats_then_gives_up(void **state)
 {
     (void)state;
     Sim sim;
-    start(&sim, "p_supply", "1500");
-    must(sim_set(&sim, "p_suction", "1500", (char[256]){0}, 256), "set", "");
+    start(&sim, "p_supply", "1000"); /* 1500 Pa rolls now, at 0.6 rad/s (the held port: held_rate_grid) */
+    must(sim_set(&sim, "p_suction", "1000", (char[256]){0}, 256), "set", "");
     gait(&sim, "forward");
     bool repeated = false;
     GaitStatus st;
@@ -169,6 +169,85 @@ static void test_weak_push_repeats_then_gives_up(void **state)
     assert_true(repeated);
     assert_non_null(strstr(st.last, "gave up"));
     sim_free(&sim);
+}
+
+/* Forward or reverse at push level p (p_supply = p_suction, Pa; 0: the default) trimmed to `speed`
+ * (0: none): the mean signed rate over `window` s after `spinup` s, in the gait's direction, its
+ * smallest value, and whether a step timed out in the window (a retry). */
+typedef struct Held {
+    double mean, min;
+    bool retried;
+} Held;
+
+static Held held_rate(const char *name, double p, double speed, double spinup, double window)
+{
+    Sim sim;
+    char err[256], buf[32];
+    must(sim_init(&sim, err, sizeof err), "sim_init", err);
+    if (p > 0.0) {
+        snprintf(buf, sizeof buf, "%g", p);
+        must(sim_set(&sim, "p_supply", buf, err, sizeof err), "set", err);
+        must(sim_set(&sim, "p_suction", buf, err, sizeof err), "set", err);
+    }
+    must(sim_set_model(&sim, "tubes", err, sizeof err), "model tubes", err);
+    GaitOptions opt = {.speed = speed};
+    must(gaits_start(&sim, name, &opt, err, sizeof err), "gait", err);
+    run(&sim, spinup);
+    double sign = strcmp(name, "reverse") == 0 ? -1.0 : 1.0, sum = 0.0;
+    Held h = {.min = INFINITY};
+    long n = lround(window / sim.cfg.dt);
+    for (long i = 0; i < n; i++) {
+        if (sim_step(&sim, err, sizeof err) != SIM_OK)
+            fail_msg("step: %s", err);
+        double w = sign * sim.q[PL_THETA_DOT];
+        sum += w;
+        h.min = fmin(h.min, w);
+        GaitStatus st;
+        gaits_status(&sim, &st);
+        h.retried |= st.retries > 0 || !st.def;
+    }
+    h.mean = sum / (double)n;
+    sim_free(&sim);
+    return h;
+}
+
+/* Issue 13 s5: `speed S` holds from 0.2 rad/s up to what the push gives, without a step timing out
+ * (before: 0.42 rad/s repeated the cycle, stalled and rolled back, mean -0.12 rad/s; 0.2: -0.03). */
+static void test_held_rate_grid(void **state)
+{
+    (void)state;
+    static const double speeds[] = {0.2, 0.3, 0.42, 0.6, 1.0, 1.5, 2.0, 2.4};
+    for (size_t i = 0; i < sizeof speeds / sizeof speeds[0]; i++) {
+        for (int k = 0; k < 2; k++) {
+            const char *name = k ? "reverse" : "forward";
+            if (k && i % 3 != 2) /* reverse mirrors forward: a third of the grid */
+                continue;
+            Held h = held_rate(name, 0.0, speeds[i], 15.0, 10.0);
+            if (!(fabs(h.mean - speeds[i]) < 0.05 * speeds[i] && h.min > 0.3 * speeds[i] && !h.retried))
+                fail_msg("%s speed %g: mean %g, min %g rad/s%s", name, speeds[i], h.mean, h.min,
+                         h.retried ? ", a step timed out" : "");
+        }
+    }
+}
+
+/* Issue 13 s5: more push never makes forward or reverse slower (before: 3.32 rad/s at 8 kPa, 0.45 at
+ * 16 kPa, -0.15 at 20 kPa: the push carried the core over the top), and the ball never rolls back. */
+static void test_more_push_never_slower(void **state)
+{
+    (void)state;
+    static const double push[] = {4000, 6000, 8000, 10000, 12000, 16000, 20000, 30000};
+    for (int k = 0; k < 2; k++) {
+        const char *name = k ? "reverse" : "forward";
+        double last = 0.0;
+        for (size_t i = 0; i < sizeof push / sizeof push[0]; i++) {
+            Held h = held_rate(name, push[i], 0.0, 6.0, 5.0);
+            if (!(h.mean > last - 0.005 * last && h.min > 0.9 * h.mean && !h.retried))
+                fail_msg("%s at %g Pa: mean %g rad/s (at the push before %g), min %g%s", name, push[i], h.mean, last,
+                         h.min, h.retried ? ", a step timed out" : "");
+            last = fmax(last, h.mean);
+        }
+        assert_true(last > 3.3); /* the most the core's weight gives: 3.32 at 8 kPa, 3.34 at 20 */
+    }
 }
 
 /* Jump with the default robot and a stated push (10 kPa): the shell's lowest point leaves the floor
@@ -231,6 +310,8 @@ int main(void)
         cmocka_unit_test(test_reverse_mirrors_forward),
         cmocka_unit_test(test_closed_loop_robust_where_timed_fails),
         cmocka_unit_test(test_weak_push_repeats_then_gives_up),
+        cmocka_unit_test(test_held_rate_grid),
+        cmocka_unit_test(test_more_push_never_slower),
         cmocka_unit_test(test_jump_lifts_the_shell),
         cmocka_unit_test(test_every_gait_survives_interruption_at_every_state),
     };

@@ -71,6 +71,10 @@ static CmdStatus ui_cmd_speed(CmdCtx *ctx, int argc, char **argv)
 static CmdStatus ui_cmd_pause(CmdCtx *ctx, int argc, char **argv)
 {
     Ui *ui = ctx->ui_user;
+    if (argc >= 2 && strcmp(argv[1], "when") == 0)
+        return follow_pause_when(ctx, argc, argv);
+    if (argc > 2)
+        return cmd_fail(ctx, "usage: pause [on|off] | pause when EXPR | pause when off");
     if (argc == 1)
         ui->paused = !ui->paused;
     else if (strcmp(argv[1], "on") == 0)
@@ -86,6 +90,26 @@ static CmdStatus ui_cmd_pause(CmdCtx *ctx, int argc, char **argv)
 static CmdStatus ui_cmd_step(CmdCtx *ctx, int argc, char **argv)
 {
     Ui *ui = ctx->ui_user;
+    if (argc >= 2 && strcmp(argv[1], "gait") == 0) {
+        /* the clock runs to the next state change, then the loop pauses (watch.last).  The main
+         * interpreter waits for it (a lesson's next line comes after the change); a line typed while
+         * a macro plays only arms it */
+        CmdStatus st;
+        if (ctx->interp == &ui->in) {
+            st = cmd_step_gait(ctx, argc, argv);
+        } else {
+            st = follow_arm_gait(&ui->follow, ctx, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
+        }
+        /* a lesson playing waits while paused: the student reads, then p (or g) goes on */
+        bool lesson_waits = ctx->interp == &ui->in && ui->playing && ui->paused;
+        if (st != CMD_BAD_INPUT && !lesson_waits) {
+            ui->paused = false;
+            ui->step_req = 0;
+        }
+        return st;
+    }
+    if (argc > 2)
+        return cmd_fail(ctx, "usage: step [N | gait [timeout S]]");
     double n = 1;
     if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
         return CMD_BAD_INPUT;
@@ -304,6 +328,7 @@ static CmdStatus ui_cmd_play(CmdCtx *ctx, int argc, char **argv)
             ui_message(ui, OUT_INFO, "stopped");
         interp_abort(&ui->in);
         ui->playing = false;
+        ui->follow.gait_armed = false; /* a `step gait` it was waiting in is over too */
         return CMD_OK;
     }
     if (ctx->interp != &ui->in)

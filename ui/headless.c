@@ -7,6 +7,7 @@
 #include "cmd.h"
 #include "script.h"
 #include "sim.h"
+#include "follow.h"
 
 static volatile sig_atomic_t stop_signal;
 
@@ -57,7 +58,9 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     signal(SIGXFSZ, SIG_IGN);
     sim.interrupt = &stop_signal;
 
-    CmdCtx ctx = {.sim = &sim, .print = print_line, .max_run_s = 1e5};
+    Follow follow;
+    follow_init(&follow);
+    CmdCtx ctx = {.sim = &sim, .print = print_line, .max_run_s = 1e5, .follow = &follow};
     Interp in;
     interp_init(&in, &ctx);
     int status = 0;
@@ -74,6 +77,17 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
         if (st == SCRIPT_ADVANCE) {
             AdvanceStatus a = interp_advance(&in, 1e300);
             drain_warnings(&sim, &in);
+            if (follow.last == FOLLOW_GAIT) { /* `step gait` reached a state change: say which */
+                if (!follow.trace)
+                    printf("%s\n", follow.msg);
+                follow.last = FOLLOW_NONE;
+            }
+            if (a == ADV_BREAK) { /* `pause when`: the run stops here, not an error */
+                char where[600];
+                interp_where(&in, where, sizeof where);
+                printf("%s: %s; the run stops here (headless)\n", where, follow.msg);
+                break;
+            }
             if (a == ADV_ERROR) {
                 fprintf(stderr, "%s\n", in.err);
                 /* the watchdog stopped a well-formed run: its result failed, as an expect does */

@@ -39,6 +39,7 @@ const KeyDefault keys_defaults[] = {
     /* Time and the simulation. */
     {"p", "pause", "pause / resume the simulation (and a macro playing)", NULL},
     {"n .", "step", "one physics step (pauses first)", NULL},
+    {"g", "step gait", "run to the gait's next state change, then pause", NULL},
     {"+ =", "speed up", "time scale x2 (up to 64)", NULL},
     {"-", "speed down", "time scale /2 (down to 1/64)", NULL},
     {"0", "speed 1", "real time", NULL},

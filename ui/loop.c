@@ -201,6 +201,25 @@ static void ui_drain_warnings(Ui *ui)
     }
 }
 
+/* A breakpoint fired or `step gait` reached its state change: pause, and say which. */
+static bool follow_pause(Ui *ui)
+{
+    FollowHit h = ui->follow.last;
+    if (h == FOLLOW_NONE)
+        return false;
+    ui->follow.last = FOLLOW_NONE;
+    ui->paused = true;
+    ui->step_req = 0;
+    ui->owed_s = 0.0;
+    if (h == FOLLOW_BREAK)
+        ui_messagef(ui, OUT_INFO, "%s: paused (p resumes)", ui->follow.msg);
+    else if (!ui->follow.trace) /* (the trace has said it) */
+        ui_messagef(ui, OUT_INFO, "%s", ui->follow.msg);
+    if (h == FOLLOW_GAIT)
+        ui_message(ui, OUT_INFO, "paused at the gait's state change (g: the next one, p resumes)");
+    return true;
+}
+
 /* Steps the simulation by what real time has made due.  A pending run/wait of the interpreter
  * (a macro playing, a typed `run`) takes the steps; otherwise the physics free-runs with the
  * current drive. */
@@ -238,12 +257,15 @@ static void physics(Ui *ui, PhysClock *pc)
                     ui_messagef(ui, OUT_ERROR, "play %s: stopped by the error", ui->play_file);
                 break;
             }
+            bool hit = follow_pause(ui);
             if (a == ADV_DONE) {
                 ScriptStatus st = interp_resume(&ui->in);
                 script_status(ui, &ui->in, st, "<command line>");
+                if (hit)
+                    break;
                 continue;
             }
-            break; /* ADV_MORE: the budget is spent */
+            break; /* ADV_MORE: the budget is spent; ADV_BREAK: paused */
         } else if (interp_busy(&ui->in)) {
             ScriptStatus st = interp_resume(&ui->in);
             script_status(ui, &ui->in, st, "<command line>");
@@ -255,6 +277,10 @@ static void physics(Ui *ui, PhysClock *pc)
             for (long i = 0; i < n; i++) {
                 if (sim_step(sim, err, sizeof err) != SIM_OK) {
                     physics_error(ui, err);
+                    break;
+                }
+                if (follow_active(&ui->follow) && follow_after_step(&ui->follow, &ui->ctx) != FOLLOW_NONE) {
+                    follow_pause(ui);
                     break;
                 }
                 /* keep the loop responsive if a model is slow */
@@ -374,7 +400,9 @@ static int ui_setup(Ui *ui, const char *config, const char *const *sets, int nse
         return -1;
     if (sim_init(&ui->sim, err, errsz) != 0)
         return -1;
-    ui->ctx = (CmdCtx){.sim = &ui->sim, .print = ui_print, .print_user = ui, .ui_user = ui, .max_run_s = 1e5};
+    follow_init(&ui->follow);
+    ui->ctx = (CmdCtx){.sim = &ui->sim, .print = ui_print, .print_user = ui, .ui_user = ui, .max_run_s = 1e5,
+                       .follow = &ui->follow};
     if (cmd_session_start(&ui->ctx, config, sets, nsets, err, errsz) != 0) {
         sim_free(&ui->sim);
         return -1;
@@ -402,7 +430,7 @@ static void ui_teardown(Ui *ui)
     sim_free(&ui->sim);
 }
 
-int ui_run(const char *config, const char *const *sets, int nsets, double bench_s)
+int ui_run(const char *config, const char *const *sets, int nsets, double bench_s, const char *play)
 {
     static Ui ui; /* large; and the crash path may look at it */
     char err[1024];
@@ -425,6 +453,11 @@ int ui_run(const char *config, const char *const *sets, int nsets, double bench_
     ui_message(&ui, OUT_INFO, "rollroller: ? lists the keys, : opens the command line, q quits");
     if (bench_s > 0.0)
         ui_run_line(&ui, "torque -1", true);
+    if (play) { /* --play FILE: as if `play FILE` were typed */
+        char line[1200];
+        snprintf(line, sizeof line, "play \"%s\"", play);
+        ui_run_line(&ui, line, false);
+    }
 
     const double period = 1.0 / UI_FRAME_HZ;
     double start = mono_s(), last = start, next_frame = start;

@@ -5,7 +5,8 @@
 
 /// Opens the dashboard (after loading CONFIG, or NULL) and runs until `quit`.  BENCH_S > 0:
 /// drive forward for that many seconds, quit, and print the frame rate and CPU shares on stdout.
+/// PLAY (or NULL): a macro file played as `play FILE` once the dashboard is up (--play).
 /// Returns the process exit status.
-int ui_run(const char *config, const char *const *sets, int nsets, double bench_s);
+int ui_run(const char *config, const char *const *sets, int nsets, double bench_s, const char *play);
 
 #endif

@@ -12,6 +12,7 @@ static void usage(FILE *fp)
 {
     fputs("usage: rollroller [--config FILE] [--set NAME=VALUE]...                 open the dashboard\n"
           "       rollroller [--config FILE] [--set NAME=VALUE]... --headless FILE  run a macro file (- for stdin)\n"
+          "       rollroller [--config FILE] [--set NAME=VALUE]... --play FILE      the dashboard, playing FILE\n"
           "--set: a robot parameter or setting, as `set NAME VALUE`, before the first line; `reset all`\n"
           "       returns to it (with --config)\n"
           "       rollroller --help | --version\n"
@@ -22,7 +23,7 @@ static void usage(FILE *fp)
 /* The options, then the dashboard or the headless run; SETS has room for argc entries. */
 static int run(int argc, char **argv, const char **sets)
 {
-    const char *config = NULL, *macro = NULL;
+    const char *config = NULL, *macro = NULL, *play = NULL;
     int headless = 0, nsets = 0;
     double bench_s = 0.0;
     for (int i = 1; i < argc; i++) {
@@ -40,6 +41,8 @@ static int run(int argc, char **argv, const char **sets)
         } else if (strcmp(argv[i], "--headless") == 0 && i + 1 < argc) {
             headless = 1;
             macro = argv[++i];
+        } else if (strcmp(argv[i], "--play") == 0 && i + 1 < argc) {
+            play = argv[++i];
         } else if (strcmp(argv[i], "--bench-draw") == 0 && i + 1 < argc) {
             /* for `make bench`: the dashboard driven for N s, then its frame rate and CPU shares */
             bench_s = atof(argv[++i]);
@@ -59,14 +62,22 @@ static int run(int argc, char **argv, const char **sets)
             return 2;
         }
     }
+    if (headless && play) {
+        fputs("rollroller: --play opens the dashboard; --headless runs without one: pick one\n", stderr);
+        return 2;
+    }
     if (headless)
         return headless_run(macro, config, sets, nsets);
+    if (play && access(play, R_OK) != 0) {
+        fprintf(stderr, "rollroller: --play %s: cannot read it\n", play);
+        return 2;
+    }
     if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
         fputs("rollroller: the dashboard needs a terminal; use --headless FILE to run a macro without one\n",
               stderr);
         return 2;
     }
-    return ui_run(config, sets, nsets, bench_s);
+    return ui_run(config, sets, nsets, bench_s, play);
 }
 
 int main(int argc, char **argv)

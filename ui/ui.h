@@ -12,6 +12,7 @@
 #include "keys.h"
 #include "script.h"
 #include "sim.h"
+#include "follow.h"
 
 #define UI_MSG_CAP 400     ///< lines kept in the message area's history
 #define UI_MSG_LEN 200     ///< bytes per message line
@@ -101,6 +102,9 @@ typedef struct Ui {
     bool utf8;         ///< braille and box drawing available
     bool colors;
     UiStats stats;
+    /// Breakpoints (`pause when`), `step gait` and the gait trace, shared by both interpreters and
+    /// the free run; a hit pauses the clock.
+    Follow follow;
 } Ui;
 
 /// Runs a command line as the user typed or keyed it (loop.c).  `from_key` skips history and echo.
