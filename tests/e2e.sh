@@ -103,6 +103,13 @@ EOS
     tm new-session -d -s "$s" -x "$c" -y "$r" "sh '$d/run.sh'"
 }
 
+# E2E_ONLY=console runs only the console checks (tests/e2e_console.sh), for work on them
+if [ "${E2E_ONLY:-}" = console ]; then
+    . "$TOP/tests/e2e_console.sh"
+    echo "e2e: $((checks - fails)) of $checks checks passed"
+    [ "$fails" -eq 0 ]; exit
+fi
+
 # ---- without a terminal --------------------------------------------------------------------
 out=$("$BIN" </dev/null 2>&1 >/dev/null); rc=$?
 if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q -- "--headless"; then pass "no terminal: says to use --headless, exits 2"
@@ -291,6 +298,9 @@ if wait_file "$T/$S/stty.after" 5; then
     else fail "q leaves the terminal sane (stty -g unchanged)" "$(cat "$T/$S/stty.before") / $(cat "$T/$S/stty.after")"; fi
     if [ -s "$T/$S/stderr" ]; then fail "nothing on stderr" "$(head -20 "$T/$S/stderr")"; else pass "nothing on stderr"; fi
 else fail "q quits" "$(screen "$S")"; fi
+
+# ---- the console as an instrument (issue 13): feedback, views, typed text ----------------------
+. "$TOP/tests/e2e_console.sh"
 
 # ---- job control: ^Z to the shell, fg back ---------------------------------------------------
 # The dashboard under an interactive dash (job control on).  Unlike bash, dash does not put back

@@ -318,8 +318,14 @@ static void handle_key(Ui *ui, int key)
         return;
     }
     if (ui->pager.open) {
+        /* The key that closes the pager is not run (q closes it, as in less), except the one
+         * that opens the command line: swallowed, the rest of a line typed after it would run
+         * as dashboard keys (":help turner", then ":messages older" ran s, a, d, r). */
+        const KeyBinding *b = keys_lookup(&ui->keys, key);
+        bool to_cmdline = b && strncmp(b->command, "cmdline", 7) == 0 && (!b->command[7] || b->command[7] == ' ');
         ui_pager_key(ui, key);
-        return;
+        if (!to_cmdline || ui->pager.open)
+            return;
     }
     if (cmdline_is_open()) {
         /* Esc always cancels: told apart from Alt-x only by timing, it would be unreliable */
