@@ -288,7 +288,10 @@ static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
         for (const Command *c = cmd_table; c->name; c++) {
             char usage[512];
             cmd_usage(c, usage, sizeof usage);
-            cmd_printf(ctx, OUT_INFO, "  %-34s %s", usage, c->help);
+            if (strlen(usage) > 34) /* a long usage on its own line: the column stays aligned */
+                cmd_printf(ctx, OUT_INFO, "  %s\n  %-34s %s", usage, "", c->help);
+            else
+                cmd_printf(ctx, OUT_INFO, "  %-34s %s", usage, c->help);
         }
         return CMD_OK;
     }
@@ -1239,6 +1242,12 @@ const Command cmd_table[] = {
     {"messages", "[older|newer|clear]", 0, 1, "the dashboard: scroll or clear the message area", NULL, do_ui,
      CMD_F_UI},
     {"redraw", "", 0, 0, "the dashboard: repaint the screen", NULL, do_ui, CMD_F_UI},
+    {"layout", "[auto|numbers|gait|next]", 0, 1, "the dashboard: which panels sit beside the cross-section (Tab)",
+     "  auto      numbers and the floor path; while a gait runs, the gait and the path (numbers if room)\n"
+     "  numbers   numbers and the path always, the gait panel when there is room\n"
+     "  gait      numbers and the gait panel, the path when there is room\n"
+     "  the choice holds for the run (reset and model switches keep it)",
+     do_ui, CMD_F_UI},
     {NULL, NULL, 0, 0, NULL, NULL, NULL, 0},
 };
 

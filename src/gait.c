@@ -810,6 +810,57 @@ static const char *exit_text(const GaitState *st, bool mirror, char *buf, size_t
     return "?";
 }
 
+bool gait_exit_sensor(const GaitDef *d, const GaitState *st, int *index, bool *port)
+{
+    if (st->exit != GX_PORT && st->exit != GX_JUNCTION)
+        return false;
+    *port = st->exit == GX_PORT;
+    *index = d->mirror ? (*port ? mirror_port[st->arg] : mirror_gate[st->arg]) : st->arg;
+    return true;
+}
+
+void gait_exit_short(const GaitDef *d, const GaitState *st, char *buf, size_t bufsz)
+{
+    int k;
+    bool port;
+    if (gait_exit_sensor(d, st, &k, &port)) {
+        snprintf(buf, bufsz, "until %c%d lights", port ? 'P' : 'J', k + 1);
+        return;
+    }
+    switch (st->exit) {
+    case GX_TIME: snprintf(buf, bufsz, "for %g s", st->val); break;
+    case GX_REST: snprintf(buf, bufsz, "until at rest"); break;
+    case GX_AIRBORNE: snprintf(buf, bufsz, "until airborne"); break;
+    case GX_LANDED: snprintf(buf, bufsz, "until landed"); break;
+    default: snprintf(buf, bufsz, "holds"); break;
+    }
+}
+
+void gait_state_name(const GaitDef *d, const GaitState *st, char *buf, size_t bufsz)
+{
+    snprintf(buf, bufsz, "%s", st->name);
+    if (!d->mirror)
+        return;
+    for (char *p = buf; p[0] && p[1]; p++) {
+        bool g = p[0] == 'G' || p[0] == 'J', port = p[0] == 'P';
+        if ((g || port) && p[1] >= '1' && p[1] <= '4' && !(p[2] >= '0' && p[2] <= '9') &&
+            (p == buf || !((p[-1] >= 'A' && p[-1] <= 'Z') || (p[-1] >= 'a' && p[-1] <= 'z')))) {
+            int k = p[1] - '1';
+            p[1] = (char)('1' + (port ? mirror_port[k] : mirror_gate[k]));
+            p++;
+        }
+    }
+}
+
+void gait_table_row(const GaitDef *d, int mode, const char *gate[GAIT_NJ], const char *port[GAIT_NJ])
+{
+    const GaitTableRow *t = &gait_table22[mode >= 1 && mode <= 5 ? mode - 1 : 0];
+    for (int k = 0; k < GAIT_NJ; k++) {
+        gate[k] = tn_gate_fn_name(t->gate[d && d->mirror ? mirror_gate[k] : k]); /* mirrors: own inverses */
+        port[k] = tn_port_mode_name(t->port[d && d->mirror ? mirror_port[k] : k]);
+    }
+}
+
 int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz)
 {
     const GaitDef *d = gait_find(name);

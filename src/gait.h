@@ -136,6 +136,18 @@ typedef struct GaitStatus {
 void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st);
 /// A status line for `gait` alone.
 void gait_describe(const GaitRun *r, const Sim *sim, char *buf, size_t bufsz);
+/// The sensor state ST of gait D waits on, body-fixed after mirroring: its index 0..3 in
+/// *INDEX and *PORT true for a port ring (P1..P4), false for a junction ring (J1..J4).  Returns
+/// false when the exit reads no ring (time, rest, airborne...).
+bool gait_exit_sensor(const GaitDef *d, const GaitState *st, int *index, bool *port);
+/// How state ST of gait D ends, short ("until P2 lights", "for 0.3 s"), mirrored for reverse.
+void gait_exit_short(const GaitDef *d, const GaitState *st, char *buf, size_t bufsz);
+/// Table 2.2's row for MODE (1..5) as gait D applies it: for a mirrored gait (reverse) the
+/// columns G1..G4 and P1..P4 are the forward row's mirrored, so they read as the valves are set.
+void gait_table_row(const GaitDef *d, int mode, const char *gate[GAIT_NJ], const char *port[GAIT_NJ]);
+/// State ST's name as gait D runs it: for a mirrored gait (reverse) the gates, ports and rings it
+/// names are mirrored too ("P1 -> P2" reads "P4 -> P3"), so the name matches the valves.
+void gait_state_name(const GaitDef *d, const GaitState *st, char *buf, size_t bufsz);
 /// `gait explain NAME` text.  Returns 0, or -1 with a message.
 int gait_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz);
 

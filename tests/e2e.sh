@@ -161,13 +161,13 @@ wait_gone "$S" '^:model' 2
 tm send-keys -t "$S" '?'
 if wait_for "$S" 'drive forward' 3; then pass "? lists the keys"; else fail "? lists the keys" "$(screen "$S")"; fi
 tm send-keys -t "$S" Escape
-wait_gone "$S" 'any other key closes' 2
+wait_gone "$S" 'PgUp/PgDn scroll' 2
 
 # gates by hand (model tubes, when this build has it)
 tm send-keys -t "$S" 3
 if wait_for "$S" 'tubes/' 3; then
     tm send-keys -t "$S" F1
-    if wait_for "$S" 'gate G1 (I|II|III)' 3 && wait_for "$S" '^.G (I|II|III) ' 2; then pass "F1 cycles gate G1 and the cross-section shows it"
+    if wait_for "$S" 'gate G1 (I|II|III)' 3 && wait_for "$S" '^.G1(-4)? (I|II|III) ' 2; then pass "F1 cycles gate G1 and the cross-section shows it"
     else fail "F1 cycles gate G1 and the cross-section shows it" "$(screen "$S")"; fi
     # angular locomotion on its key: the gait panel shows it and its step, and the floor panel's
     # heading ends within 1 degree of 15 (at 16x: about 22 simulated seconds)

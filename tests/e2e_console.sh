@@ -19,7 +19,7 @@ if wait_for "$S" 'numbers' 10; then
             :*) typeline "${overlay#:}" ;;
             *) tm send-keys -t "$S" "$overlay" ;;
         esac
-        if ! wait_for "$S" 'any other key closes' 3; then fail "overlay '$overlay' did not open" "$(screen "$S")"; continue; fi
+        if ! wait_for "$S" 'PgUp/PgDn scroll' 3; then fail "overlay '$overlay' did not open" "$(screen "$S")"; continue; fi
         t0=$(sim_t "$(screen "$S")")
         # one burst: ':' then the text and Enter, no pause between them
         tm send-keys -t "$S" -l ":echo sadr typed$n"; tm send-keys -t "$S" Enter
@@ -39,5 +39,110 @@ if wait_for "$S" 'numbers' 10; then
     wait_file "$T/$S/rc" 5
 else fail "console: the dashboard did not open at 80x24" "$(screen "$S")"; fi
 tm kill-session -t "$S" 2>/dev/null
+
+# ---- views that stay, and show what is applied (issue 13 section 3) ------------------------
+# headless: `help` keeps its second column aligned when a usage is longer than the column
+helpcols=$("$BIN" --headless - <<<'help' 2>/dev/null | grep -E '^  +(drive torque on the core|hold, free or push|run a gait|list the commands)' |
+    awk '{ match($0, /[^ ]/); print RSTART }' | sort -u | tr '\n' ' ')
+if [ "$helpcols" = "38 " ]; then pass "help: long usages stand on their own line, every help text starts in column 38"
+else fail "help: long usages stand on their own line, the help text aligned (columns: $helpcols)" "$("$BIN" --headless - <<<'help' 2>&1 | head -30)"; fi
+
+for size in 80x24 120x40; do
+    S="views$size"
+    start "$S" "${size%x*}" "${size#*x}"
+    if ! wait_for "$S" 'numbers' 10; then fail "views $size: the dashboard did not open" "$(screen "$S")"; continue; fi
+    typeline 'model tubes'
+    wait_for "$S" 'tubes/' 3
+    # the floor path stays in view while each kind of gait runs
+    for g in W a S; do
+        tm send-keys -t "$S" "$g"
+        if wait_for "$S" '─ gait' 3 && wait_for "$S" 'floor, from above' 1; then
+            pass "views $size: the floor path stays in view while the gait of key $g runs"
+        else fail "views $size: the floor path stays in view while the gait of key $g runs" "$(screen "$S")"; fi
+        tm send-keys -t "$S" BSpace
+        typeline 'reset'
+    done
+    # the cross-section names its gates and ports
+    if [ "$size" = 120x40 ]; then
+        xs=$(screen "$S" | sed -n 2,20p | cut -c1-110)
+        miss=""
+        for l in G1 G2 G3 G4 P1 P2 P3 P4; do printf '%s\n' "$xs" | grep -q "$l" || miss="$miss $l"; done
+        if [ -z "$miss" ] && screen "$S" | grep -qE '│G1 (I|II|III) G2 (I|II|III) G3 (I|II|III) G4 (I|II|III) '; then
+            pass "views $size: G1-G4 and P1-P4 labelled on the cross-section; the gate line names each gate"
+        else fail "views $size: labels on the cross-section (missing:$miss)" "$(screen "$S")"; fi
+    else
+        if screen "$S" | grep -qE '│G1-4 (I|II|III) ' && screen "$S" | grep -qE '│P1-4 [OSIT] [OSIT] [OSIT] [OSIT]'; then
+            pass "views $size: the gate and port lines say which is which (G1-4, P1-4)"
+        else fail "views $size: the gate and port lines say which is which" "$(screen "$S")"; fi
+    fi
+    # Tab cycles the layout, and the choice holds through reset all and a new gait
+    tm send-keys -t "$S" Tab
+    if wait_for "$S" 'layout numbers' 3; then
+        typeline 'reset all'
+        typeline 'model tubes'
+        tm send-keys -t "$S" W
+        if wait_for "$S" 'forward: [0-9]+ cycle' 3 || true; then :; fi
+        if wait_for "$S" '─ numbers' 3 && wait_for "$S" 'floor, from above' 1; then
+            pass "views $size: Tab picks layout numbers; it holds through reset all and a gait (numbers and path shown)"
+        else fail "views $size: Tab's layout holds through reset all and a gait" "$(screen "$S")"; fi
+        tm send-keys -t "$S" BSpace
+        typeline 'layout auto'
+    else fail "views $size: Tab cycles the layout" "$(screen "$S")"; fi
+    typeline 'messages clear'
+    # reverse: the gait panel shows the valves as set, the Table 2.2 row mirrored as applied,
+    # the state's name mirrored (P4 -> P3), its exit (the ring it waits on) and the cycles
+    typeline 'reset'
+    typeline 'speed 0.25'
+    tm send-keys -t "$S" S
+    if wait_for "$S" '>Step 3: MM alpha \(mode a\)' 8; then
+        typeline 'pause on'
+        scr=$(screen "$S")
+        set_line=$(printf '%s\n' "$scr" | grep -oE 'set G [IV]+ [IV]+ [IV]+ [IV]+ P [OSIT] [OSIT] [OSIT] [OSIT]' | head -1)
+        if printf '%s\n' "$scr" | grep -q '>Step 3: MM alpha (mode a)' && [ "$set_line" = "set G I I II II P O O S I" ] &&
+           printf '%s\n' "$scr" | grep -qE 'until P3 lights' && printf '%s\n' "$scr" | grep -qE 'waits P3=[01]' &&
+           printf '%s\n' "$scr" | grep -qE 'reverse: [0-9]+ cycles? done'; then
+            pass "views $size: reverse in mode a: the valves as set (O O S I), its exit (P3, mirrored) and cycles shown"
+        else fail "views $size: reverse in mode a: valves as set, exit and cycles (set line: '$set_line')" "$scr"; fi
+        if [ "$size" = 120x40 ]; then
+            if printf '%s\n' "$scr" | grep -qE '│a G I I II II P O O S I MM'; then
+                pass "views $size: Table 2.2 mirrored for reverse: row a reads as the valves are set"
+            else fail "views $size: Table 2.2 mirrored for reverse" "$scr"; fi
+        fi
+        typeline 'pause off'
+    else fail "views $size: reverse did not reach mode a" "$(screen "$S")"; fi
+    tm send-keys -t "$S" BSpace
+    typeline 'speed 1'
+    # units: angles in degrees, wrapped, with whole turns
+    typeline 'model analytic'
+    typeline 'pause on'
+    typeline 'state theta 10'
+    if wait_for "$S" 'theta +-147\.04 deg \+2 rev' 3; then pass "views $size: theta = 10 rad reads -147.04 deg +2 rev"
+    else fail "views $size: theta = 10 rad reads -147.04 deg +2 rev" "$(screen "$S")"; fi
+    # plots with two units get an axis each; three are normalised and say so
+    typeline 'plot v tau'
+    if wait_for "$S" '│ +m/s .* N m │' 3; then pass "views $size: plot v tau: an axis per unit (m/s left, N m right)"
+    else fail "views $size: plot v tau: an axis per unit" "$(screen "$S")"; fi
+    typeline 'plot v tau energy'
+    if wait_for "$S" 'plot, normalised' 3; then pass "views $size: plot of three units says it is normalised"
+    else fail "views $size: plot of three units says it is normalised" "$(screen "$S")"; fi
+    typeline 'plot phi gamma'
+    if wait_for "$S" 'phi \[deg\]' 3; then pass "views $size: angles plot in degrees"
+    else fail "views $size: angles plot in degrees" "$(screen "$S")"; fi
+    # text wraps at blanks in the message area and in the pager
+    typeline 'messages clear'
+    typeline "echo $(seq -f 'word%02g' 1 24 | tr '\n' ' ')"
+    if wait_for "$S" 'word24' 3 && [ "$(screen "$S" | grep -oE 'word[0-9]{2}' | sort -u | wc -l)" -eq 24 ]; then
+        pass "views $size: a long message wraps at blanks (no word cut)"
+    else fail "views $size: a long message wraps at blanks (no word cut)" "$(screen "$S")"; fi
+    typeline 'gait explain forward'
+    if wait_for "$S" 'PgUp/PgDn scroll' 3 && screen "$S" | grep -qE '(X = alpha\)|^││ +alpha\))' &&
+       screen "$S" | grep -q 'Step 6: go back to Step 2'; then
+        pass "views $size: gait explain forward: the pager wraps its long lines"
+    else fail "views $size: gait explain forward: the pager wraps its long lines" "$(screen "$S")"; fi
+    tm send-keys -t "$S" Escape
+    tm send-keys -t "$S" q
+    wait_file "$T/$S/rc" 5
+    tm kill-session -t "$S" 2>/dev/null
+done
 
 S=$S_saved

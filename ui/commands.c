@@ -232,6 +232,31 @@ static CmdStatus ui_cmd_redraw(CmdCtx *ctx, int argc, char **argv)
     return CMD_OK;
 }
 
+const char *const ui_layout_names[] = {"auto", "numbers", "gait", NULL};
+
+static CmdStatus ui_cmd_layout(CmdCtx *ctx, int argc, char **argv)
+{
+    Ui *ui = ctx->ui_user;
+    static const char *const what[] = {
+        "numbers and the floor path; while a gait runs, the gait and the path",
+        "numbers and the floor path; the gait when there is room",
+        "numbers and the gait; the floor path when there is room",
+    };
+    if (argc == 2) {
+        int k = -1;
+        if (strcmp(argv[1], "next") == 0)
+            k = ((int)ui->layout + 1) % UI_LAYOUT_N;
+        for (int i = 0; ui_layout_names[i] && k < 0; i++)
+            if (strcmp(argv[1], ui_layout_names[i]) == 0)
+                k = i;
+        if (k < 0)
+            return cmd_fail(ctx, "layout: '%s' is not a layout (auto, numbers, gait, next)", argv[1]);
+        ui->layout = (UiLayout)k;
+    }
+    ui_messagef(ui, OUT_INFO, "layout %s: %s (Tab: next)", ui_layout_names[ui->layout], what[ui->layout]);
+    return CMD_OK;
+}
+
 static CmdStatus ui_cmd_messages(CmdCtx *ctx, int argc, char **argv)
 {
     Ui *ui = ctx->ui_user;
@@ -353,6 +378,7 @@ static const struct {
     {"pause", ui_cmd_pause},     {"step", ui_cmd_step},         {"bind", ui_cmd_bind},
     {"keys", ui_cmd_keys},       {"plot", ui_cmd_plot},         {"cmdline", ui_cmd_cmdline},
     {"cycle", ui_cmd_cycle},     {"messages", ui_cmd_messages}, {"redraw", ui_cmd_redraw},
+    {"layout", ui_cmd_layout},
 };
 
 int ui_commands_register(char *err, size_t errsz)

@@ -88,6 +88,56 @@ static void put_clip(int y, int x, int width, const char *text)
     mvaddnstr(y, x, text, width);
 }
 
+/* Word wrap: the pieces of TEXT that fit WIDTH columns, broken at blanks (a word longer than the
+ * width is cut, never inside a UTF-8 sequence); continuation lines are indented by the line's
+ * own indent plus 2, returned in *INDENT.  Fills up to MAX (start, length) pairs; returns how
+ * many pieces the line takes (which may be more than MAX). */
+static int wrap_text(const char *text, int width, int *start, int *len, int max, int *indent)
+{
+    int n = (int)strlen(text), lead = 0;
+    while (lead < n && text[lead] == ' ')
+        lead++;
+    int ind = lead + 2 < width / 2 ? lead + 2 : lead < width / 2 ? lead : 0;
+    /* a two-column line ("  usage      what it does"): continue under its second column */
+    const char *gap = strstr(text + lead, "  ");
+    if (gap && gap > text + lead) {
+        int col2 = (int)(gap - text);
+        while (text[col2] == ' ')
+            col2++;
+        if (col2 < n && col2 < 2 * width / 3)
+            ind = col2;
+    }
+    *indent = ind;
+    int pieces = 0, at = 0;
+    if (width < 8)
+        width = 8;
+    do {
+        int room = pieces == 0 ? width : width - ind;
+        int end = at + room;
+        if (end >= n) {
+            end = n;
+        } else {
+            int brk = end;
+            while (brk > at && text[brk] != ' ')
+                brk--;
+            if (brk > at)
+                end = brk;
+            else
+                while (end > at + 1 && ((unsigned char)text[end] & 0xC0) == 0x80)
+                    end--;
+        }
+        if (pieces < max) {
+            start[pieces] = at;
+            len[pieces] = end - at;
+        }
+        pieces++;
+        at = end;
+        while (at < n && text[at] == ' ' && pieces > 0)
+            at++;
+    } while (at < n && pieces < 1000);
+    return pieces;
+}
+
 static void panel(Rect r, const char *title)
 {
     if (r.h < 2 || r.w < 2)
@@ -288,25 +338,51 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
     canvas_dot(&cv_xsec, (int)lround(cx), floor_y - 1, C_FLOOR);
     canvas_blit(&cv_xsec, stdscr, r.y + 1, r.x + 1, ui->utf8);
 
+    /* labels on the tube where there is room: G1..G4 at the gates (the junctions J1..J4, whose
+     * rings are drawn there), P1..P4 at the ports, inside the ring; they turn with the shell */
+    if (tubes && Rpx >= 20.0) {
+        double rr = rb->r * scale;
+        ink_on(C_DIM, 0);
+        for (int i = 0; i < 4; i++) {
+            for (int kind = 0; kind < 2; kind++) {
+                double a = (kind ? tn_port_angle(i) : tn_junction_angle(i)) - theta;
+                double lx = cx + 0.62 * rr * cos(a), ly = cy - 0.62 * rr * sin(a);
+                int row = (int)lround(ly / 4.0 - 0.5), colx = (int)lround(lx / 2.0 - 1.0);
+                if (row < 0 || row >= ch || colx < 0 || colx + 2 > cw)
+                    continue;
+                char lab[4];
+                snprintf(lab, sizeof lab, "%c%d", kind ? 'P' : 'G', i + 1);
+                put_clip(r.y + 1 + row, r.x + 1 + colx, 2, lab);
+            }
+        }
+        ink_off(C_DIM, 0);
+    }
+
     int ty = r.y + 1 + ch;
     char line[128];
     if (any_gate) {
-        size_t n = (size_t)snprintf(line, sizeof line, "G");
-        for (int i = 0; i < 4 && n < sizeof line; i++) {
-            int v = ival(sval(s, gates[i]));
-            int k = snprintf(line + n, sizeof line - n, " %s", gates[i] < 0 ? "-" : tn_gate_fn_name(v));
-            n += k > 0 ? (size_t)k : 0;
+        /* which is which: "G1 II G2 I ..." where it fits, else "G1-4 II I ..." */
+        char v[4][8];
+        for (int i = 0; i < 4; i++) {
+            int f = ival(sval(s, gates[i]));
+            snprintf(v[i], sizeof v[i], "%s", gates[i] < 0 ? "-" : tn_gate_fn_name(f));
         }
+        snprintf(line, sizeof line, "G1 %s G2 %s G3 %s G4 %s", v[0], v[1], v[2], v[3]);
+        if ((int)strlen(line) > cw)
+            snprintf(line, sizeof line, "G1-4 %s %s %s %s", v[0], v[1], v[2], v[3]);
         put_clip(ty++, r.x + 1, cw, line);
     }
     if (any_port) {
-        size_t n = (size_t)snprintf(line, sizeof line, "P");
-        for (int i = 0; i < 4 && n < sizeof line; i++) {
-            int v = ival(sval(s, ports[i]));
-            const char *m = ports[i] < 0 ? "-" : tn_port_mode_name(v);
-            int k = snprintf(line + n, sizeof line - n, press[i] >= 0 && cw >= 26 ? " %s%.0fk" : " %s", m,
-                             sval(s, press[i]) / 1000.0);
-            n += k > 0 ? (size_t)k : 0;
+        const char *m[4];
+        for (int i = 0; i < 4; i++)
+            m[i] = ports[i] < 0 ? "-" : tn_port_mode_name(ival(sval(s, ports[i])));
+        snprintf(line, sizeof line, "P1-4 %s %s %s %s", m[0], m[1], m[2], m[3]);
+        if (press[0] >= 0) { /* the gauge pressures, kPa, where they fit */
+            char pr[64];
+            snprintf(pr, sizeof pr, "  %.0f %.0f %.0f %.0f kPa", sval(s, press[0]) / 1000.0 + 0.0,
+                     sval(s, press[1]) / 1000.0 + 0.0, sval(s, press[2]) / 1000.0 + 0.0, sval(s, press[3]) / 1000.0 + 0.0);
+            if ((int)(strlen(line) + strlen(pr)) <= cw)
+                strcat(line, pr);
         }
         put_clip(ty++, r.x + 1, cw, line);
     }
@@ -317,16 +393,15 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
 
 typedef struct NumRow {
     const char *col;
-    double scale;
-    const char *unit;
+    bool angle; ///< rad in the model: shown in degrees, wrapped to (-180, 180], with whole turns
 } NumRow;
 
+/* On screen the README's rule: angles in degrees, all else in the SI units of the CSV. */
 static const NumRow num_rows[] = {
-    {"theta_dot", 1, "rad/s"}, {"v", 1, "m/s"},         {"x", 1, "m"},          {"theta", 1, "rad"},
-    {"gamma", RAD2DEG, "deg"}, {"phi", RAD2DEG, "deg"}, {"tau", 1, "N m"},      {"energy", 1, "J"},
-    {"gamma_dot", 1, "rad/s"}, {"power", 1, "W"},       {"X", 1, "m"},          {"Y", 1, "m"},
-    {"heading", RAD2DEG, "deg"}, {"lean", RAD2DEG, "deg"}, {"yaw_rate", 1, "rad/s"},
-    {NULL, 0, NULL},
+    {"theta_dot", false}, {"v", false},      {"x", false},     {"theta", true},  {"gamma", true},
+    {"phi", true},        {"tau", false},    {"energy", false}, {"gamma_dot", false}, {"power", false},
+    {"X", false},         {"Y", false},      {"heading", true}, {"lean", true},  {"yaw_rate", false},
+    {NULL, false},
 };
 
 /* Columns the numbers panel leaves to other panels (or that say nothing new). */
@@ -364,6 +439,26 @@ static void num_line(int y, int x, int w, const char *label, double v, const cha
     put_clip(y, x, w, buf);
 }
 
+/* An angle (rad) as degrees wrapped to (-180, 180] and the whole turns beside it: gamma at
+ * -1028 deg reads "+52.00 deg -3 rev" (52 - 3 x 360 = -1028). */
+static void num_angle(int y, int x, int w, const char *label, double rad)
+{
+    char buf[96];
+    double deg = rad * RAD2DEG;
+    if (!isfinite(deg) || fabs(deg) > 3.6e11) {
+        snprintf(buf, sizeof buf, "%-8s%+.3g deg", label, deg);
+    } else {
+        double turns = round(deg / 360.0), wrapped = deg - 360.0 * turns;
+        if (wrapped <= -180.0) /* (-180, 180] */
+            wrapped += 360.0, turns -= 1.0;
+        if (turns == 0.0)
+            snprintf(buf, sizeof buf, "%-10s%+10.4f deg", label, wrapped + 0.0);
+        else
+            snprintf(buf, sizeof buf, "%-8s%+8.2f deg %+.0f rev", label, wrapped + 0.0, turns);
+    }
+    put_clip(y, x, w, buf);
+}
+
 static void draw_numbers(Ui *ui, const TmSample *s, Rect r)
 {
     panel(r, "numbers");
@@ -377,12 +472,18 @@ static void draw_numbers(Ui *ui, const TmSample *s, Rect r)
         if (c < 0)
             continue;
         done[c] = true;
-        num_line(y + shown++, x, w, n->col, s->v[c] * n->scale, n->unit);
+        if (n->angle)
+            num_angle(y + shown++, x, w, n->col, s->v[c]);
+        else
+            num_line(y + shown++, x, w, n->col, s->v[c], telemetry_columns[c].unit);
     }
     for (int c = 0; c < TM_COUNT && shown < rows_for_values; c++) {
         if (done[c] || num_skip(c))
             continue;
-        num_line(y + shown++, x, w, telemetry_columns[c].name, s->v[c], telemetry_columns[c].unit);
+        if (strcmp(telemetry_columns[c].unit, "rad") == 0)
+            num_angle(y + shown++, x, w, telemetry_columns[c].name, s->v[c]);
+        else
+            num_line(y + shown++, x, w, telemetry_columns[c].name, s->v[c], telemetry_columns[c].unit);
     }
     char buf[96];
     snprintf(buf, sizeof buf, "zeta %-6g R %-5g mc %g", ui->sim.robot.zeta, ui->sim.robot.R, ui->sim.robot.mc);
@@ -393,18 +494,54 @@ static void draw_numbers(Ui *ui, const TmSample *s, Rect r)
 
 /* ---- plots ------------------------------------------------------------------------------ */
 
+/* A plotted value as shown: angles (unit rad) in degrees, the rule of the whole screen. */
+static double plot_value(const TmColumn *tc, double v)
+{
+    return strcmp(tc->unit, "rad") == 0 ? v * RAD2DEG : v;
+}
+
+static const char *plot_unit(const TmColumn *tc)
+{
+    return strcmp(tc->unit, "rad") == 0 ? "deg" : tc->unit;
+}
+
+/* The plot: each unit its own vertical axis (the first unit's labels on the left, the second's on
+ * the right, in the colour of their series); with three units each series is scaled to its own
+ * range and the title says so. */
 static void draw_plot(Ui *ui, const TmSample *now, Rect r)
 {
     static const int series_color[UI_PLOT_MAX] = {C_S1, C_S2, C_S3};
     panel(r, NULL);
+    /* the axes: one per unit */
+    int axis[UI_PLOT_MAX], naxes = 0;
+    const char *axis_unit[UI_PLOT_MAX];
+    int axis_first[UI_PLOT_MAX];
+    for (int k = 0; k < ui->nplot; k++) {
+        const char *u = plot_unit(&telemetry_columns[ui->plot_cols[k]]);
+        int a = 0;
+        while (a < naxes && strcmp(axis_unit[a], u) != 0)
+            a++;
+        if (a == naxes) {
+            axis_unit[naxes] = u;
+            axis_first[naxes] = k;
+            naxes++;
+        }
+        axis[k] = a;
+    }
+    bool normalised = naxes > 2;
+    if (normalised) {
+        for (int k = 0; k < ui->nplot; k++)
+            axis[k] = k, axis_first[k] = k;
+        naxes = ui->nplot;
+    }
     /* title: the series in their colours, and the span */
     int tx = r.x + 2;
-    mvaddstr(r.y, tx, " plot ");
-    tx += 6;
+    mvaddstr(r.y, tx, normalised ? " plot, normalised " : " plot ");
+    tx += normalised ? 18 : 6;
     for (int i = 0; i < ui->nplot; i++) {
         const TmColumn *tc = &telemetry_columns[ui->plot_cols[i]];
         char t[64];
-        snprintf(t, sizeof t, "%s%s [%s] ", ui->utf8 ? "\u2500\u2500" : "--", tc->name, tc->unit);
+        snprintf(t, sizeof t, "%s%s [%s] ", ui->utf8 ? "\u2500\u2500" : "--", tc->name, plot_unit(tc));
         ink_on(series_color[i], A_BOLD);
         put_clip(r.y, tx, r.x + r.w - 2 - tx, t);
         ink_off(series_color[i], A_BOLD);
@@ -415,8 +552,8 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
     if (tx + (int)strlen(span) < r.x + r.w - 2)
         put_clip(r.y, r.x + r.w - 2 - (int)strlen(span), (int)strlen(span), span);
 
-    const int label_w = 9;
-    int cw = r.w - 2 - label_w, ch = r.h - 2;
+    const int label_w = 9, right_w = naxes == 2 ? label_w : 0;
+    int cw = r.w - 2 - label_w - right_w, ch = r.h - 2;
     if (cw < 4 || ch < 1)
         return;
     canvas_reset(&cv_plot, cw, ch);
@@ -430,44 +567,43 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
             break;
         first--;
     }
-    double lo = 0.0, hi = 0.0; /* zero always in view: the sign matters */
+    double lo[UI_PLOT_MAX] = {0}, hi[UI_PLOT_MAX] = {0}; /* zero always in view: the sign matters */
     for (int k = 0; k < ui->nplot; k++) {
-        int c = ui->plot_cols[k];
-        for (size_t i = first; i < ring->count; i++) {
-            double v = tm_ring_get(ring, i)->v[c];
+        int c = ui->plot_cols[k], a = axis[k];
+        const TmColumn *tc = &telemetry_columns[c];
+        for (size_t i = first; i <= ring->count; i++) {
+            double v = plot_value(tc, (i < ring->count ? tm_ring_get(ring, i) : now)->v[c]);
             if (isfinite(v)) {
-                lo = fmin(lo, v);
-                hi = fmax(hi, v);
+                lo[a] = fmin(lo[a], v);
+                hi[a] = fmax(hi[a], v);
             }
         }
-        double v = now->v[c];
-        if (isfinite(v)) {
-            lo = fmin(lo, v);
-            hi = fmax(hi, v);
+    }
+    /* ranges whose span, padding and positions all stay finite */
+    for (int a = 0; a < naxes; a++) {
+        lo[a] = fmax(lo[a], -1e300);
+        hi[a] = fmin(hi[a], 1e300);
+        if (hi[a] - lo[a] < 1e-9) {
+            hi[a] += 1.0;
+            lo[a] -= 1.0;
         }
+        double pad = 0.05 * (hi[a] - lo[a]);
+        hi[a] += pad;
+        lo[a] -= pad;
     }
-    /* a range whose span, padding and positions all stay finite */
-    lo = fmax(lo, -1e300);
-    hi = fmin(hi, 1e300);
-    if (hi - lo < 1e-9) {
-        hi += 1.0;
-        lo -= 1.0;
-    }
-    double pad = 0.05 * (hi - lo);
-    hi += pad;
-    lo -= pad;
     int w = cv_plot.w, h = cv_plot.h;
-    double zero_y = (hi - 0.0) / (hi - lo) * (h - 1);
+    double zero_y = (hi[0] - 0.0) / (hi[0] - lo[0]) * (h - 1);
     for (int px = 0; px < w; px += 4)
         canvas_dotf(&cv_plot, px, zero_y, C_DIM);
     for (int k = 0; k < ui->nplot; k++) {
-        int c = ui->plot_cols[k];
+        int c = ui->plot_cols[k], a = axis[k];
+        const TmColumn *tc = &telemetry_columns[c];
         double px0 = 0, py0 = 0;
         bool have = false;
         for (size_t i = first; i <= ring->count; i++) {
             const TmSample *sm = i < ring->count ? tm_ring_get(ring, i) : now;
             double px = (sm->v[TM_T] - t_start) / span_s * (w - 1);
-            double py = (hi - sm->v[c]) / (hi - lo) * (h - 1);
+            double py = (hi[a] - plot_value(tc, sm->v[c])) / (hi[a] - lo[a]) * (h - 1);
             if (!isfinite(py))
                 continue;
             if (have)
@@ -481,12 +617,29 @@ static void draw_plot(Ui *ui, const TmSample *now, Rect r)
     }
     canvas_blit(&cv_plot, stdscr, r.y + 1, r.x + 1 + label_w, ui->utf8);
     char lab[32];
-    ink_on(C_DIM, 0);
-    snprintf(lab, sizeof lab, "%+8.3g", hi);
-    put_clip(r.y + 1, r.x + 1, label_w - 1, lab);
-    snprintf(lab, sizeof lab, "%+8.3g", lo);
-    put_clip(r.y + r.h - 2, r.x + 1, label_w - 1, lab);
+    if (normalised) { /* each series its own range: no common scale to label */
+        ink_on(C_DIM, 0);
+        put_clip(r.y + 1, r.x + 1, label_w - 1, "   (max)");
+        put_clip(r.y + r.h - 2, r.x + 1, label_w - 1, "   (min)");
+        ink_off(C_DIM, 0);
+        return;
+    }
+    for (int a = 0; a < naxes; a++) {
+        int lx = a == 0 ? r.x + 1 : r.x + r.w - 1 - right_w;
+        int pair = naxes == 2 ? series_color[axis_first[a]] : C_DIM;
+        ink_on(pair, 0);
+        snprintf(lab, sizeof lab, "%+8.3g", hi[a]);
+        put_clip(r.y + 1, lx, label_w - 1, lab);
+        snprintf(lab, sizeof lab, "%+8.3g", lo[a]);
+        put_clip(r.y + r.h - 2, lx, label_w - 1, lab);
+        if (naxes == 2 && r.h > 4) { /* the unit, beside its axis */
+            snprintf(lab, sizeof lab, "%8.8s", axis_unit[a]);
+            put_clip(r.y + 2, lx, label_w - 1, lab);
+        }
+        ink_off(pair, 0);
+    }
     int zrow = r.y + 1 + (int)(lround(zero_y) / 4);
+    ink_on(C_DIM, 0);
     if (zrow > r.y + 1 && zrow < r.y + r.h - 2)
         put_clip(zrow, r.x + 1, label_w - 1, "       0");
     ink_off(C_DIM, 0);
@@ -638,49 +791,126 @@ static void draw_turning_gait(Ui *ui, const TmSample *s, Rect r)
     }
 }
 
+/* One row of gate functions and port modes, G1..G4 then P1..P4: in columns (32 wide) or packed. */
+static void gait_valves_line(char *buf, size_t n, bool wide, const char *label, const char *const g[GAIT_NJ],
+                             const char *const p[GAIT_NJ])
+{
+    if (wide)
+        snprintf(buf, n, "%-4s%-4s%-4s%-4s%-4s%-3s%-3s%-3s%-3s", label, g[0], g[1], g[2], g[3], p[0], p[1], p[2], p[3]);
+    else
+        snprintf(buf, n, "%s G %s %s %s %s P %s %s %s %s", label, g[0], g[1], g[2], g[3], p[0], p[1], p[2], p[3]);
+}
+
+/* A planar gait: what runs and how far (cycles), the state now with how long it has been in it
+ * and what ends it (the sensor bit it waits on and its value), the gates and ports as set now,
+ * the other states around it, and Table 2.2 as this gait applies it (mirrored for reverse). */
 static void draw_gait(Ui *ui, const TmSample *s, Rect r)
 {
-    panel(r, "gait");
-    if (ival(s->v[TM_TGAIT]) > 0) {
+    GaitStatus st;
+    gaits_status(&ui->sim, &st);
+    bool turning = ival(s->v[TM_TGAIT]) > 0;
+    panel(r, !turning && st.def && st.def->mirror && st.def->shows_table ? "gait (Table 2.2 mirrored)" : "gait");
+    if (turning) {
         draw_turning_gait(ui, s, r);
         return;
     }
-    int gi = ival(s->v[TM_GAIT]), si = ival(s->v[TM_GAIT_STEP]), m = ival(s->v[TM_MODE]);
     int y = r.y + 1, x = r.x + 1, w = r.w - 2, bottom = r.y + r.h - 1;
-    char buf[160];
-    const GaitDef *d = gi >= 1 && gi <= gait_count() ? &gait_defs[gi - 1] : NULL;
-    snprintf(buf, sizeof buf, "%s", d ? d->name : "no gait (W forward, S reverse, j jump)");
-    put_clip(y++, x, w, buf);
-    if (!d)
+    char buf[200];
+    const GaitDef *d = st.def;
+    if (!d) {
+        put_clip(y++, x, w, "no gait: W forward, S reverse,");
+        if (y < bottom)
+            put_clip(y++, x, w, "a/d turn, j jump, Backspace stop");
+        if (st.last && st.last[0] && y < bottom)
+            put_clip(y++, x, w, st.last);
         return;
-    /* its states, the current one highlighted: as many as fit, the current one always */
-    int rows = bottom - y - (d->shows_table ? 6 : 0);
+    }
+    char push[32] = "";
+    if (st.push < 1.0)
+        snprintf(push, sizeof push, ", push %.0f%%", 100.0 * st.push);
+    snprintf(buf, sizeof buf, "%s: %d cycle%s done%s%s", d->name, st.cycles, st.cycles == 1 ? "" : "s",
+             st.retries ? ", repeating" : "", push);
+    put_clip(y++, x, w, buf);
+    const GaitState *cs = &d->states[st.state];
+    int avail = bottom - y;
+    int details = 3; /* time and exit; the bit waited on; the valves as set */
+    bool table = d->shows_table && avail >= details + 1 + 6 + 1;
+    int rows = avail - details - (table ? 6 : 0);
     if (rows < 1)
         rows = 1;
-    int first = si - 1 - rows / 2;
+    /* the states, the current one highlighted and always shown */
+    int first = st.state - rows / 2;
     if (first > d->nstates - rows)
         first = d->nstates - rows;
     if (first < 0)
         first = 0;
     for (int k = first; k < d->nstates && k < first + rows && y < bottom; k++) {
-        bool cur = k == si - 1;
-        snprintf(buf, sizeof buf, "%c%s", cur ? '>' : ' ', d->states[k].name);
+        bool cur = k == st.state;
+        char name[160];
+        gait_state_name(d, &d->states[k], name, sizeof name);
+        snprintf(buf, sizeof buf, "%c%s", cur ? '>' : ' ', name);
         if (cur)
             ink_on(C_HIGHLIGHT, 0);
         put_clip(y++, x, w, buf);
         if (cur)
             ink_off(C_HIGHLIGHT, 0);
     }
-    if (!d->shows_table || y + 6 > bottom)
+    char ex[64];
+    gait_exit_short(d, cs, ex, sizeof ex);
+    snprintf(buf, sizeof buf, " %.2f s, %s", st.t_state, ex);
+    if (cs->timeout > 0.0 && (int)strlen(buf) + 12 <= w) {
+        size_t len = strlen(buf);
+        snprintf(buf + len, sizeof buf - len, " (max %g s)", cs->timeout);
+    }
+    if (y < bottom)
+        put_clip(y++, x, w, buf);
+    /* the sensor bits: the one the state waits on first */
+    int k;
+    bool port;
+    char bits[2][8];
+    for (int i = 0; i < GAIT_NJ; i++) {
+        bits[0][i] = s->v[TM_S_J1 + i] > 0.5 ? '1' : '0';
+        bits[1][i] = s->v[TM_S_P1 + i] > 0.5 ? '1' : '0';
+    }
+    bits[0][GAIT_NJ] = bits[1][GAIT_NJ] = '\0';
+    if (gait_exit_sensor(d, cs, &k, &port))
+        snprintf(buf, sizeof buf, " waits %c%d=%d  J %s  P %s", port ? 'P' : 'J', k + 1,
+                 s->v[(port ? TM_S_P1 : TM_S_J1) + k] > 0.5, bits[0], bits[1]);
+    else
+        snprintf(buf, sizeof buf, " sensors J1-4 %s P1-4 %s", bits[0], bits[1]);
+    if (y < bottom)
+        put_clip(y++, x, w, buf);
+    /* what is applied now, read back from the model */
+    const char *g[GAIT_NJ], *p[GAIT_NJ];
+    for (int i = 0; i < GAIT_NJ; i++) {
+        g[i] = tn_gate_fn_name(ival(s->v[TM_G1 + i]));
+        p[i] = tn_port_mode_name(ival(s->v[TM_P1M + i]));
+    }
+    bool wide = w >= 32;
+    gait_valves_line(buf, sizeof buf, wide, "set", g, p);
+    if (y < bottom) {
+        ink_on(0, A_BOLD);
+        put_clip(y++, x, w, buf);
+        ink_off(0, A_BOLD);
+    }
+    if (!table || y + 6 > bottom)
         return;
-    put_clip(y++, x, w, "  G1  G2  G3  G4  P1P2P3P4 core");
-    for (int k = 0; k < 5 && y < bottom; k++) {
-        const GaitTableRow *t = &gait_table22[k];
-        snprintf(buf, sizeof buf, "%c %-3s %-3s %-3s %-3s %s %s %s %s %s", t->mode, tn_gate_fn_name(t->gate[0]),
-                 tn_gate_fn_name(t->gate[1]), tn_gate_fn_name(t->gate[2]), tn_gate_fn_name(t->gate[3]),
-                 tn_port_mode_name(t->port[0]), tn_port_mode_name(t->port[1]), tn_port_mode_name(t->port[2]),
-                 tn_port_mode_name(t->port[3]), t->core);
-        bool cur = m == k + 1;
+    static const char *const gh[GAIT_NJ] = {"G1", "G2", "G3", "G4"}, *const ph[GAIT_NJ] = {"P1", "P2", "P3", "P4"};
+    if (wide)
+        gait_valves_line(buf, sizeof buf, wide, "2.2", gh, ph);
+    else
+        snprintf(buf, sizeof buf, "Table 2.2%s:", d->mirror ? ", mirrored" : "");
+    ink_on(C_DIM, 0);
+    put_clip(y++, x, w, buf);
+    ink_off(C_DIM, 0);
+    for (int m = 1; m <= 5 && y < bottom; m++) {
+        gait_table_row(d, m, g, p);
+        char label[8];
+        snprintf(label, sizeof label, "%c", gait_mode_letters[m - 1]);
+        gait_valves_line(buf, sizeof buf, wide, label, g, p);
+        size_t n = strlen(buf);
+        snprintf(buf + n, sizeof buf - n, " %s", gait_table22[m - 1].core);
+        bool cur = st.mode == m;
         if (cur)
             ink_on(C_HIGHLIGHT, 0);
         put_clip(y++, x, w, buf);
@@ -762,17 +992,20 @@ static void draw_messages(Ui *ui, Rect r)
     int rows = r.h - 1, w = r.w - 1;
     if (rows < 1 || w < 10)
         return;
-    /* newest at the bottom; long lines wrap */
+    /* newest at the bottom; long lines wrap at blanks */
     int y = r.y + r.h - 1;
     int idx = ui->msg_count - 1 - ui->msg_scroll;
     while (y > r.y && idx >= 0) {
         const UiMsg *m = &ui->msgs[(ui->msg_head + idx) % UI_MSG_CAP];
-        int len = (int)strlen(m->text);
-        int pieces = len == 0 ? 1 : (len + w - 1) / w;
+        int st[64], ln[64], ind;
+        int pieces = wrap_text(m->text, w, st, ln, 64, &ind);
+        if (pieces > 64)
+            pieces = 64;
         for (int p = pieces - 1; p >= 0 && y > r.y; p--, y--) {
             if (m->kind == OUT_ERROR)
                 ink_on(C_ERROR, A_BOLD);
-            put_clip(y, 1, len - p * w < w ? len - p * w : w, m->text + p * w);
+            int x = 1 + (p ? ind : 0);
+            put_clip(y, x, ln[p] < w - (x - 1) ? ln[p] : w - (x - 1), m->text + st[p]);
             if (m->kind == OUT_ERROR)
                 ink_off(C_ERROR, A_BOLD);
         }
@@ -792,19 +1025,35 @@ static void draw_pager(Ui *ui)
     int w = maxw + 4 < COLS - 2 ? maxw + 4 : COLS - 2;
     if ((int)strlen(pg->title) + 6 > w)
         w = (int)strlen(pg->title) + 6 < COLS - 2 ? (int)strlen(pg->title) + 6 : COLS - 2;
-    int h = pg->n + 3 < LINES - 2 ? pg->n + 3 : LINES - 2;
+    /* the lines wrapped at the pager's width: the rows it scrolls through */
+    int tw = w - 4, total = 0;
+    for (int i = 0; i < pg->n; i++) {
+        int st, ln, ind;
+        total += wrap_text(pg->lines[i], tw, &st, &ln, 0, &ind);
+    }
+    int h = total + 3 < LINES - 2 ? total + 3 : LINES - 2;
     Rect r = {(LINES - h) / 2, (COLS - w) / 2, h, w};
     for (int y = r.y; y < r.y + r.h; y++)
         mvhline(y, r.x, ' ', r.w);
     panel(r, pg->title);
     int rows = r.h - 3;
-    if (pg->top > pg->n - rows)
-        pg->top = pg->n - rows > 0 ? pg->n - rows : 0;
-    for (int i = 0; i < rows && pg->top + i < pg->n; i++)
-        put_clip(r.y + 1 + i, r.x + 2, r.w - 4, pg->lines[pg->top + i]);
+    if (pg->top > total - rows)
+        pg->top = total - rows > 0 ? total - rows : 0;
+    int row = 0;
+    for (int i = 0; i < pg->n && row < pg->top + rows; i++) {
+        int st[64], ln[64], ind;
+        int pieces = wrap_text(pg->lines[i], tw, st, ln, 64, &ind);
+        for (int p = 0; p < pieces && p < 64; p++, row++) {
+            if (row < pg->top || row >= pg->top + rows)
+                continue;
+            int x = r.x + 2 + (p ? ind : 0);
+            put_clip(r.y + 1 + row - pg->top, x, ln[p] < r.x + r.w - 2 - x ? ln[p] : r.x + r.w - 2 - x,
+                     pg->lines[i] + st[p]);
+        }
+    }
     char foot[96];
-    snprintf(foot, sizeof foot, "%d-%d of %d   Up/Down PgUp/PgDn scroll, any other key closes", pg->n ? pg->top + 1 : 0,
-             pg->top + rows < pg->n ? pg->top + rows : pg->n, pg->n);
+    snprintf(foot, sizeof foot, "%d-%d of %d   Up/Down PgUp/PgDn scroll, : command line, any other key closes",
+             total ? pg->top + 1 : 0, pg->top + rows < total ? pg->top + rows : total, total);
     ink_on(C_DIM, 0);
     put_clip(r.y + r.h - 2, r.x + 2, r.w - 4, foot);
     ink_off(C_DIM, 0);
@@ -844,37 +1093,67 @@ void dash_draw(Ui *ui)
     msg_rows = msg_h - 1;
 
     draw_status(ui);
+    /* The top row: the cross-section, then the panels the layout asks for, in its order of
+     * priority, as many as fit (the cross-section gives up to 20 columns for them). */
+    enum { P_NUM, P_GAIT, P_FLOOR, P_TURN, P_N };
+    static const int pmin[P_N] = {30, 30, 30, 30};
+    bool gait_runs = s.v[TM_GAIT] > 0 || s.v[TM_TGAIT] > 0;
+    int order[P_N], n = 0;
+    switch (ui->layout) {
+    case UI_LAYOUT_NUMBERS:
+        order[n++] = P_NUM, order[n++] = P_FLOOR, order[n++] = P_GAIT;
+        break;
+    case UI_LAYOUT_GAIT:
+        order[n++] = P_NUM, order[n++] = P_GAIT, order[n++] = P_FLOOR;
+        break;
+    default:
+        if (gait_runs)
+            order[n++] = P_GAIT;
+        order[n++] = P_FLOOR, order[n++] = P_NUM;
+        break;
+    }
+    order[n++] = P_TURN;
     int xsec_w = 2 * (top_h - 2) + 2;
     if (xsec_w > W / 3)
         xsec_w = W / 3;
-    int num_w = 28;
-    Rect rx = {1, 0, top_h, xsec_w};
-    Rect rn = {1, xsec_w, top_h, num_w};
-    draw_xsec(ui, &s, rx);
-    draw_numbers(ui, &s, rn);
-    /* the right side: as many of gait, floor, turner as fit, at least 30 columns each */
-    int right_x = xsec_w + num_w, right_w = W - right_x;
-    enum { P_GAIT, P_FLOOR, P_TURN };
-    int want[3], nwant = 0;
-    if (s.v[TM_GAIT] > 0 || s.v[TM_TGAIT] > 0) /* while a gait runs: it takes the floor's place first */
-        want[nwant++] = P_GAIT;
-    want[nwant++] = P_FLOOR;
-    if (col("lean") >= 0)
-        want[nwant++] = P_TURN;
-    int npan = right_w / 30;
-    if (npan > nwant)
-        npan = nwant;
-    if (npan < 1)
-        npan = 1;
-    for (int i = 0; i < npan; i++) {
-        int x0 = right_x + right_w * i / npan, x1 = right_x + right_w * (i + 1) / npan;
-        Rect rr = {1, x0, top_h, x1 - x0};
-        if (want[i] == P_GAIT)
+    bool shown[P_N] = {false};
+    int used = 0, nflex = 0;
+    for (int i = 0; i < n; i++) {
+        int p = order[i];
+        if ((p == P_GAIT && !gait_runs) || (p == P_TURN && col("lean") < 0))
+            continue;
+        /* the turner view only where the cross-section keeps its size */
+        int room = W - (p == P_TURN ? xsec_w : 20) - used;
+        if (room < pmin[p])
+            continue;
+        shown[p] = true;
+        used += pmin[p];
+        nflex += p != P_NUM;
+    }
+    if (xsec_w > W - used)
+        xsec_w = W - used;
+    draw_xsec(ui, &s, (Rect){1, 0, top_h, xsec_w});
+    int x0 = xsec_w, spare = W - xsec_w - used, k = 0;
+    for (int p = 0; p < P_N; p++) {
+        if (!shown[p])
+            continue;
+        int w = pmin[p];
+        if (p != P_NUM && nflex > 0) {
+            w += spare / nflex + (k < spare % nflex ? 1 : 0);
+            k++;
+        } else if (p == P_NUM && nflex == 0) {
+            w += spare;
+        }
+        Rect rr = {1, x0, top_h, w};
+        if (p == P_NUM)
+            draw_numbers(ui, &s, rr);
+        else if (p == P_GAIT)
             draw_gait(ui, &s, rr);
-        else if (want[i] == P_FLOOR)
+        else if (p == P_FLOOR)
             draw_floor(ui, &s, rr);
         else
             draw_turner(ui, &s, rr);
+        x0 += w;
     }
     draw_plot(ui, &s, (Rect){1 + top_h, 0, plot_h, W});
     draw_messages(ui, (Rect){1 + top_h + plot_h, 0, msg_h, W});

@@ -48,6 +48,7 @@ const KeyDefault keys_defaults[] = {
     {"2", "model arm", "Box2D arm rig", NULL},
     {"3", "model tubes", "Box2D tube network", NULL},
     {"v", "plot next", "plot the next set of series", NULL},
+    {"Tab", "layout next", "next layout: which panels sit beside the cross-section", NULL},
     /* The dashboard itself. */
     {"Esc", "play stop", "stop the macro playing", NULL},
     {":", "cmdline", "open the command line", NULL},

@@ -126,11 +126,12 @@ void ui_pager_key(Ui *ui, int key)
     case KEY_PPAGE: ui->pager.top -= page; break;
     case KEY_NPAGE: case ' ': ui->pager.top += page; break;
     case KEY_HOME: ui->pager.top = 0; break;
-    case KEY_END: ui->pager.top = ui->pager.n; break;
+    case KEY_END: ui->pager.top = 64 * ui->pager.n; break;
     default: ui_pager_close(ui); break;
     }
-    if (ui->pager.top > ui->pager.n - 1)
-        ui->pager.top = ui->pager.n - 1;
+    /* the upper bound is the wrapped rows', known when it is drawn (dash.c) */
+    if (ui->pager.top > 64 * ui->pager.n)
+        ui->pager.top = 64 * ui->pager.n;
     if (ui->pager.top < 0)
         ui->pager.top = 0;
 }

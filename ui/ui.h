@@ -15,11 +15,22 @@
 #include "follow.h"
 
 #define UI_MSG_CAP 400     ///< lines kept in the message area's history
-#define UI_MSG_LEN 200     ///< bytes per message line
+#define UI_MSG_LEN 512     ///< bytes per message line (longer ones are cut; the screen wraps them)
 #define UI_PLOT_MAX 3      ///< series on the plot at once
 #define UI_SPEED_MIN (1.0 / 64.0)
 #define UI_SPEED_MAX 64.0
 #define UI_FRAME_HZ 30.0   ///< drawing rate
+
+/// The panels right of the cross-section (`layout`, Tab), kept for the whole run.
+typedef enum UiLayout {
+    UI_LAYOUT_AUTO,    ///< numbers, floor; while a gait runs the gait and the floor first (numbers if room)
+    UI_LAYOUT_NUMBERS, ///< numbers and floor always; the gait when there is room
+    UI_LAYOUT_GAIT,    ///< numbers and the gait; the floor when there is room
+    UI_LAYOUT_N
+} UiLayout;
+
+/// Layout names for `layout` (index: UiLayout), ended by NULL.
+extern const char *const ui_layout_names[];
 
 typedef struct UiMsg {
     OutKind kind;
@@ -88,6 +99,8 @@ typedef struct Ui {
     int capture_lines; ///< lines printed by the command being run (for the pager)
     bool capturing;
     UiPager pager;
+
+    UiLayout layout;
 
     /* plot */
     int plot_cols[UI_PLOT_MAX];
