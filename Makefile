@@ -38,7 +38,7 @@ help:
 	@echo "make sanitize   the whole test suite under ASan + UBSan"
 	@echo "make bench      speed figures and ratios"
 	@echo "make figures    thesis figures as PNG into $(BUILD)/figures/"
-	@echo "make fuzz       fuzz the macro interpreter (FUZZ_SECONDS=$(FUZZ_SECONDS))"
+	@echo "make fuzz       fuzz the macro interpreter and the INI loader (FUZZ_SECONDS=$(FUZZ_SECONDS) each)"
 
 deps:
 	@scripts/deps.sh
@@ -82,22 +82,35 @@ sanitize: deps
 	@$(MAKE) --no-print-directory BUILD=build/san OPT=-O1 \
 	   SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" check
 
+# libFuzzer targets tests/fuzz_NAME.c, each over the core built once with coverage and sanitizers.
+# They run in a sandbox directory (tests/fuzz_sandbox.h), so paths given to them are absolute.
 FUZZ_SECONDS ?= 120
-FUZZ_BIN := build/fuzz/fuzz_script
-$(FUZZ_BIN): tests/fuzz_script.c $(SRC_C) $(SRC_CC)
-	@mkdir -p $(@D)/obj
-	@for f in $(SRC_CC); do clang++ -std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined \
-	    $(CPPFLAGS) $$(pkg-config --cflags box2d) -c $$f -o $(@D)/obj/$$(basename $$f .cc).o || exit 1; done
-	clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -fsanitize-link-c++-runtime -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-	    $(CPPFLAGS) tests/fuzz_script.c $(SRC_C) $(SRC_CC:src/%.cc=$(@D)/obj/%.o) $(LDLIBS_CORE) -o $@
+FUZZ_DIR     := build/fuzz
+FUZZ_SAN     := -fsanitize=fuzzer-no-link,address,undefined
+FUZZ_OBJ     := $(SRC_C:src/%.c=$(FUZZ_DIR)/obj/%.o) $(SRC_CC:src/%.cc=$(FUZZ_DIR)/obj/%.o)
+FUZZ_BINS    := $(FUZZ_DIR)/fuzz_script $(FUZZ_DIR)/fuzz_ini
+FUZZ_ABS     := $(abspath $(FUZZ_DIR))
+FUZZ_RUN      = -max_total_time=$(FUZZ_SECONDS) -timeout=10 -artifact_prefix=$(FUZZ_ABS)/
+$(FUZZ_DIR)/obj/%.o: src/%.c
+	@mkdir -p $(@D)
+	clang -std=c11 -O1 -g $(FUZZ_SAN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -MMD -MP $(CPPFLAGS) -c $< -o $@
+$(FUZZ_DIR)/obj/%.o: src/%.cc
+	@mkdir -p $(@D)
+	clang++ -std=c++17 -O1 -g $(FUZZ_SAN) -MMD -MP $(CPPFLAGS) $$(pkg-config --cflags box2d) -c $< -o $@
+$(FUZZ_DIR)/fuzz_%: tests/fuzz_%.c tests/fuzz_sandbox.h $(FUZZ_OBJ)
+	clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -fsanitize-link-c++-runtime \
+	    -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(CPPFLAGS) $< $(FUZZ_OBJ) $(LDLIBS_CORE) -o $@
 
-fuzz: deps $(FUZZ_BIN)
-	@mkdir -p build/fuzz/corpus
-	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=2048 -timeout=10 \
-	    -dict=tests/fuzz/macro.dict build/fuzz/corpus tests/fuzz/seeds
+# Each target for FUZZ_SECONDS: the macro language (file commands included), then INI configs.
+fuzz: deps $(FUZZ_BINS)
+	@mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/corpus_ini
+	$(FUZZ_DIR)/fuzz_script $(FUZZ_RUN) -max_len=2048 -dict=$(abspath tests/fuzz/macro.dict) \
+	    $(FUZZ_ABS)/corpus $(abspath tests/fuzz/seeds)
+	$(FUZZ_DIR)/fuzz_ini $(FUZZ_RUN) -max_len=4096 -dict=$(abspath tests/fuzz/ini.dict) \
+	    $(FUZZ_ABS)/corpus_ini $(abspath tests/fuzz/ini/seeds)
 
 fuzz-short:
-	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10
 
 # Every bench/bench_*.c is one benchmark program; each is run with the program's path.
 BENCH_C   := $(wildcard bench/bench_*.c)
@@ -119,4 +132,5 @@ format:
 clean:
 	rm -rf build
 
+-include $(FUZZ_OBJ:.o=.d)
 -include $(CORE_OBJ:.o=.d) $(UI_OBJ:.o=.d) $(TEST_C:tests/%.c=$(BUILD)/obj/tests/%.d)

@@ -264,8 +264,10 @@ CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
     }
     if (cmd_check_arity(c, argc - 1, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
-    if ((c->flags & CMD_F_FILES) && ctx->sandbox)
-        return cmd_fail(ctx, "%s: file access is disabled here", c->name);
+    if ((c->flags & CMD_F_FILES) && ctx->sandbox && argc > 1 &&
+        (strchr(argv[1], '/') || !strcmp(argv[1], "-") || !strcmp(argv[1], ".") || !strcmp(argv[1], "..")))
+        return cmd_fail(ctx, "%s: in this sandbox a file is a plain name in the working directory, not '%s'",
+                        c->name, argv[1]);
     if (c->flags & CMD_F_BLOCK)
         return cmd_fail(ctx, "'%s' only works in a macro file, on its own line", c->name);
     long steps = ctx->sim ? ctx->sim->steps : 0;

@@ -47,7 +47,7 @@ struct CmdCtx {
     void *ui_user;
     char err[1024];        ///< the message of the last CMD_BAD_INPUT / CMD_EXPECT_FAILED
     CmdAdvance advance;    ///< filled when a command returns CMD_ADVANCE
-    bool sandbox;          ///< refuse commands that touch files (fuzzing)
+    bool sandbox;          ///< files only by plain names in the working directory (fuzzing): no '/', no '-'
     /// The file a front end is writing (the dashboard's recording, as `record` was given it), or
     /// NULL: `log` refuses to write it.
     const char *recording;
@@ -68,7 +68,7 @@ typedef CmdStatus (*CmdFn)(CmdCtx *ctx, int argc, char **argv);
 
 enum {
     CMD_F_BLOCK = 1, ///< repeat / macro / end: structure, handled by the macro parser
-    CMD_F_FILES = 2, ///< reads or writes files: refused in a sandbox
+    CMD_F_FILES = 2, ///< reads or writes the file its first argument names: confined in a sandbox
     CMD_F_UI = 4,    ///< belongs to the dashboard; headless it is accepted and does nothing
     CMD_F_STATE = 8, ///< changes the simulation (with arguments: alone most of these show it)
 };

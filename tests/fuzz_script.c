@@ -1,11 +1,13 @@
-/* libFuzzer target: the macro parser and interpreter on arbitrary text, with file access off and
- * simulated time and statement counts bounded so every input finishes quickly. */
+/* libFuzzer target: the macro parser and interpreter on arbitrary bytes (NUL bytes included), in
+ * a sandbox directory where `log`, `play` and `config` read and write real files by plain names;
+ * simulated time and statement counts are bounded so every input finishes quickly. */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
+#include "fuzz_sandbox.h"
 #include "script.h"
 #include "sim.h"
 
@@ -18,11 +20,7 @@ static void discard(void *user, OutKind kind, const char *text)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    char *text = malloc(size + 1);
-    if (!text)
-        return 0;
-    memcpy(text, data, size);
-    text[size] = '\0';
+    fuzz_sandbox_reset();
     Sim sim;
     char err[256];
     if (sim_init(&sim, err, sizeof err) == 0) {
@@ -31,7 +29,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         interp_init(&in, &ctx);
         in.max_executed = 20000;
         double budget = 5.0; /* simulated seconds for the whole input */
-        if (interp_load(&in, "fuzz", text) == 0) {
+        if (interp_load_mem(&in, "fuzz", (const char *)data, size) == 0) {
             for (;;) {
                 ScriptStatus st = interp_resume(&in);
                 if (st != SCRIPT_ADVANCE)
@@ -44,8 +42,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             }
         }
         interp_free(&in);
+        sim_log_stop(&sim);
         sim_free(&sim);
     }
-    free(text);
     return 0;
 }

@@ -64,6 +64,15 @@ for f in tests/fuzz/seeds/* tests/fuzz/regress/*; do
     case $got in 0|1|2) ;; *) echo "macro FAIL  $f crashed or hung (exit $got)"; fail=1 ;; esac
 done
 
+# INI fuzz seeds and inputs the INI fuzzer once found, as --config: exit 0 or 2, never a crash.
+printf 'model analytic\nrun 0.01\n' > "$scratch/ini.rr"
+for f in tests/fuzz/ini/seeds/* tests/fuzz/ini/regress/*; do
+    [ -e "$f" ] || continue
+    n=$((n + 1))
+    (cd "$scratch" && timeout 60 "$bin" --config "$top/$f" --headless ini.rr >/dev/null 2>&1); got=$?
+    case $got in 0|2) ;; *) echo "macro FAIL  --config $f crashed or hung (exit $got)"; fail=1 ;; esac
+done
+
 # Determinism: the same macro gives the same CSV, byte for byte.
 det="$scratch/det"; mkdir -p "$det"
 printf 'set zeta 0.3\ntorque step 0 0 0.5 3 step 1 0 1.5 -3\nlog a.csv every 0.002\nrun 4\n' > "$det/m.rr"

@@ -685,6 +685,30 @@ static void test_config_not_a_file(void **state)
     harness_free(h);
 }
 
+/* A sandbox (the fuzz targets') confines file commands to plain names in the working directory,
+ * where they work (before: every file command was refused, so the fuzzer never reached them). */
+static void test_sandbox_files(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char cwd[512];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(scratch_dir()), 0);
+    write_file("s.ini", "[robot]\nzeta = 0.125\n", 21);
+    write_file("s.rr", "echo played\n", 12);
+    h->ctx.sandbox = true;
+    assert_int_equal(run(h, "model analytic\nconfig s.ini\nplay s.rr\nlog s.csv\nrun 0.01\nlog off\n"), 0);
+    assert_true(h->sim.robot.zeta == 0.125);
+    assert_non_null(strstr(h->out, "played"));
+    assert_int_equal(access("s.csv", F_OK), 0);
+    ASSERT_ERR(h, "log /tmp/s.csv\n", 2, "log: in this sandbox a file is a plain name in the working directory");
+    ASSERT_ERR(h, "play ../s.rr\n", 2, "not '../s.rr'");
+    ASSERT_ERR(h, "play -\n", 2, "not '-'");
+    ASSERT_ERR(h, "config ..\n", 2, "not '..'");
+    assert_int_equal(chdir(cwd), 0);
+    harness_free(h);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -707,6 +731,7 @@ int main(void)
         cmocka_unit_test(test_play_loop_memory),
         cmocka_unit_test(test_config_lines),
         cmocka_unit_test(test_config_not_a_file),
+        cmocka_unit_test(test_sandbox_files),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
