@@ -9,9 +9,10 @@ SAN      ?=
 WARN     := -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wshadow
 CFLAGS   += -std=c11 $(OPT) -g $(WARN) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -MMD -MP $(SAN)
 CXXFLAGS += -std=c++17 $(OPT) -g -Wall -Wextra -Wpedantic -fno-exceptions -MMD -MP $(SAN) \
-            $(shell pkg-config --cflags box2d 2>/dev/null)
+            $(shell pkg-config --cflags box2d fmt 2>/dev/null)
 CPPFLAGS += -Isrc
-LDLIBS_CORE := $(shell pkg-config --libs box2d 2>/dev/null || echo -lbox2d) -linih -lstdc++ -lm
+LDLIBS_CORE := $(shell pkg-config --libs box2d 2>/dev/null || echo -lbox2d) \
+               $(shell pkg-config --libs fmt 2>/dev/null || echo -lfmt) -linih -lstdc++ -lm
 LDLIBS_UI   := $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw) -lreadline
 LDLIBS_TEST := -lcmocka
 

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "numfmt.h"
 #include "sim.h"
 
 /* CPU time, not wall-clock: other work on this shared two-core machine then barely moves the
@@ -118,13 +119,36 @@ int main(int argc, char **argv)
     printf("analytic model + 3D turning model, sim_step (RK4): %.3g steps/s, real-time factor %.0f\n", with3d,
            with3d * 1e-3);
 
-    /* the whole program: 2000 s headless, telemetry ring on, a CSV row every 10 ms; once the
-     * planar model alone, once with the 3D turning model beside it (the default) */
+    /* the CSV's numbers (numfmt.h over {fmt}): time per number against printf */
+    {
+        char buf[64];
+        const long m = 2000000;
+        double x = 0.1234567, len = 0, t[4];
+        t[0] = now_s();
+        for (long i = 0; i < m; i++, x = x * 1.0000001 + 1e-9)
+            len += numfmt_double(buf, x, 0);
+        t[1] = now_s();
+        for (long i = 0; i < m; i++, x = x * 1.0000001 + 1e-9)
+            len += numfmt_double(buf, x, 10);
+        t[2] = now_s();
+        for (long i = 0; i < m; i++, x = x * 1.0000001 + 1e-9)
+            len += snprintf(buf, sizeof buf, "%.17g", x);
+        t[3] = now_s();
+        sink += len;
+        printf("CSV numbers: shortest round trip %.0f ns each, digits 10 %.0f ns, printf %%.17g %.0f ns\n",
+               (t[1] - t[0]) / (double)m * 1e9, (t[2] - t[1]) / (double)m * 1e9, (t[3] - t[2]) / (double)m * 1e9);
+    }
+
+    /* the whole program: 2000 s headless, telemetry ring on, a CSV row every 10 ms (all columns,
+     * the shortest text that reads back exactly); the planar model alone without a log, with it,
+     * with four columns, and with the 3D turning model beside it (the default) */
     static const struct {
-        const char *label, *setup;
+        const char *label, *setup, *log_opts;
     } runs[] = {
-        {"planar only (set turning off)", "set turning off\n"},
-        {"with the 3D turning model (default)", ""},
+        {"planar only (set turning off), no CSV", "set turning off\n", NULL},
+        {"planar only (set turning off), CSV every 10 ms", "set turning off\n", ""},
+        {"planar only, CSV every 10 ms, columns t,theta,theta_dot,x", "set turning off\n", " columns t,theta,theta_dot,x"},
+        {"with the 3D turning model (default), CSV every 10 ms", "", ""},
     };
     for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
         char macro[] = "/tmp/rr_bench_XXXXXX";
@@ -133,8 +157,10 @@ int main(int argc, char **argv)
             return 1;
         char csv[64];
         snprintf(csv, sizeof csv, "%s.csv", macro);
-        dprintf(fd, "set zeta 0\n%storque 1 for 1\nlog %s every 0.01\nrun 2000\nexpect abs(theta_dot) > 0.5\n",
-                runs[k].setup, csv);
+        dprintf(fd, "set zeta 0\n%storque 1 for 1\n", runs[k].setup);
+        if (runs[k].log_opts)
+            dprintf(fd, "log %s every 0.01%s\n", csv, runs[k].log_opts);
+        dprintf(fd, "run 2000\nexpect abs(theta_dot) > 0.5\n");
         close(fd);
         double best = 1e9;
         for (int rep = 0; rep < 3; rep++) {
@@ -151,7 +177,7 @@ int main(int argc, char **argv)
         unlink(macro);
         unlink(csv);
         double steps = 2000.0 / 1e-3;
-        printf("headless 2000 s scenario, %s, CSV every 10 ms: %.3f s CPU, %.3g steps/s, real-time factor %.0f,"
+        printf("headless 2000 s scenario, %s: %.3f s CPU, %.3g steps/s, real-time factor %.0f,"
                " %.2fx the bare loop's time\n",
                runs[k].label, best, steps / best, 2000.0 / best, bare / (steps / best));
     }

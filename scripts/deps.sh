@@ -3,7 +3,7 @@
 # Prints nothing when everything is present.  Run as root, or with sudo available.
 set -e
 PKGS="build-essential pkg-config libbox2d-dev libncurses-dev libreadline-dev libinih-dev
-      libcmocka-dev gnuplot-nox tmux clang libclang-rt-14-dev"
+      libcmocka-dev libfmt-dev gnuplot-nox tmux clang libclang-rt-14-dev"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -876,21 +876,33 @@ static CmdStatus do_log(CmdCtx *ctx, int argc, char **argv)
         return sim_log_stop_err(ctx->sim, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
     double every = 0.0;
     bool force = false;
+    TmLogFormat format = {0};
     for (int i = 2; i < argc; i++) {
         if (strcmp(argv[i], "every") == 0 && i + 1 < argc) {
             if (cmd_number(ctx, "log ... every", argv[++i], &every) != 0)
                 return CMD_BAD_INPUT;
             if (every < 0.0 || every > 1e4)
                 return cmd_fail(ctx, "log ... every %g: seconds must be in [0, 1e4]", every);
+        } else if (strcmp(argv[i], "columns") == 0 && i + 1 < argc) {
+            if (tm_log_parse_columns(&format, argv[++i], ctx->err, sizeof ctx->err) != 0)
+                return CMD_BAD_INPUT;
+        } else if (strcmp(argv[i], "digits") == 0 && i + 1 < argc) {
+            double d;
+            if (cmd_number(ctx, "log ... digits", argv[++i], &d) != 0)
+                return CMD_BAD_INPUT;
+            if (d < 1.0 || d > NUMFMT_DIGITS || d != floor(d))
+                return cmd_fail(ctx, "log ... digits %g: a whole number from 1 to %d (default: the shortest that "
+                                     "reads back exactly)", d, NUMFMT_DIGITS);
+            format.digits = (int)d;
         } else if (strcmp(argv[i], "force") == 0) {
             force = true;
         } else {
-            return cmd_fail(ctx, "usage: log FILE [every SECONDS] [force] | log off");
+            return cmd_fail(ctx, "usage: log FILE [every SECONDS] [columns NAME,...] [digits N] [force] | log off");
         }
     }
     if (ctx->recording && outfile_same(ctx->recording, argv[1]))
         return cmd_fail(ctx, "log: '%s' is the file being recorded ('record stop' first)", argv[1]);
-    if (sim_log_start(ctx->sim, argv[1], every, force, ctx->err, sizeof ctx->err) != 0)
+    if (sim_log_start(ctx->sim, argv[1], every, &format, force, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
     return CMD_OK;
 }
@@ -1177,10 +1189,14 @@ const Command cmd_table[] = {
     {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
     {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
      "  a wait that times out counts as a failed expect", do_wait, 0},
-    {"log", "FILE [every S] [force] | off", 1, 4, "write telemetry as CSV (a header, then a row per sample)",
+    {"log", "FILE [every S] [columns NAME,...] [digits N] [force] | off", 1, 8,
+     "write telemetry as CSV (a header, then a row per sample)",
      "  a row when the log starts, then at the end of the first step at or after each multiple of S\n"
      "  (counted from t = 0; every step without 'every'); FILE replaces only an empty file or a\n"
-     "  telemetry CSV, and never follows a symbolic link, unless 'force' is given",
+     "  telemetry CSV, and never follows a symbolic link, unless 'force' is given\n"
+     "  columns t,theta,x   only these columns, in this order (default: all, as 'columns' lists them)\n"
+     "  digits N            N significant digits (default: the shortest text that reads back to the\n"
+     "                      same double, so a CSV holds every bit the simulation computed)",
      do_log, CMD_F_FILES},
     {"expect", "EXPR", 1, -1, "check a condition; the run exits 1 at the end if one failed",
      "  names: telemetry columns (see 'columns'), robot parameters, pi\n"

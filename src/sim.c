@@ -1,6 +1,7 @@
 #include "sim.h"
 
 #include "arm.h"
+#include "numfmt.h"
 #include "tubes.h"
 
 #include <math.h>
@@ -90,9 +91,21 @@ static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errs
     return 0;
 }
 
+/* The columns the analytic model owns: where the bodies are, the energy and the floor's force,
+ * from the planar state (a Box2D model fills these from its bodies). */
 static void analytic_fill(const Sim *sim, TmSample *s)
 {
-    planar_floor_force(&sim->coef, &sim->robot, sim->q, sim->tau, &s->v[TM_FN], &s->v[TM_FT]);
+    const Robot *rb = &sim->robot;
+    const double *q = sim->q;
+    double phi = q[PL_THETA] + q[PL_GAMMA];
+    double side = sim->coef.b < 0.0 ? -1.0 : 1.0; /* the thesis variant puts the core ahead */
+    s->v[TM_X] = rb->R * q[PL_THETA];
+    s->v[TM_Y] = rb->R;
+    s->v[TM_V] = rb->R * q[PL_THETA_DOT];
+    s->v[TM_XC] = rb->R * q[PL_THETA] + side * rb->r * sin(phi);
+    s->v[TM_YC] = rb->R - rb->r * cos(phi);
+    s->v[TM_ENERGY] = planar_energy(&sim->coef, q);
+    planar_floor_force(&sim->coef, rb, q, sim->tau, &s->v[TM_FN], &s->v[TM_FT]);
 }
 
 static const ModelOps model_analytic = {
@@ -170,7 +183,9 @@ void sim_setting_format(const SimConfig *cfg, const SimSetting *s, char *buf, si
     if (s->kind == SIM_SET_REAL) {
         double v;
         memcpy(&v, field, sizeof v);
-        snprintf(buf, bufsz, "%.10g", v);
+        char num[NUMFMT_MAX]; /* to the last bit: a recording sets it back */
+        numfmt_double(num, v, 0);
+        snprintf(buf, bufsz, "%s", num);
     } else if (s->kind == SIM_SET_CHOICE) {
         int v;
         memcpy(&v, field, sizeof v);
@@ -590,12 +605,13 @@ bool sim_sensor_view(const Sim *sim, SensorView *v)
 
 /* ---- stepping and telemetry ------------------------------------------------------------ */
 
+/* Each column is filled by the one that owns it: sim the planar state every model keeps (and the
+ * drive), the 3D turning model its own, the planar model where the bodies are and the energy
+ * (ModelOps.fill), the controller the gait columns.  None writes another's. */
 void sim_sample(const Sim *sim, TmSample *s)
 {
-    const Robot *rb = &sim->robot;
     const double *q = sim->q;
     double phi = q[PL_THETA] + q[PL_GAMMA];
-    double side = sim->coef.b < 0.0 ? -1.0 : 1.0; /* the thesis variant puts the core ahead */
     memset(s, 0, sizeof *s); /* columns a model does not have read 0 */
     s->v[TM_T] = sim->t;
     s->v[TM_THETA] = q[PL_THETA];
@@ -605,12 +621,6 @@ void sim_sample(const Sim *sim, TmSample *s)
     s->v[TM_PHI] = phi;
     s->v[TM_PHI_DOT] = q[PL_THETA_DOT] + q[PL_GAMMA_DOT];
     s->v[TM_TAU] = sim->tau;
-    s->v[TM_X] = rb->R * q[PL_THETA];
-    s->v[TM_Y] = rb->R;
-    s->v[TM_V] = rb->R * q[PL_THETA_DOT];
-    s->v[TM_XC] = rb->R * q[PL_THETA] + side * rb->r * sin(phi);
-    s->v[TM_YC] = rb->R - rb->r * cos(phi);
-    s->v[TM_ENERGY] = planar_energy(&sim->coef, q);
     s->v[TM_POWER] = planar_power(&sim->coef, q, sim->tau);
     s->v[TM_WORK] = sim->work;
     s->v[TM_DISSIPATED] = sim->dissipated;
@@ -694,12 +704,13 @@ SimStatus sim_run(Sim *sim, double seconds, char *err, size_t errsz)
     return SIM_OK;
 }
 
-int sim_log_start(Sim *sim, const char *path, double every_s, bool force, char *err, size_t errsz)
+int sim_log_start(Sim *sim, const char *path, double every_s, const TmLogFormat *format, bool force, char *err,
+                  size_t errsz)
 {
     /* closed before the new one opens: the same path opened twice would be written at two offsets */
     if (sim_log_stop_err(sim, err, errsz) != 0)
         return -1;
-    if (tm_log_open(&sim->log, path, every_s, force, err, errsz) != 0)
+    if (tm_log_open(&sim->log, path, every_s, format, force, err, errsz) != 0)
         return -1;
     sim->log_next_t = log_next_after(sim);
     TmSample s;

@@ -48,7 +48,8 @@ typedef struct ModelOps {
     int (*step)(Sim *sim, double dt, double tau, char *err, size_t errsz);
     /// Called after sim->q was written by `state` or `reset`; the model moves its bodies to match.
     int (*sync_state)(Sim *sim, char *err, size_t errsz);
-    /// Fills the model's telemetry columns (the planar ones are filled by sim itself).
+    /// Fills the columns the model owns: x, y, v, xc, yc, energy and its own (sim fills t, the
+    /// planar state, tau and power; the others read 0 unless a model fills them).
     void (*fill)(const Sim *sim, TmSample *s);
     /* Actuators and sensors, typed (NULL: the model has none; see sim_set_gate). */
     /// Gate j (0..3) to function fn.  Returns 0, or -1 with a message and nothing changed.
@@ -209,7 +210,8 @@ void sim_sample(const Sim *sim, TmSample *s);
 /// t = 0 (whatever dt is or becomes; one row when a step passes several).  A log already open is
 /// closed first; when its writing had failed, that is the error and no new log starts.  `force`:
 /// see tm_log_open.  Returns 0 or -1 with a message.
-int sim_log_start(Sim *sim, const char *path, double every_s, bool force, char *err, size_t errsz);
+int sim_log_start(Sim *sim, const char *path, double every_s, const TmLogFormat *format, bool force, char *err,
+                  size_t errsz);
 /// Closes the log.  Returns -1 (and says why in err, when err is not NULL) if writing it failed.
 int sim_log_stop_err(Sim *sim, char *err, size_t errsz);
 int sim_log_stop(Sim *sim);

@@ -7,6 +7,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "numfmt.h"
+
 /// Column indices.  Add new columns before TM_COUNT and a row to telemetry_columns[] in the same
 /// order; never rename one (CSV headers are a contract, SPEC 5).
 typedef enum TmCol {
@@ -131,6 +133,18 @@ void tm_stats_reset(TmStats *st);
 void tm_stats_add(TmStats *st, const TmSample *s);
 double tm_stats_std(const TmStats *st, int col);
 
+/// What a log writes: which columns, in which order, and how many digits (`log FILE columns
+/// NAME,... digits N`).
+typedef struct TmLogFormat {
+    int ncols;              ///< columns written; 0: every column, in the table's order
+    short cols[TM_COUNT];   ///< their indices, the first ncols used
+    int digits;             ///< 0: the shortest text that reads back to the same double; 1..17 digits
+} TmLogFormat;
+
+/// Parses "NAME,NAME,..." (telemetry column names, each at most once) into f's columns.  Returns
+/// 0, or -1 with a message naming the column.
+int tm_log_parse_columns(TmLogFormat *f, const char *list, char *err, size_t errsz);
+
 /// CSV writer: a header line of column names, then one row per sample.  Rows reach the file
 /// whole: a write that fails part way (disk full, the file size limit) is cut back to the last
 /// whole row, and no row is written after it.
@@ -145,19 +159,19 @@ typedef struct TmLog {
     long long warn_at; ///< size at which a `run` growing the log past it is warned of, bytes
     char *buf;        ///< rows not yet written to the file (TM_LOG_BUF bytes)
     size_t len;       ///< bytes held in buf
+    TmLogFormat format; ///< the columns written (ncols of them, never 0 while open) and the digits
 } TmLog;
 
 #define TM_LOG_BUF (1 << 16)               ///< bytes of rows held before a write
-#define TM_LOG_ROW_MAX (TM_COUNT * 24 + 2) ///< room a row needs: tm_format_double's 24 bytes a number
+#define TM_LOG_ROW_MAX (TM_COUNT * NUMFMT_MAX + 2) ///< room a row needs: numfmt_double's bytes a number
 #define TM_LOG_WARN_BYTES (1LL << 30)      ///< a `run` that would grow a log past this is warned of
 
 /// Opens PATH for writing and writes the header.  PATH is replaced only under outfile.h's rules
 /// (no symbolic link, an existing file only when empty or a telemetry CSV) unless `force`.
-/// Returns 0 or -1 with a message.
-int tm_log_open(TmLog *log, const char *path, double every_s, bool force, char *err, size_t errsz);
+/// `format` NULL: every column, shortest round trip.  Returns 0 or -1 with a message.
+int tm_log_open(TmLog *log, const char *path, double every_s, const TmLogFormat *format, bool force, char *err,
+                size_t errsz);
 void tm_log_row(TmLog *log, const TmSample *s);
-/// Formats v like %.10g into buf (at least 24 bytes, all of which it may write); returns the length.
-int tm_format_double(char *buf, double v);
 /// Flushes and closes; safe to call when not open.  Returns -1 if a write failed (log->error says
 /// why; it stays set until the next open).
 int tm_log_close(TmLog *log);

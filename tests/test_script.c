@@ -180,8 +180,9 @@ static void test_lists_from_tables(void **state)
     harness_free(h);
 }
 
-/* Every setting reads back as `set` takes it; a choice setting takes each of its names and refuses
- * others with the list. */
+/* Every setting reads back as `set` takes it, a number to its last bit (it read back to 10 digits,
+ * so a recording replayed `set dt 0.00012345678901234567` as another dt); a choice setting takes
+ * each of its names and refuses others with the list. */
 static void test_settings_table(void **state)
 {
     (void)state;
@@ -195,6 +196,15 @@ static void test_settings_table(void **state)
         assert_int_equal(sim_set(&sim, s->name, buf, err, sizeof err), 0);
         assert_memory_equal(&before, &sim.cfg, sizeof before);
         if (s->kind == SIM_SET_REAL) {
+            /* a value of 17 digits reads back to its last bit: a recording replays it exactly */
+            double v = s->min + (s->max - s->min) * 0.12345678901234567;
+            snprintf(buf, sizeof buf, "%.17g", v);
+            assert_int_equal(sim_set(&sim, s->name, buf, err, sizeof err), 0);
+            assert_int_equal(sim_get(&sim, s->name, again, sizeof again), 0);
+            SimConfig set_once = sim.cfg;
+            assert_int_equal(sim_set(&sim, s->name, again, err, sizeof err), 0);
+            if (memcmp(&set_once, &sim.cfg, sizeof set_once) != 0)
+                fail_msg("set %s %s reads back as '%s'", s->name, buf, again);
             snprintf(buf, sizeof buf, "%.17g", s->max * 2.0 + 1.0);
             assert_int_equal(sim_set(&sim, s->name, buf, err, sizeof err), -1);
             assert_non_null(strstr(err, "is outside its range"));
@@ -414,6 +424,55 @@ static void test_log_csv(void **state)
     unlink(path);
     assert_int_equal(rows, 11); /* t = 0, 0.1, ... 1.0 */
     assert_true(fabs(last_t - 1.0) < 1e-9);
+    harness_free(h);
+}
+
+/* `log FILE columns a,b,...`: in every model the header names those columns and the last row
+ * reads back, bit for bit, to the simulation's own sample at the end of the run. */
+static void test_log_columns_command(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char path[128], text[400], line[1024];
+    snprintf(path, sizeof path, "/tmp/rr_logc_%d.csv", (int)getpid());
+    static const char *const models[] = {"analytic", "arm", "tubes"};
+    static const int cols[] = {TM_T, TM_THETA_DOT, TM_X, TM_ENERGY, TM_YC};
+    for (int m = 0; m < 3; m++) {
+        snprintf(text, sizeof text,
+                 "model %s\nset zeta 0.3\ntorque 1 for 1\nlog %s every 0.01 columns t,theta_dot,x,energy,yc force\n"
+                 "run 0.2\n", models[m], path);
+        assert_int_equal(run(h, text), 0);
+        TmSample s;
+        sim_sample(&h->sim, &s);
+        assert_int_equal(run(h, "log off\n"), 0);
+        FILE *fp = fopen(path, "r");
+        assert_non_null(fp);
+        assert_non_null(fgets(line, sizeof line, fp));
+        assert_string_equal(line, "t,theta_dot,x,energy,yc\n");
+        char last[1024] = "";
+        int rows = 0;
+        while (fgets(line, sizeof line, fp))
+            rows++, snprintf(last, sizeof last, "%s", line);
+        fclose(fp);
+        assert_int_equal(rows, 21);
+        char *p = last;
+        for (int k = 0; k < 5; k++) {
+            double v = strtod(p, &p);
+            assert_true(*p == (k < 4 ? ',' : '\n'));
+            p++;
+            if (memcmp(&v, &s.v[cols[k]], sizeof v) != 0)
+                fail_msg("model %s, column %s: the CSV reads back %.17g, the sample is %.17g", models[m],
+                         telemetry_columns[cols[k]].name, v, s.v[cols[k]]);
+        }
+    }
+    unlink(path);
+    snprintf(text, sizeof text, "log %s columns t,thetta\n", path);
+    ASSERT_ERR(h, text, 2, "unknown telemetry column 'thetta'");
+    snprintf(text, sizeof text, "log %s digits 0\n", path);
+    ASSERT_ERR(h, text, 2, "a whole number from 1 to 17");
+    snprintf(text, sizeof text, "log %s digits 18\n", path);
+    ASSERT_ERR(h, text, 2, "a whole number from 1 to 17");
+    assert_int_equal(access(path, F_OK), -1); /* refused before anything was opened */
     harness_free(h);
 }
 
@@ -723,6 +782,7 @@ int main(void)
         cmocka_unit_test(test_echo_get_set_help),
         cmocka_unit_test(test_register_handler),
         cmocka_unit_test(test_log_csv),
+        cmocka_unit_test(test_log_columns_command),
         cmocka_unit_test(test_model_switch_refused),
         cmocka_unit_test(test_long_expressions_whole),
         cmocka_unit_test(test_echo_checked_before_run),

@@ -1,4 +1,5 @@
-/* Telemetry: the number formatter behind CSV, the ring buffer, the statistics window. */
+/* Telemetry: the number formatter behind CSV (numfmt.h), the CSV read back, the ring buffer, the
+ * statistics window. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,40 +15,81 @@
 
 #include "telemetry.h"
 
-static void test_format_matches_printf(void **state)
+static uint64_t rng_next(uint64_t *seed)
+{
+    *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return *seed;
+}
+
+/* Any double, its bits at random: every exponent, subnormals, both signs (NaNs and infinities
+ * skipped: they are checked by name). */
+static double random_double(uint64_t *seed)
+{
+    for (;;) {
+        uint64_t bits = rng_next(seed) ^ (rng_next(seed) >> 29);
+        double v;
+        memcpy(&v, &bits, sizeof v);
+        if (isfinite(v))
+            return v;
+    }
+}
+
+static bool same_bits(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* The shortest text that reads back to the same double (digits 0), and printf's %.Ng (digits N);
+ * -0, the largest finite values, infinities and NaN by name.  The hand-written %.10g formatter
+ * before it wrote -0 as "0" and finite values above 1.7e308 as "inf". */
+static void test_format_round_trip(void **state)
 {
     (void)state;
-    const double fixed[] = {0.0, 1.0, -1.0, 0.1, 0.36, 123456789.0, 1234567890.0, 12345678901.0, 1e-5, 1e-6,
-                            9.9999999999, 0.00012345, -2.5e-300, 1.7e308, 3.141592653589793, 1e10, 1e9, 99999.5,
-                            0.30000000000000004};
-    char a[64], b[64];
-    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
-        tm_format_double(a, fixed[i]);
-        snprintf(b, sizeof b, "%.10g", fixed[i]);
-        if (strcmp(a, b) != 0)
-            fail_msg("%.17g: got '%s', printf '%s'", fixed[i], a, b);
+    char a[NUMFMT_MAX], b[400];
+    static const struct {
+        double v;
+        const char *text;
+    } named[] = {
+        {0.0, "0"}, {-0.0, "-0"}, {1.0, "1"}, {0.1, "0.1"}, {0.30000000000000004, "0.30000000000000004"},
+        {1e-5, "1e-05"}, {0.36, "0.36"}, {1.75e308, "1.75e+308"}, {1.7976931348623157e308, "1.7976931348623157e+308"},
+        {-2.2250738585072014e-308, "-2.2250738585072014e-308"}, {5e-324, "5e-324"}, {INFINITY, "inf"},
+        {-INFINITY, "-inf"}, {NAN, "nan"}, {-NAN, "nan"},
+    };
+    for (size_t i = 0; i < sizeof named / sizeof named[0]; i++) {
+        assert_int_equal(numfmt_double(a, named[i].v, 0), (int)strlen(named[i].text));
+        if (strcmp(a, named[i].text) != 0)
+            fail_msg("%.17g: got '%s', want '%s'", named[i].v, a, named[i].text);
     }
-    /* random values: always within 1e-10 relative, and nearly always printf's exact text */
     uint64_t seed = 7;
-    int same = 0, total = 200000;
-    for (int i = 0; i < total; i++) {
-        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        double mant = (double)(seed >> 11) / 9007199254740992.0;
-        int ex = (int)((seed >> 3) % 40) - 20;
-        double v = (seed & 1 ? -1 : 1) * mant * pow(10.0, ex);
-        tm_format_double(a, v);
-        snprintf(b, sizeof b, "%.10g", v);
+    for (int i = 0; i < 200000; i++) {
+        double v = random_double(&seed);
+        int n = numfmt_double(a, v, 0);
+        assert_true(n > 0 && n < NUMFMT_MAX);
         double back = strtod(a, NULL);
-        if (!(fabs(back - v) <= 6e-10 * fabs(v)))
+        if (!same_bits(back, v))
             fail_msg("%.17g: '%s' reads back as %.17g", v, a, back);
-        same += strcmp(a, b) == 0;
+        /* shortest: one significant digit fewer no longer reads back */
+        char mant[NUMFMT_MAX];
+        int sig = 0;
+        for (const char *p = a; *p && *p != 'e'; p++)
+            if (*p >= '0' && *p <= '9' && (sig || *p != '0')) /* leading zeros do not count */
+                mant[sig++] = *p;
+        while (sig > 0 && mant[sig - 1] == '0') /* nor trailing ones: 3898059323019770 has 15 */
+            sig--;
+        if (sig > 1) {
+            snprintf(b, sizeof b, "%.*g", sig - 1, v);
+            if (same_bits(strtod(b, NULL), v))
+                fail_msg("%.17g: '%s' is not the shortest ('%s' reads back too)", v, a, b);
+        }
+        /* N digits: printf's text exactly */
+        int digits = 1 + (int)(rng_next(&seed) % NUMFMT_DIGITS);
+        numfmt_double(a, v, digits);
+        snprintf(b, sizeof b, "%.*g", digits, v);
+        if (strcmp(a, b) != 0)
+            fail_msg("%.17g with %d digits: got '%s', printf '%s'", v, digits, a, b);
     }
-    print_message("%d of %d random values formatted exactly as printf %%.10g\n", same, total);
-    assert_true(same > total * 99 / 100);
-    tm_format_double(a, NAN);
-    assert_string_equal(a, "nan");
-    tm_format_double(a, -INFINITY);
-    assert_string_equal(a, "-inf");
+    numfmt_double(a, -0.0, 10);
+    assert_string_equal(a, "-0");
 }
 
 static void test_ring(void **state)
@@ -72,18 +114,25 @@ static void test_ring(void **state)
     tm_ring_free(&ring);
 }
 
+/* A log on a new temporary file; PATH is its mkstemp template, then its name. */
+static void open_temp_log(TmLog *log, char *path, const TmLogFormat *format)
+{
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    char err[256];
+    *log = (TmLog){0};
+    assert_int_equal(tm_log_open(log, path, 0.0, format, false, err, sizeof err), 0);
+}
+
 /* The CSV: the header, then each row as its numbers formatted one by one, across the many writes
  * of its buffer that a long log takes. */
 static void test_log_rows(void **state)
 {
     (void)state;
     char path[] = "/tmp/rr_test_log_XXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
-    TmLog log = {0};
-    char err[256];
-    assert_int_equal(tm_log_open(&log, path, 0.0, false, err, sizeof err), 0);
+    TmLog log;
+    open_temp_log(&log, path, NULL);
     const int rows = 3000;
     size_t cap = (size_t)rows * TM_LOG_ROW_MAX + 4096, n = 0;
     char *want = malloc(cap), *got = malloc(cap);
@@ -100,7 +149,7 @@ static void test_log_rows(void **state)
             seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
             double mant = (double)(seed >> 11) / 9007199254740992.0 - 0.5;
             s.v[i] = (seed >> 60) < 9 ? special[seed >> 60] : mant * pow(10.0, (int)((seed >> 3) % 30) - 15);
-            n += (size_t)tm_format_double(want + n, s.v[i]);
+            n += (size_t)numfmt_double(want + n, s.v[i], 0);
             want[n++] = i < TM_COUNT - 1 ? ',' : '\n';
         }
         tm_log_row(&log, &s);
@@ -117,6 +166,108 @@ static void test_log_rows(void **state)
     assert_memory_equal(got, want, n);
     free(want);
     free(got);
+}
+
+/* Splits LINE (NUL-ended, no newline) at commas into at most max fields; returns how many. */
+static int split_csv(char *line, char **fields, int max)
+{
+    int n = 0;
+    for (char *p = line; n < max;) {
+        fields[n++] = p;
+        p = strchr(p, ',');
+        if (!p)
+            break;
+        *p++ = '\0';
+    }
+    return n;
+}
+
+/* Writes ROWS samples of random doubles (and -0, the largest finite, infinities, NaN) through a log
+ * with FORMAT, reads the file back with strtod and compares every value bit for bit (digits 0), or
+ * within the digits' rounding.  The header names the chosen columns, in their order. */
+static void log_and_read_back(const TmLogFormat *format, int rows)
+{
+    char path[] = "/tmp/rr_test_back_XXXXXX";
+    TmLog log;
+    open_temp_log(&log, path, format);
+    TmSample *samples = malloc((size_t)rows * sizeof *samples);
+    assert_non_null(samples);
+    const double special[] = {-0.0, 1.7976931348623157e308, -1.75e308, 5e-324, INFINITY, -INFINITY, NAN, 0.1};
+    uint64_t seed = 3;
+    for (int r = 0; r < rows; r++) {
+        for (int i = 0; i < TM_COUNT; i++) {
+            uint64_t k = rng_next(&seed) >> 59;
+            samples[r].v[i] = k < 8 ? special[k] : random_double(&seed);
+        }
+        tm_log_row(&log, &samples[r]);
+    }
+    assert_int_equal(tm_log_close(&log), 0);
+    int ncols = format && format->ncols ? format->ncols : TM_COUNT;
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    static char line[TM_LOG_ROW_MAX + 2];
+    char *fields[TM_COUNT + 1];
+    assert_non_null(fgets(line, sizeof line, fp));
+    line[strcspn(line, "\n")] = '\0';
+    assert_int_equal(split_csv(line, fields, TM_COUNT + 1), ncols);
+    for (int k = 0; k < ncols; k++)
+        assert_string_equal(fields[k], telemetry_columns[ncols < TM_COUNT ? format->cols[k] : k].name);
+    for (int r = 0; r < rows; r++) {
+        assert_non_null(fgets(line, sizeof line, fp));
+        line[strcspn(line, "\n")] = '\0';
+        assert_int_equal(split_csv(line, fields, TM_COUNT + 1), ncols);
+        for (int k = 0; k < ncols; k++) {
+            double want = samples[r].v[ncols < TM_COUNT ? format->cols[k] : k];
+            char *end;
+            double got = strtod(fields[k], &end);
+            assert_true(*end == '\0');
+            bool ok = isnan(want) ? isnan(got)
+                      : format && format->digits
+                          ? got == want || fabs(got - want) <= 0.5 * pow(10.0, 1 - format->digits) * fabs(want) ||
+                                (isinf(got) && fabs(want) > 1e308)
+                          : same_bits(got, want);
+            if (!ok)
+                fail_msg("row %d column %d: wrote %.17g (bits %s), read '%s'", r, k, want,
+                         signbit(want) ? "negative" : "positive", fields[k]);
+        }
+    }
+    assert_null(fgets(line, sizeof line, fp));
+    fclose(fp);
+    unlink(path);
+    free(samples);
+}
+
+/* A CSV reads back to the very doubles the simulation had: every column, every bit. */
+static void test_log_reads_back_bit_exact(void **state)
+{
+    (void)state;
+    log_and_read_back(NULL, 2000);
+}
+
+/* `log ... columns a,b` writes those alone, in that order; `digits N` rounds to N digits. */
+static void test_log_columns_and_digits(void **state)
+{
+    (void)state;
+    TmLogFormat f = {0};
+    char err[256];
+    assert_int_equal(tm_log_parse_columns(&f, "theta_dot,t,fn", err, sizeof err), 0);
+    assert_int_equal(f.ncols, 3);
+    assert_int_equal(f.cols[0], TM_THETA_DOT);
+    assert_int_equal(f.cols[1], TM_T);
+    assert_int_equal(f.cols[2], TM_FN);
+    log_and_read_back(&f, 500);
+    f.digits = 6;
+    log_and_read_back(&f, 500);
+    TmLogFormat all = {.digits = 4};
+    log_and_read_back(&all, 100);
+    /* bad lists change nothing */
+    assert_int_equal(tm_log_parse_columns(&f, "theta,thetta", err, sizeof err), -1);
+    assert_non_null(strstr(err, "unknown telemetry column 'thetta'"));
+    assert_int_equal(tm_log_parse_columns(&f, "theta,,x", err, sizeof err), -1);
+    assert_int_equal(tm_log_parse_columns(&f, "x,theta,x", err, sizeof err), -1);
+    assert_non_null(strstr(err, "'x' is named twice"));
+    assert_int_equal(tm_log_parse_columns(&f, "theta,", err, sizeof err), -1);
+    assert_int_equal(f.ncols, 3);
 }
 
 static void test_stats(void **state)
@@ -138,9 +289,11 @@ static void test_stats(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_format_matches_printf),
+        cmocka_unit_test(test_format_round_trip),
         cmocka_unit_test(test_ring),
         cmocka_unit_test(test_log_rows),
+        cmocka_unit_test(test_log_reads_back_bit_exact),
+        cmocka_unit_test(test_log_columns_and_digits),
         cmocka_unit_test(test_stats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
