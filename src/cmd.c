@@ -1228,8 +1228,10 @@ const Command cmd_table[] = {
      * accepted and do nothing */
     {"play", "FILE|stop", 1, 1, "run a macro file (the dashboard: in real time; Esc stops it)",
      "  headless: runs FILE as a nested macro, then goes on with the next line", do_play, CMD_F_FILES},
-    {"record", "FILE|stop", 1, 1, "the dashboard: write what is typed and keyed, with its times, as a macro",
-     "  replay it with --headless FILE or play FILE: it starts from the state recording began in", do_record,
+    {"record", "FILE [force] | stop", 1, 2, "the dashboard: write what is typed and keyed, with its times, as a macro",
+     "  replay it with --headless FILE or play FILE: it starts from the state recording began in\n"
+     "  written to a temporary file beside FILE, renamed onto it at 'record stop' or on leaving;\n"
+     "  FILE replaces only an empty file or a recording, never through a symbolic link, unless 'force'", do_record,
      CMD_F_FILES | CMD_F_UI},
     {"speed", "[SCALE|up|down]", 0, 1, "the dashboard's time scale, 1/64 to 64 (1 = real time)", NULL, do_ui,
      CMD_F_UI},

@@ -289,6 +289,44 @@ if wait_for "$S" 'tubes/' 3; then
     typeline 'pause off'
 else echo "e2e SKIP  record mid-gait: model tubes is not in this build"; fi
 
+# files from the dashboard (issue 10.4, 10.10): a recording appears at its end, renamed from a
+# temporary file beside it; log and record refuse each other's file; a file that is not a
+# recording is not replaced without force
+rec3="$T/rec3.rr"; echo notes > "$T/notes.txt"
+typeline "record $rec3"
+wait_for "$S" "record: writing .*rec3" 3
+during=$( [ -e "$rec3" ] && echo "rec3.rr exists"; ls -a "$T" | grep -c '^\.rec3\.rr\.')
+typeline "log $rec3 force"
+wait_for "$S" "rec3.rr' is the file being recorded" 3 && r_log=refused || r_log="not refused"
+typeline 'record stop'
+wait_for "$S" "record: .*rec3.rr written" 3
+after=$(ls -a "$T" | grep -c '^\.rec3\.rr\.')
+typeline "log $T/lg.csv"
+typeline "record $T/lg.csv force"
+wait_for "$S" "lg.csv' is the file being logged" 3 && r_rec=refused || r_rec="not refused"
+typeline 'log off'
+typeline "record $T/notes.txt"
+wait_for "$S" "notes.txt' exists and is not a recording" 3 && r_notes=refused || r_notes="not refused"
+if [ "$during" = 1 ] && [ "$after" = 0 ] && head -1 "$rec3" | grep -q '^# recorded by' &&
+   [ "$r_log $r_rec $r_notes" = "refused refused refused" ] && [ "$(cat "$T/notes.txt")" = notes ]; then
+    pass "record: written to a temporary file and renamed at its end; log and record refuse each other's file and a non-recording"
+else fail "record: written to a temporary file and renamed at its end; log and record refuse each other's file and a non-recording" \
+    "during: $during (want 1 temp, no rec3.rr); temps after: $after; log onto the recording: $r_log; record onto the log: $r_rec; notes.txt: $r_notes, $(head -c 40 "$T/notes.txt")
+$(screen "$S")"; fi
+
+# a played macro looping over commands without time passing still lets Esc in (issue 10.6)
+typeline 'record stop' # (only if the refusal above failed)
+printf 'model analytic\nrepeat 1000000\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nexpect 1 > 0\nend\necho LOOP finished\n' > "$T/loop.rr"
+typeline "play $T/loop.rr"
+if wait_for "$S" "play .*loop.rr: from" 3; then
+    sleep 0.3
+    t0=$(now_s)
+    tm send-keys -t "$S" Escape
+    if wait_for "$S" "play .*loop.rr: stopped at" 2 && ! screen "$S" | grep -q "LOOP finished"; then
+        pass "Esc stops a macro looping over commands within $(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { printf "%.2f", b - a }') s"
+    else fail "Esc stops a macro looping over commands" "$(screen "$S")"; fi
+else fail "play of a command loop did not start" "$(screen "$S")"; fi
+
 # quit
 tm send-keys -t "$S" q
 if wait_file "$T/$S/stty.after" 5; then
@@ -436,6 +474,43 @@ $scr"; fi
     tm kill-session -t "$J" 2>/dev/null
     S=$S_main
 else echo "e2e SKIP  job control: dash (a shell that leaves the tty modes alone) is not installed"; fi
+
+# ---- the command line: history walked, then left with Esc, many times (issue 10.2) ----------
+# Esc used to leave readline's saved line and undo lists behind; the next opens freed them twice
+# (SIGABRT; ASan: a double free in _rl_free_undo_list from rl_initialize).  `make sanitize` runs
+# this under ASan, which reports such a free even when glibc would not notice it.
+s=hist
+start "$s" 100 30 XDG_STATE_HOME="$T/hist-state"
+if wait_for "$s" 'numbers' 10; then
+    # one burst per open: a key sequence ending in Esc, then a pause longer than ESCDELAY
+    k() { tm send-keys -t "$s" "$@"; sleep 0.1; }
+    k : d Enter                                # the issue's sequence, then more walks
+    k : Up e Up Escape
+    k : P Up Escape
+    k : Up Escape
+    k : Escape
+    k :; tm send-keys -t "$s" -l 'echo one'; k Enter
+    k :; tm send-keys -t "$s" -l 'echo two'; k Enter
+    for i in 1 2 3 4 5 6 7 8; do
+        k : x Up BSpace y Up Up Down z Escape
+        k : Up Up C-a C-k Escape
+        k : Up Down Down Escape
+    done
+    k : Up Up Escape                           # the history holds its entries as they were
+    k :; tm send-keys -t "$s" -l 'echo still here'; k Enter
+    if wait_for "$s" 'still here' 5; then
+        tm send-keys -t "$s" q
+        if wait_file "$T/$s/rc" 5 && [ "$(cat "$T/$s/rc")" = 0 ] && [ ! -s "$T/$s/stderr" ] &&
+           hist=$(cat "$T/hist-state/rollroller/history" 2>/dev/null) &&
+           [ "$(printf '%s\n' "$hist" | tr '\n' '|')" = "d|echo one|echo two|echo still here|" ]; then
+            pass "command line: history walked and left with Esc 30 times, no crash, history intact"
+        else fail "command line: history walked and left with Esc 30 times, no crash, history intact" \
+            "rc $(cat "$T/$s/rc" 2>/dev/null); history: $(cat "$T/hist-state/rollroller/history" 2>/dev/null | tr '\n' '|')
+$(head -30 "$T/$s/stderr")"; fi
+    else fail "command line: history walked and left with Esc 30 times, no crash, history intact" \
+        "$(screen "$s"; head -30 "$T/$s/stderr")"; fi
+else fail "command line history: the dashboard did not open" "$(screen "$s")"; fi
+tm kill-session -t "$s" 2>/dev/null
 
 # ---- signals and a crash restore the terminal ----------------------------------------------
 for sig in INT TERM HUP SEGV; do

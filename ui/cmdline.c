@@ -521,11 +521,49 @@ void cmdline_open(const char *prefill)
     }
 }
 
+/* Esc drops the line: readline's state goes back to what Enter would have left, by its public
+ * interface.  Walking the history leaves three things behind that readline's own end of a line
+ * (readline_internal_teardown) cleans up and a bare handler_remove does not: the edits made to
+ * history entries (each holds its undo list in ->data), the line typed before walking
+ * (_rl_saved_line_for_history, with its undo list), and rl_undo_list itself, which points into one
+ * of those.  Left there, the next rl_initialize frees the saved line's undo list while a history
+ * entry still holds part of it: a double free a few opens later (issue 10.2). */
+static void cl_drop_line(void)
+{
+    rl_callback_sigcleanup(); /* a half-done incremental search or key sequence */
+    if (current_history())
+        rl_maybe_replace_line(); /* on an entry: its edits into it, like every other entry's */
+    else
+        rl_free_undo_list(); /* at the end of the history: the typed line's own edits */
+    /* every entry edited, back to its text (what revert-all-at-newline does at Enter) */
+    for (int i = 0; i < history_length; i++) {
+        HIST_ENTRY *h = history_get(history_base + i);
+        if (!h || !h->data)
+            continue;
+        history_set_pos(i);
+        rl_replace_line(h->line, 0);
+        rl_undo_list = (UNDO_LIST *)h->data;
+        h->data = NULL;
+        while (rl_undo_list)
+            rl_do_undo();
+        HIST_ENTRY *old = replace_history_entry(i, rl_line_buffer, NULL);
+        if (old)
+            free_history_entry(old);
+    }
+    using_history();
+    /* the line typed before walking the history, and its undo list (readline rings no bell here:
+     * bell-style none) */
+    if (history_length > 0)
+        rl_maybe_unsave_line();
+    rl_free_line_state(); /* rl_undo_list, a numeric argument, a keyboard macro half defined */
+    rl_replace_line("", 1);
+    rl_point = rl_end = rl_mark = 0;
+}
+
 void cmdline_close(void)
 {
     if (installed) {
-        rl_replace_line("", 0);
-        rl_point = rl_end = 0;
+        cl_drop_line();
         rl_callback_handler_remove();
         installed = false;
     }

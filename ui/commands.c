@@ -168,7 +168,6 @@ static CmdStatus ui_cmd_keys(CmdCtx *ctx, int argc, char **argv)
 
 static CmdStatus ui_cmd_record(CmdCtx *ctx, int argc, char **argv)
 {
-    (void)argc;
     Ui *ui = ctx->ui_user;
     if (strcmp(argv[1], "stop") == 0) {
         if (!ui->rec)
@@ -180,7 +179,10 @@ static CmdStatus ui_cmd_record(CmdCtx *ctx, int argc, char **argv)
         return cmd_fail(ctx, "record: a macro is playing; stop it first (Esc)");
     if (ui->rec)
         return cmd_fail(ctx, "record: already recording to %s ('record stop' first)", ui->rec_path);
-    if (rec_start(ui, argv[1], ctx->err, sizeof ctx->err) != 0)
+    bool force = argc == 3 && strcmp(argv[2], "force") == 0;
+    if (argc == 3 && !force)
+        return cmd_fail(ctx, "usage: record FILE [force] | record stop");
+    if (rec_start(ui, argv[1], force, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
     ui_messagef(ui, OUT_INFO, "record: writing what you type and key to %s ('record stop' ends it)", argv[1]);
     return CMD_OK;

@@ -48,11 +48,14 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    /* SIGINT, SIGTERM and SIGHUP (the terminal closed) end the run between two steps or two
+    /* SIGINT, SIGTERM, SIGHUP (the terminal closed) and SIGPIPE end the run between two steps or two
      * commands: the log keeps every row up to there, whole, and the exit status is 128 + the signal */
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
+    /* the reader of stdout went away (`| head`): the same end, exit 141 (a log into a FIFO whose
+     * reader went away fails with EPIPE instead: exit 2, its message) */
+    sigaction(SIGPIPE, &sa, NULL);
     /* past the file size limit (ulimit -f) a write fails with EFBIG instead of killing us: the log
      * then ends on its last whole row and the run stops with the error */
     signal(SIGXFSZ, SIG_IGN);

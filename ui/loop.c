@@ -23,6 +23,7 @@
 
 #define OWED_MAX_WALL_S 0.1   /* real time owed beyond this is dropped: the RTF then shows < 1 */
 #define PHYSICS_BUDGET_S 0.02 /* wall time one loop pass may spend stepping */
+#define UI_YIELD_STATEMENTS 64 /* statements a playing macro runs between looks at the clock */
 
 static double mono_s(void)
 {
@@ -418,6 +419,7 @@ static int ui_setup(Ui *ui, const char *config, const char *const *sets, int nse
     ui->side_ctx = ui->ctx;
     journal_start(ui);
     interp_init(&ui->in, &ui->ctx);
+    ui->in.yield_every = UI_YIELD_STATEMENTS; /* a long loop of commands still lets keys in (Esc) */
     interp_init(&ui->side, &ui->side_ctx);
     keys_default(&ui->keys);
     ui->speed = 1.0;

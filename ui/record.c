@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "messages.h"
 
@@ -172,15 +173,34 @@ static void rec_header(Ui *ui)
     fflush(fp);
 }
 
-int rec_start(Ui *ui, const char *path, char *err, size_t errsz)
+#define REC_FIRST_LINE "# recorded by the rollroller dashboard"
+
+bool rec_is_recording(const char *head, size_t n)
 {
-    FILE *fp = fopen(path, "w");
+    return n >= sizeof REC_FIRST_LINE - 1 && memcmp(head, REC_FIRST_LINE, sizeof REC_FIRST_LINE - 1) == 0;
+}
+
+static const OutfileKind rec_kind = {"record", "recording", rec_is_recording};
+
+int rec_start(Ui *ui, const char *path, bool force, char *err, size_t errsz)
+{
+    if (ui->sim.log.open && outfile_same(path, ui->sim.log.path)) {
+        snprintf(err, errsz, "record: '%s' is the file being logged ('log off' first)", path);
+        return -1;
+    }
+    int fd = outfile_temp_open(&ui->rec_tmp, path, &rec_kind, force, err, errsz);
+    if (fd < 0)
+        return -1;
+    FILE *fp = fdopen(fd, "w");
     if (!fp) {
         snprintf(err, errsz, "record: cannot write '%s': %s", path, strerror(errno));
+        close(fd);
+        outfile_discard(&ui->rec_tmp);
         return -1;
     }
     ui->rec = fp;
     snprintf(ui->rec_path, sizeof ui->rec_path, "%s", path);
+    ui->ctx.recording = ui->side_ctx.recording = ui->rec_path;
     ui->rec_step = ui->steps_total;
     rec_header(ui);
     return 0;
@@ -195,9 +215,20 @@ void rec_stop(Ui *ui, bool say)
     bool bad = ferror(ui->rec) != 0;
     bad |= fclose(ui->rec) != 0;
     ui->rec = NULL;
-    if (say)
-        ui_messagef(ui, bad ? OUT_ERROR : OUT_INFO, bad ? "record: writing %s failed" : "record: %s written",
-                    ui->rec_path);
+    ui->ctx.recording = ui->side_ctx.recording = NULL;
+    char msg[2600];
+    if (bad)
+        snprintf(msg, sizeof msg, "record: writing failed (disk full?): '%s' keeps its old content; what was written is in '%s'",
+                 ui->rec_path, ui->rec_tmp.temp);
+    else if (outfile_commit(&ui->rec_tmp, msg + 8, sizeof msg - 8) != 0) {
+        memcpy(msg, "record: ", 8);
+        bad = true;
+    } else
+        snprintf(msg, sizeof msg, "record: %s written", ui->rec_path);
+    if (say || bad)
+        ui_message(ui, bad ? OUT_ERROR : OUT_INFO, msg);
+    if (bad && !say) /* at the end: the message area is gone */
+        fprintf(stderr, "rollroller: %s\n", msg);
 }
 
 /* Lines that change the simulation are recorded; time passing is recorded as gaps, and the

@@ -199,6 +199,7 @@ int term_open(char *err, size_t errsz)
     install(SIGTSTP, on_tstp, SA_RESTART);
     install(SIGCONT, on_cont, SA_RESTART);
     install(SIGPIPE, SIG_IGN, 0);
+    install(SIGXFSZ, SIG_IGN, 0); /* past ulimit -f a log write fails (EFBIG): the log ends on a whole row */
     for (size_t i = 0; i < sizeof crash_signals / sizeof crash_signals[0]; i++)
         install(crash_signals[i], on_crash, SA_RESETHAND | SA_NODEFER);
 

@@ -10,6 +10,7 @@
 
 #include "cmd.h"
 #include "keys.h"
+#include "outfile.h"
 #include "script.h"
 #include "sim.h"
 #include "follow.h"
@@ -81,7 +82,8 @@ typedef struct Ui {
     char play_file[256];
 
     /* recording */
-    FILE *rec;
+    FILE *rec;         ///< the recording's temporary file (record.c), renamed onto rec_path at its end
+    OutfileTemp rec_tmp;
     char rec_path[512];
     long rec_step;     ///< steps_total at the last recorded line
     /// The journal: every command that changed the simulation since the dashboard started (or
