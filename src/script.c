@@ -532,6 +532,8 @@ static void warn_log_growth(Interp *in)
 {
     CmdCtx *ctx = in->ctx;
     TmLog *log = &ctx->sim->log;
+    if (!log->open || log->error)
+        return;
     double now = (double)(log->bytes + (long long)log->len);
     double after = now + sim_log_growth(ctx->sim, ctx->advance.seconds);
     if (after < (double)log->warn_at)

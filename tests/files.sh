@@ -95,6 +95,13 @@ if grep -q "m.rr:3: warning" err || ! grep -q "m.rr:6: warning: .*huge.csv.*GB" 
     fail "a huge log is warned of" "$(cat err)"
 fi
 
+check
+printf 'model analytic\nrun 0.1\nlog w.csv\nrun 0.1\nlog off\nrun 1\n' > m.rr
+run m.rr; rc=$?
+if [ $rc != 0 ] || [ -s err ]; then
+    fail "no warning without a log, or for a small one" "exit $rc; $(cat err)"
+fi
+
 # --- the log period is simulated seconds, whatever dt is or becomes (11)
 check
 printf 'model analytic\nlog p.csv every 0.01\nset dt 1e-4\nrun 0.1\n' > m.rr
