@@ -197,41 +197,52 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
 {
     Arm *m = sim->model_data;
     const Robot *rb = &sim->robot;
+    /* Box2D's semi-implicit Euler and the friction torques from each sub-step's starting rates are
+     * first order in the step: a step is cut into sub-steps no longer than arm_substep
+     * (docs/models.md section 7). */
+    long n = (long)ceil(dt / sim->cfg.arm_substep - 1e-9);
+    if (n < 1)
+        n = 1;
+    double h = dt / (double)n, fn = 0.0, ft = 0.0;
     /* generalized forces Q_gamma = tau - zeta gamma_dot, Q_theta = -zeta theta_dot, as a torque
      * T_c on the arm and T_s on the shell (clockwise positive): Q_gamma = T_c, Q_theta = T_s + T_c.
      * Explicit, a viscous torque diverges once it takes more than the whole rate in a step (a
-     * light core: zeta dt > Ic + mc r^2); so each removes at most half its rate per step for the
+     * light core: zeta h > Ic + mc r^2); so each removes at most half its rate per step for the
      * inertia it acts on (the arm against the shell, the shell alone: the floor only adds to
      * them).  Unchanged wherever it was stable with margin (the defaults by a factor of 50). */
     double i_arm = rb->Ic + rb->mc * rb->r * rb->r;
     double i_rel = 1.0 / (1.0 / i_arm + 1.0 / rb->Is);
-    double zg = fmin(rb->zeta, ARM_ZETA_CAP * i_rel / dt), zt = fmin(rb->zeta, ARM_ZETA_CAP * rb->Is / dt);
-    double q0[PL_N];
-    memcpy(q0, sim->q, sizeof q0);
-    double tc = tau - zg * q0[PL_GAMMA_DOT];
-    double ts = -tc - zt * q0[PL_THETA_DOT];
-    int rc = b2s_body_apply_torque(m->arm, -tc, true);
-    rc |= b2s_body_apply_torque(m->shell, -ts, true);
-    double t0 = wall_s();
-    rc |= b2s_world_step(m->world, dt, ARM_VEL_ITERS, ARM_POS_ITERS);
-    m->box2d_s += wall_s() - t0;
-    if (rc != 0) {
-        snprintf(err, errsz, "arm rig: Box2D step failed");
-        return -1;
+    double zg = fmin(rb->zeta, ARM_ZETA_CAP * i_rel / h), zt = fmin(rb->zeta, ARM_ZETA_CAP * rb->Is / h);
+    int rc = 0;
+    for (long i = 0; i < n; i++) {
+        double q0[PL_N];
+        memcpy(q0, sim->q, sizeof q0);
+        double tc = tau - zg * q0[PL_GAMMA_DOT];
+        double ts = -tc - zt * q0[PL_THETA_DOT];
+        rc |= b2s_body_apply_torque(m->arm, -tc, true);
+        rc |= b2s_body_apply_torque(m->shell, -ts, true);
+        double t0 = wall_s();
+        rc |= b2s_world_step(m->world, h, ARM_VEL_ITERS, ARM_POS_ITERS);
+        m->box2d_s += wall_s() - t0;
+        if (rc != 0) {
+            snprintf(err, errsz, "arm rig: Box2D step failed");
+            return -1;
+        }
+        arm_read(sim);
+        b2sContactInfo ci; /* seen from the floor: it pushes the shell along +normal (up) and +x */
+        if (b2s_body_get_contacts(m->floor, &ci, 1) > 0 && ci.point_count > 0)
+            fn += ci.normal_impulse, ft += ci.tangent_impulse;
+        /* the energy budget: each torque times the mean of the rates it acts on */
+        double gm = 0.5 * (q0[PL_GAMMA_DOT] + sim->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + sim->q[PL_THETA_DOT]);
+        sim->work += tau * gm * h;
+        sim->dissipated += (zg * q0[PL_GAMMA_DOT] * gm + zt * q0[PL_THETA_DOT] * tm) * h;
     }
-    arm_read(sim);
-    b2sContactInfo ci; /* seen from the floor: it pushes the shell along +normal (up) and +x */
-    bool touching = b2s_body_get_contacts(m->floor, &ci, 1) > 0 && ci.point_count > 0;
-    m->fn = touching ? ci.normal_impulse / dt : 0.0;
-    m->ft = touching ? ci.tangent_impulse / dt : 0.0;
+    m->fn = fn / dt;
+    m->ft = ft / dt;
     if (arm_recentre(m) != 0) {
         snprintf(err, errsz, "arm rig: re-centring failed");
         return -1;
     }
-    /* the energy budget: each torque times the mean of the rates it acts on */
-    double gm = 0.5 * (q0[PL_GAMMA_DOT] + sim->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + sim->q[PL_THETA_DOT]);
-    sim->work += tau * gm * dt;
-    sim->dissipated += (zg * q0[PL_GAMMA_DOT] * gm + zt * q0[PL_THETA_DOT] * tm) * dt;
     return 0;
 }
 

@@ -144,6 +144,7 @@ SimConfig sim_config_default(void)
         .variant = PLANAR_CONSISTENT,
         .expect_tol = 1e-6,
         .ring_dt = 0.01,
+        .arm_substep = 1e-4,
         .turning = true,
     };
 }
@@ -163,6 +164,8 @@ const SimSetting sim_settings[] = {
     {"ring_dt", SIM_SET_REAL, "s", 1e-6, 10.0, NULL, CFG(ring_dt), "time between the dashboard's samples"},
     {"turning", SIM_SET_SWITCH, NULL, 0, 0, switch_names, CFG(turning),
      "the 3D turning model beside the planar one (off: the path is a straight line along X)"},
+    {"arm_substep", SIM_SET_REAL, "s", 1e-6, 0.01, NULL, CFG(arm_substep),
+     "model arm: the largest Box2D step (a physics step takes ceil(dt / arm_substep))"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL},
 };
 #undef CFG

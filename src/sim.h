@@ -71,6 +71,7 @@ typedef struct SimConfig {
     PlanarVariant variant;    ///< analytic model variant
     double expect_tol;        ///< default absolute tolerance of `expect a == b`
     double ring_dt;           ///< seconds between ring-buffer samples
+    double arm_substep;       ///< model arm: the largest Box2D step, s (a step dt takes ceil(dt / it))
     bool turning;             ///< step the 3D turning model after the planar one (`set turning on|off`)
 } SimConfig;
 

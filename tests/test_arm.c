@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "arm.h"
@@ -184,6 +185,87 @@ static void test_arm_floor_force(void **state)
     assert_true(dn < 0.01 * 39.2 && dt < 0.02 * ft_max && ft_max > 1.0);
 }
 
+/* Max over samples every 10 ms of |rig - analytic| relative to the analytic's largest value, for
+ * theta and theta_dot; preset (or NULL), a drive of tau for `pulse` s, run for T s. */
+static void rig_error(const char *preset, double tau, double pulse, double zeta, double T, const char *substep,
+                      double *e_theta, double *e_rate, double *rate_end)
+{
+    enum { NMAX = 1001 };
+    static double th[2][NMAX], td[2][NMAX];
+    int n = (int)lround(T / 0.01);
+    assert_true(n < NMAX);
+    for (int k = 0; k < 2; k++) {
+        Sim sim;
+        char err[256], z[32];
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        if (preset) {
+            Robot rb;
+            assert_int_equal(robot_preset(preset, &rb, err, sizeof err), 0);
+            assert_int_equal(sim_set_robot(&sim, &rb, err, sizeof err), 0);
+        }
+        snprintf(z, sizeof z, "%g", zeta);
+        assert_int_equal(sim_set(&sim, "zeta", z, err, sizeof err), 0);
+        if (substep)
+            assert_int_equal(sim_set(&sim, "arm_substep", substep, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, k ? "analytic" : "arm", err, sizeof err), 0);
+        sim.drive = (Drive){.kind = DRIVE_PULSE, .value = tau, .t_on = 0.0, .t_off = pulse};
+        for (int i = 0; i <= n; i++) {
+            if (i > 0)
+                assert_int_equal(sim_run(&sim, 0.01, err, sizeof err), SIM_OK);
+            th[k][i] = sim.q[PL_THETA];
+            td[k][i] = sim.q[PL_THETA_DOT];
+        }
+        sim_free(&sim);
+    }
+    double e1 = 0.0, s1 = 0.0, e2 = 0.0, s2 = 0.0;
+    for (int i = 0; i <= n; i++) {
+        e1 = fmax(e1, fabs(th[0][i] - th[1][i]));
+        s1 = fmax(s1, fabs(th[1][i]));
+        e2 = fmax(e2, fabs(td[0][i] - td[1][i]));
+        s2 = fmax(s2, fabs(td[1][i]));
+    }
+    *e_theta = e1 / s1;
+    *e_rate = e2 / s2;
+    *rate_end = td[0][n] / td[1][n] - 1.0;
+}
+
+/* The rig's error is first order in its Box2D step: on the Adams drive the thesis ran at 38.5 N m
+ * (preset adams, 3 s, dt 1 ms), theta_dot at 3 s departs from the analytic model by 3.4 % at one
+ * Box2D step a physics step, and each halving of arm_substep halves it (1.5 %, 0.60 %).  The
+ * default (arm_substep 1e-4 s, 10 Box2D steps a physics step) meets 0.5 % in theta and in
+ * theta_dot, as largest differences over the run against the run's largest value, on the shipped
+ * scenarios that stay on the floor: Fig 4.4, 4.6a, 4.8, 4.12/4.13 (-25 N m for 10 s) and the
+ * 38.5 N m drive. */
+static void test_arm_substep_order(void **state)
+{
+    (void)state;
+    const char *subs[] = {"1e-3", "5e-4", "2.5e-4"};
+    double end[3], et, er;
+    for (int i = 0; i < 3; i++) {
+        rig_error("adams", -38.5, 1e9, 0.8, 3.0, subs[i], &et, &er, &end[i]);
+        print_message("adams, -38.5 N m, arm_substep %s: theta_dot(3 s) %+.3f %% (largest over the run: theta %.3f %%, "
+                      "theta_dot %.3f %%)\n", subs[i], 100.0 * end[i], 100.0 * et, 100.0 * er);
+    }
+    for (int i = 1; i < 3; i++) {
+        double ratio = end[i - 1] / end[i];
+        assert_true(ratio > 1.7 && ratio < 3.0); /* first order: 2 a halving */
+    }
+    assert_true(fabs(end[0]) > 0.02);
+    const struct {
+        const char *preset, *label;
+        double tau, pulse, zeta, T;
+    } cases[] = {{NULL, "Fig 4.4", 1.0, 1.0, 0.0, 5.0},           {NULL, "Fig 4.6a", 2.0, 1.0, 0.0, 5.0},
+                 {NULL, "Fig 4.8", 1.0, 1.0, 0.8, 5.0},           {"adams", "Fig 4.12", -25.0, 10.0, 0.8, 10.0},
+                 {"adams", "38.5 N m, 3 s", -38.5, 1e9, 0.8, 3.0}, {"adams", "38.5 N m, 10 s", -38.5, 1e9, 0.8, 10.0}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        double e_end;
+        rig_error(cases[k].preset, cases[k].tau, cases[k].pulse, cases[k].zeta, cases[k].T, NULL, &et, &er, &e_end);
+        print_message("  default arm_substep, %s: theta %.3f %%, theta_dot %.3f %%\n", cases[k].label, 100.0 * et,
+                      100.0 * er);
+        assert_true(et < 0.005 && er < 0.005);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -192,6 +274,7 @@ int main(void)
         cmocka_unit_test(test_arm_energy_and_rolling),
         cmocka_unit_test(test_arm_state_placement),
         cmocka_unit_test(test_arm_floor_force),
+        cmocka_unit_test(test_arm_substep_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
