@@ -918,7 +918,8 @@ static CmdStatus do_expect(CmdCtx *ctx, int argc, char **argv)
         return cmd_fail(ctx, "expect: %s", why);
     if (r.value != 0.0)
         return CMD_OK;
-    snprintf(ctx->err, sizeof ctx->err, "expect failed: %.600s  [t = %.6g; %.300s]", text, ctx->sim->t, r.trace);
+    snprintf(ctx->err, sizeof ctx->err, "expect failed: %.600s%s  [t = %.6g; %.300s]", text,
+             strlen(text) > 600 ? " ..." : "", ctx->sim->t, r.trace); /* a message may shorten the text */
     return CMD_EXPECT_FAILED;
 }
 

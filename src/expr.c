@@ -52,10 +52,9 @@ static int peek_name(P *p, char *buf, size_t bufsz)
     size_t n = 0;
     while (isalnum((unsigned char)q[n]) || q[n] == '_')
         n++;
-    if (n >= bufsz)
-        n = bufsz - 1;
-    memcpy(buf, q, n);
-    buf[n] = '\0';
+    size_t kept = n < bufsz ? n : bufsz - 1; /* a longer name is no name here: callers see n > kept */
+    memcpy(buf, q, kept);
+    buf[kept] = '\0';
     return (int)n;
 }
 
@@ -166,6 +165,10 @@ static double parse_primary(P *p)
     }
     char name[64];
     int n = peek_name(p, name, sizeof name);
+    if (n >= (int)sizeof name) {
+        fail(p, "a name of %s characters in expression: no name is that long", "over 63");
+        return 0.0;
+    }
     if (!n) {
         fail(p, *p->s ? "unexpected '%.8s' in expression" : "%sexpression ends too early", p->s);
         return 0.0;
@@ -175,11 +178,12 @@ static double parse_primary(P *p)
     for (int i = 0; stats[i]; i++) {
         if (strcmp(name, stats[i]) == 0) {
             char col[64];
-            if (!accept(p, "(") || !peek_name(p, col, sizeof col)) {
+            int ncol;
+            if (!accept(p, "(") || !(ncol = peek_name(p, col, sizeof col)) || ncol >= (int)sizeof col) {
                 fail(p, "%s() takes a telemetry column name, as in mean(theta_dot)", name);
                 return 0.0;
             }
-            p->s += strlen(col);
+            p->s += ncol;
             if (!accept(p, ")")) {
                 fail(p, "%s", "missing ')' after the column name");
                 return 0.0;

@@ -548,6 +548,10 @@ static void test_long_expressions_whole(void **state)
     assert_int_equal(strlen(h->out), 1 + 3000 + 4 + 1);
     assert_non_null(strstr(h->out, " y 2\n"));
     free(text);
+    /* a name is never cut to fit either (before: 'unknown name' with its first 63 characters) */
+    char longname[160];
+    snprintf(longname, sizeof longname, "expect theta_%070d > 0\n", 0);
+    ASSERT_ERR(h, longname, 2, "m.rr:1: a name of over 63 characters in expression");
     /* a line over the limit is refused with its length and the limit */
     text = padded("echo ", "", 3999, "\n");
     ASSERT_ERR(h, text, 2, "m.rr:1: line too long: 4006 characters (the limit is 4000)");
