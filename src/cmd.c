@@ -592,7 +592,7 @@ static char *trim(char *a, char *b) /* [a, b) without blanks at either end, NUL-
  * is not valid INI or that the handler refused (*syntax says which). */
 static int ini_walk(char *text, ConfigLoad *cl, int *syntax)
 {
-    char section[128] = "";
+    const char *section = ""; /* points into TEXT */
     cl->line = 0;
     *syntax = 0;
     for (char *p = text; p && *p;) {
@@ -609,12 +609,11 @@ static int ini_walk(char *text, ConfigLoad *cl, int *syntax)
             continue;
         size_t len = strlen(s);
         if (s[0] == '[') {
-            if (s[len - 1] != ']' || len - 2 >= sizeof section) {
+            if (s[len - 1] != ']') {
                 *syntax = 1;
                 return cl->line;
             }
-            char *name = trim(s + 1, s + len - 1);
-            snprintf(section, sizeof section, "%s", name);
+            section = trim(s + 1, s + len - 1);
             if (!config_handler(cl, section, NULL, NULL))
                 return cl->line;
             continue;

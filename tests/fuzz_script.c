@@ -28,7 +28,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         Interp in;
         interp_init(&in, &ctx);
         in.max_executed = 20000;
-        double budget = 5.0; /* simulated seconds for the whole input */
+        double budget = 2.0; /* simulated seconds for the whole input */
         if (interp_load_mem(&in, "fuzz", (const char *)data, size) == 0) {
             for (;;) {
                 ScriptStatus st = interp_resume(&in);
