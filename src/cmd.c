@@ -494,6 +494,9 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
     }
     if (sim_set(sim, argv[1], argv[2], ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
+    if (sim->robot_pending) /* kept: its partner may come next (issue 11.6) */
+        cmd_printf(ctx, OUT_INFO, "set %s: kept, but not consistent yet: %s; the next run, model or state refuses "
+                   "until a set fixes it", argv[1], sim->robot_why);
     return CMD_OK;
 }
 
@@ -696,6 +699,8 @@ int cmd_session_start(CmdCtx *ctx, const char *config, const char *const *sets, 
             return -1;
         }
     }
+    if (sim_robot_usable(sim, "--set", err, errsz) != 0) /* the options together, in any order */
+        return -1;
     ctx->has_base = true;
     ctx->base_robot = sim->robot;
     ctx->base_cfg = sim->cfg;

@@ -155,8 +155,6 @@ int robot_set(Robot *robot, const char *name, double value, char *err, size_t er
         memcpy((char *)&next + (p->set_flag - 1), &yes, sizeof yes);
     }
     robot_update_derived(&next);
-    if (robot_check(&next, err, errsz) != 0)
-        return -1;
     *robot = next;
     return 0;
 }

@@ -74,8 +74,9 @@ int robot_preset(const char *name, Robot *out, char *err, size_t errsz);
 const RobotParam *robot_param_find(const char *name);
 double robot_get(const Robot *robot, const RobotParam *p);
 
-/// Sets NAME to VALUE if finite, in range and consistent with the rest of the robot (the tube
-/// fits inside the shell...).  On error returns -1, writes a message naming the parameter and its
+/// Sets NAME to VALUE if finite and in its range; consistency with the rest of the robot (the
+/// tube fits inside the shell...) is robot_check's, where the robot is used, so that parameters
+/// can be set in any order.  On error returns -1, writes a message naming the parameter and its
 /// range, and leaves *robot unchanged.  Derived values (Is, Ic, mt) follow their inputs until set.
 int robot_set(Robot *robot, const char *name, double value, char *err, size_t errsz);
 

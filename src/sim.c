@@ -319,8 +319,16 @@ int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t err
         }
         Robot next = sim->robot;
         if (robot_set(&next, name, v, err, errsz) != 0)
-            return -1;
-        return sim_set_robot(sim, &next, err, errsz);
+            return -1; /* out of its range: refused, nothing changes */
+        /* Consistency (the tube fits in the shell...) is checked where the robot is used, so that
+         * settings can come in any order: `set R 0.3` then `set r 0.26` is a valid pair. */
+        char why[sizeof sim->robot_why];
+        if (sim_set_robot(sim, &next, why, sizeof why) == 0)
+            return 0;
+        sim->robot = next; /* kept; the scene stays the last consistent robot's */
+        sim->robot_pending = true;
+        snprintf(sim->robot_why, sizeof sim->robot_why, "%s", why);
+        return 0;
     }
     SimConfig cfg = sim->cfg;
     if (sim_config_set(&cfg, name, value, err, errsz) != 0)
@@ -342,22 +350,35 @@ int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz)
     return 0;
 }
 
+int sim_robot_usable(const Sim *sim, const char *what, char *err, size_t errsz)
+{
+    if (!sim->robot_pending)
+        return 0;
+    snprintf(err, errsz, "%s: the robot is not consistent: %s (set the parameters it names, in any order)", what,
+             sim->robot_why);
+    return -1;
+}
+
 int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
 {
     if (robot_check(robot, err, errsz) != 0)
         return -1;
-    Robot old = sim->robot;
+    Robot old = sim->robot_scene;
     sim->robot = *robot;
     /* A Box2D model rebuilds its scene from the robot; the analytic one just re-reads it. */
     if (sim->model->destroy) {
         sim->model->destroy(sim);
         if (build_model(sim, sim->model, err, errsz) != 0) {
+            Robot keep = sim->robot_pending ? sim->robot : old;
             sim->robot = old;
             char ignore[64];
             build_model(sim, sim->model, ignore, sizeof ignore);
+            sim->robot = keep;
             return -1;
         }
     }
+    sim->robot_scene = *robot;
+    sim->robot_pending = false;
     sim_refresh(sim);
     watch_rebase(&sim->watch);
     return 0;
@@ -368,7 +389,7 @@ int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
 int sim_init(Sim *sim, char *err, size_t errsz)
 {
     memset(sim, 0, sizeof *sim);
-    sim->robot = robot_default();
+    sim->robot = sim->robot_scene = robot_default();
     sim->cfg = sim_config_default();
     sim->model = &model_analytic;
     turn_init(&sim->turn, &sim->robot);
@@ -408,8 +429,13 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     turning_reset(sim);
     warn_reset(&sim->warn);
     if (sim->model->destroy) {
+        /* built from the last consistent robot while a `set` waits for its partner */
+        Robot keep = sim->robot;
+        sim->robot = sim->robot_scene;
         sim->model->destroy(sim);
-        if (build_model(sim, sim->model, err, errsz) != 0)
+        int rc = build_model(sim, sim->model, err, errsz);
+        sim->robot = keep;
+        if (rc != 0)
             return -1;
     }
     return 0;
@@ -432,6 +458,8 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
     }
     if (m == sim->model)
         return 0;
+    if (sim_robot_usable(sim, "model", err, errsz) != 0)
+        return -1;
     const ModelOps *old = sim->model;
     void *old_data = sim->model_data;
     sim->model = m;
@@ -453,6 +481,8 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
 
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
 {
+    if (sim_robot_usable(sim, "state", err, errsz) != 0)
+        return -1;
     if (!isfinite(value) || fabs(value) > 1e6) {
         snprintf(err, errsz, "state %s: %g is not a finite value within +-1e6", name, value);
         return -1;
@@ -643,6 +673,11 @@ void sim_set_control(Sim *sim, const SimControl *control)
 
 SimStatus sim_step(Sim *sim, char *err, size_t errsz)
 {
+    if (sim->robot_pending) {
+        snprintf(err, errsz, "the robot is not consistent: %s (set the parameters it names, in any order)",
+                 sim->robot_why);
+        return SIM_ERROR;
+    }
     double dt = sim->cfg.dt;
     if (sim->control.before_step) /* e.g. a gait: reads the sensors of the last step, sets gates and ports */
         sim->control.before_step(sim, sim->control.user);

@@ -78,7 +78,14 @@ typedef struct SimConfig {
 SimConfig sim_config_default(void);
 
 struct Sim {
-    Robot robot;
+    Robot robot;        ///< the parameters as set (while robot_pending: not yet consistent)
+    /// The robot the model was last built from: consistent, and robot itself unless robot_pending.
+    Robot robot_scene;
+    /// A `set` left the robot inconsistent (the tube does not fit...): the value is kept, the
+    /// scene stays as it was, and the next step, `model` or `state` refuses with robot_why until
+    /// a later `set` (in any order) makes the robot consistent again (issue 11.6).
+    bool robot_pending;
+    char robot_why[320];
     SimConfig cfg;
     const ModelOps *model;
     void *model_data;   ///< the model's own state, owned by the model
@@ -138,6 +145,8 @@ int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *er
 void sim_apply_config(Sim *sim, const SimConfig *cfg);
 /// Current value of a robot parameter or setting as text.  Returns 0 or -1.
 int sim_get(const Sim *sim, const char *name, char *buf, size_t bufsz);
+/// 0, or -1 with "WHAT: the robot is not consistent: ..." while a `set` left it inconsistent.
+int sim_robot_usable(const Sim *sim, const char *what, char *err, size_t errsz);
 /// Replaces the whole robot (preset, config file) after checking it.  Nothing changes on error.
 int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz);
 

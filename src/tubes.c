@@ -485,8 +485,8 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
     if (g->r + g->w + BACKSTOP_GAP >= rb->R) {
         snprintf(err, errsz,
                  "tube model: the tube does not fit in the shell: r + rc + clearance = %g m must be below "
-                 "R = %g m (less 1 mm)",
-                 g->r + g->w, rb->R);
+                 "R = %g m less %g mm (the outer wall's backstop)",
+                 g->r + g->w, rb->R, 1e3 * BACKSTOP_GAP);
         goto fail;
     }
     m->Ms = rb->Ms;

@@ -62,9 +62,6 @@ static void test_validation_changes_nothing(void **state)
         {"Ms", INFINITY, "Ms = inf is outside its range"},
         {"mc", 0.0, "mc = 0 is outside"},
         {"g", 1e9, "g = 1e+09 is outside its range [0, 100] m/s^2"},
-        {"r", 0.35, "the tube does not fit in the shell"},
-        {"R", 0.3, "the tube does not fit in the shell"},
-        {"rc", 0.2, "the tube does not fit"},
         {"nope", 1.0, "unknown parameter 'nope'"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -73,6 +70,24 @@ static void test_validation_changes_nothing(void **state)
         if (!strstr(err, bad[i].msg))
             fail_msg("set %s %g: got '%s', wanted '%s'", bad[i].name, bad[i].v, err, bad[i].msg);
         assert_memory_equal(&r, &before, sizeof r);
+    }
+    /* in range but inconsistent with the rest: robot_set takes it (settings come in any order),
+     * robot_check, where the robot is used, names what breaks (issue 11.6) */
+    static const struct {
+        const char *name;
+        double v;
+        const char *msg;
+    } apart[] = {
+        {"r", 0.35, "the tube does not fit in the shell"},
+        {"R", 0.3, "the tube does not fit in the shell: r + rc = 0.3385 m must be below R = 0.3 m"},
+        {"rc", 0.2, "the tube does not fit"},
+    };
+    for (size_t i = 0; i < sizeof apart / sizeof apart[0]; i++) {
+        Robot t = before;
+        assert_int_equal(robot_set(&t, apart[i].name, apart[i].v, err, sizeof err), 0);
+        assert_int_equal(robot_check(&t, err, sizeof err), -1);
+        if (!strstr(err, apart[i].msg))
+            fail_msg("set %s %g: robot_check says '%s', wanted '%s'", apart[i].name, apart[i].v, err, apart[i].msg);
     }
 }
 

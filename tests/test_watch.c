@@ -395,6 +395,66 @@ static void test_liner_friction_is_counted(void **state)
     }
 }
 
+/* ---- section 6: settings in any order ------------------------------------------------------ */
+
+/* `set R 0.3` before `set r 0.26` was refused ("r + rc = 0.3385 m must be below R = 0.3 m"),
+ * although the pair is valid.  Now the value is kept, the step, `model` and `state` refuse while
+ * the robot is inconsistent, and the pair, in either order, runs; in every model. */
+static void test_settings_in_any_order(void **state)
+{
+    (void)state;
+    static const char *const models[] = {"analytic", "arm", "tubes"};
+    for (int k = 0; k < 3; k++) {
+        for (int order = 0; order < 2; order++) {
+            Sim sim;
+            start(&sim, models[k], NULL);
+            char err[512];
+            const char *first = order ? "r" : "R", *second = order ? "R" : "r";
+            const char *v1 = order ? "0.26" : "0.3", *v2 = order ? "0.3" : "0.26";
+            must(sim_set(&sim, first, v1, err, sizeof err), first, err);
+            if (order == 0) {
+                /* R 0.3 with r 0.317: kept, refused where it is used */
+                assert_true(sim.robot_pending);
+                assert_true(sim.robot.R == 0.3);
+                assert_int_equal(sim_step(&sim, err, sizeof err), SIM_ERROR);
+                assert_non_null(strstr(err, "the robot is not consistent: the tube does not fit in the shell: r + rc = 0.3385 m must be below R = 0.3 m"));
+                assert_int_equal(sim_set_state(&sim, "theta_dot", 1.0, err, sizeof err), -1);
+                assert_non_null(strstr(err, "state: the robot is not consistent"));
+                assert_int_equal(sim_set_model(&sim, k == 0 ? "arm" : "analytic", err, sizeof err), -1);
+                assert_non_null(strstr(err, "model: the robot is not consistent"));
+                assert_true(sim.t == 0.0);
+            }
+            must(sim_set(&sim, second, v2, err, sizeof err), second, err);
+            assert_false(sim.robot_pending);
+            assert_int_equal(run_for(&sim, 0.2, err, sizeof err), SIM_OK);
+            TmSample s = sample(&sim);
+            assert_true(sim.robot.R == 0.3 && sim.robot.r == 0.26);
+            assert_true(fabs(s.v[TM_Y] - 0.3) < 1e-4); /* the shell rides at the new R */
+            sim_free(&sim);
+        }
+    }
+    /* a tube-model limit (r + rc + clearance + 0.5 mm < R) in the same way */
+    Sim sim;
+    start(&sim, "tubes", (const char *const[]){"clearance", "0.004", NULL});
+    char err[512];
+    must(sim_set(&sim, "R", "0.342", err, sizeof err), "R", err);
+    assert_true(sim.robot_pending);
+    assert_int_equal(sim_step(&sim, err, sizeof err), SIM_ERROR);
+    print_message("tubes, clearance 4 mm then R 0.342: %s\n", err);
+    assert_non_null(strstr(err, "r + rc + clearance = 0.3425 m must be below R = 0.342 m"));
+    must(sim_set(&sim, "clearance", "0.002", err, sizeof err), "clearance", err);
+    assert_false(sim.robot_pending);
+    assert_int_equal(run_for(&sim, 0.1, err, sizeof err), SIM_OK);
+    /* reset keeps the kept value and still refuses; a consistent set ends it */
+    must(sim_set(&sim, "r", "0.33", err, sizeof err), "r", err);
+    must(sim_reset(&sim, err, sizeof err), "reset", err);
+    assert_true(sim.robot_pending && sim.robot.r == 0.33);
+    assert_int_equal(sim_step(&sim, err, sizeof err), SIM_ERROR);
+    must(sim_set(&sim, "r", "0.3", err, sizeof err), "r", err);
+    assert_int_equal(run_for(&sim, 0.1, err, sizeof err), SIM_OK);
+    sim_free(&sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -409,6 +469,7 @@ int main(void)
         cmocka_unit_test(test_budget_without_friction_shrinks_with_dt),
         cmocka_unit_test(test_budget_closes_in_every_model),
         cmocka_unit_test(test_liner_friction_is_counted),
+        cmocka_unit_test(test_settings_in_any_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
