@@ -481,8 +481,6 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
 
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
 {
-    if (sim_robot_usable(sim, "state", err, errsz) != 0)
-        return -1;
     if (!isfinite(value) || fabs(value) > 1e6) {
         snprintf(err, errsz, "state %s: %g is not a finite value within +-1e6", name, value);
         return -1;
@@ -503,6 +501,8 @@ int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t er
         snprintf(err, errsz, "unknown state variable '%s' (theta, theta_dot, gamma, gamma_dot, phi)", name);
         return -1;
     }
+    if (sim_robot_usable(sim, "state", err, errsz) != 0)
+        return -1;
     double old[PL_N];
     memcpy(old, sim->q, sizeof old);
     memcpy(sim->q, q, sizeof q);

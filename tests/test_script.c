@@ -234,7 +234,9 @@ static void test_command_errors(void **state)
     ASSERT_ERR(h, "set zeta abc\n", 2, "zeta: 'abc' is not a number");
     ASSERT_ERR(h, "set zetta\n", 2, "unknown parameter 'zetta' (did you mean: zeta?)");
     ASSERT_ERR(h, "set dt 1\n", 2, "dt = 1 is outside its range");
-    ASSERT_ERR(h, "set r 0.35\n", 2, "the tube does not fit in the shell");
+    /* kept (settings in any order, issue 11.6), refused where the robot is used */
+    ASSERT_ERR(h, "set r 0.35\nrun 1\n", 2, "m.rr:2: the robot is not consistent: the tube does not fit in the shell");
+    assert_int_equal(run(h, "set r 0.317\n"), 0);
     ASSERT_ERR(h, "preset lego\n", 2, "unknown preset 'lego'");
     ASSERT_ERR(h, "state omega 1\n", 2, "unknown state variable 'omega'");
     ASSERT_ERR(h, "state gamma nan\n", 2, "state: 'nan' is not a finite number");
