@@ -11,6 +11,7 @@
 #include "infile.h"
 #include "outfile.h"
 #include "script.h"
+#include "shadow.h"
 #include "tubes.h"
 #include "follow.h"
 
@@ -455,6 +456,43 @@ static void describe_set(CmdCtx *ctx)
         setting_values(s, values, sizeof values);
         cmd_printf(ctx, OUT_INFO, "    %-10s %-26s %s", s->name, values, s->help);
     }
+}
+
+/* shadow [analytic|arm [torque|angle] | off] */
+static CmdStatus do_shadow(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    if (argc == 1) {
+        ShadowKind k = shadow_kind(sim);
+        if (k == SHADOW_OFF) {
+            cmd_printf(ctx, OUT_INFO, "shadow off");
+            return CMD_OK;
+        }
+        TmSample s;
+        sim_sample(sim, &s);
+        cmd_printf(ctx, OUT_INFO, "shadow %s beside model %s, fed %s: theta_ref %.6g rad (gap %.3g), x_ref %.6g m (gap %.3g)",
+                   shadow_kind_name(k), sim->model->name,
+                   shadow_fed_angle(sim) ? "the core's angle" : "the drive torque", s.v[TM_THETA_REF],
+                   s.v[TM_THETA_GAP], s.v[TM_X_REF], s.v[TM_X_GAP]);
+        return CMD_OK;
+    }
+    ShadowKind k;
+    ShadowFeed feed = SHADOW_FEED_AUTO;
+    if (shadow_kind_parse(argv[1], &k) != 0)
+        return cmd_fail(ctx, "shadow: '%s' is not one of analytic, arm, off", argv[1]);
+    if (argc == 3) {
+        if (k == SHADOW_OFF)
+            return cmd_fail(ctx, "usage: shadow off");
+        if (strcmp(argv[2], "torque") == 0)
+            feed = SHADOW_FEED_TORQUE;
+        else if (strcmp(argv[2], "angle") == 0)
+            feed = SHADOW_FEED_ANGLE;
+        else
+            return cmd_fail(ctx, "shadow: feed '%s' is not one of torque, angle", argv[2]);
+    }
+    if (shadow_set(sim, k, feed, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    return CMD_OK;
 }
 
 static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
@@ -977,6 +1015,7 @@ static CmdStatus do_reset(CmdCtx *ctx, int argc, char **argv)
         sim_apply_config(sim, &cfg);
         if (sim_set_model(sim, "analytic", ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
+        shadow_set(sim, SHADOW_OFF, SHADOW_FEED_AUTO, ctx->err, sizeof ctx->err);
     }
     if (sim_reset(sim, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
@@ -1154,6 +1193,13 @@ const Command cmd_table[] = {
     {"echo", "[TEXT]...", 0, -1, "print text; {EXPR} is replaced by its value",
      "  example: echo speed {theta_dot} rad/s, ripple {std(theta_dot)/abs(mean(theta_dot))}", do_echo, 0},
     {"model", "[{models}]", 0, 1, "show or switch the planar physics model", NULL, do_model, CMD_F_STATE},
+    {"shadow", "[analytic|arm [torque|angle] | off]", 0, 2, "run a second model beside this one, fed the same drive",
+     "  fed the same drive torque (beside analytic or arm), or this model's core angle as a prescribed\n"
+     "  motion (angle; the only feed beside tubes, which has no drive torque). Columns theta_ref\n"
+     "  theta_dot_ref gamma_ref x_ref y_ref tau_ref and the gaps theta_gap theta_dot_gap x_gap (this\n"
+     "  model minus the shadow). It starts from this model's state, and again after reset, state,\n"
+     "  set and model; reset all turns it off",
+     do_shadow, CMD_F_STATE},
     {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting", NULL, do_set, CMD_F_STATE},
     {"get", "NAME", 1, 1, "print a parameter, setting or telemetry value", NULL, do_get, 0},
     {"preset", "{presets}", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",

@@ -2,6 +2,7 @@
 
 #include "arm.h"
 #include "numfmt.h"
+#include "shadow.h"
 #include "tubes.h"
 
 #include <math.h>
@@ -307,6 +308,8 @@ void sim_apply_config(Sim *sim, const SimConfig *cfg)
     }
     sim->cfg = *cfg;
     sim_refresh(sim);
+    char ignore[256]; /* the shadow's model stood with these settings' robot: a rebuild holds */
+    shadow_sync(sim, ignore, sizeof ignore);
 }
 
 int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz)
@@ -381,7 +384,7 @@ int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
     sim->robot_pending = false;
     sim_refresh(sim);
     watch_rebase(&sim->watch);
-    return 0;
+    return shadow_sync(sim, err, errsz);
 }
 
 /* ---- lifecycle ------------------------------------------------------------------------- */
@@ -406,6 +409,7 @@ void sim_free(Sim *sim)
 {
     sim_log_stop(sim);
     sim_set_control(sim, NULL);
+    shadow_free(sim);
     if (sim->model && sim->model->destroy)
         sim->model->destroy(sim);
     tm_ring_free(&sim->ring);
@@ -438,7 +442,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
         if (rc != 0)
             return -1;
     }
-    return 0;
+    return shadow_sync(sim, err, errsz);
 }
 
 int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
@@ -476,7 +480,7 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
         old->destroy(sim);
     sim->model_data = new_data;
     watch_rebase(&sim->watch);
-    return 0;
+    return shadow_sync(sim, err, errsz); /* beside the tube model it is fed the core's angle */
 }
 
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
@@ -512,7 +516,7 @@ int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t er
     }
     turn_sync_planar(&sim->turn, q[PL_THETA] - old[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
     watch_rebase(&sim->watch);
-    return 0;
+    return shadow_sync(sim, err, errsz);
 }
 
 /* ---- the 3D turning model -------------------------------------------------------------- */
@@ -662,6 +666,7 @@ void sim_sample(const Sim *sim, TmSample *s)
         sim->model->fill(sim, s);
     if (sim->control.fill)
         sim->control.fill(sim, sim->control.user, s);
+    shadow_fill(sim, s);
 }
 
 void sim_set_control(Sim *sim, const SimControl *control)
@@ -698,6 +703,8 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
         return SIM_INVALID;
     }
     if (sim->cfg.turning && turning_step(sim, q0, dt, err, errsz) != 0)
+        return SIM_ERROR;
+    if (sim->shadow && shadow_step(sim, q0, dt, err, errsz) != 0)
         return SIM_ERROR;
     sim->steps++;
     sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;

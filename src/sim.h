@@ -120,6 +120,8 @@ struct Sim {
     unsigned long model_gen;
     /// Warnings raised while stepping (warn.h), once per run each; the front ends drain them.
     WarnQueue warn;
+    /// The shadow model (shadow.h) stepped beside this one; NULL: none.
+    struct Shadow *shadow;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };

@@ -84,6 +84,16 @@ const TmColumn telemetry_columns[TM_COUNT] = {
     [TM_FT] = {"ft", "N", "friction force of the floor on the shell, along +x (analytic: what rolling needs)"},
     [TM_WORK] = {"work", "J", "energy put in by the drive torque and the air since the last reset"},
     [TM_DISSIPATED] = {"dissipated", "J", "energy the modelled frictions took since the last reset"},
+    [TM_SHADOW] = {"shadow", "", "shadow model beside this one: 0 off, 1 analytic, 2 arm"},
+    [TM_THETA_REF] = {"theta_ref", "rad", "the shadow model's theta"},
+    [TM_THETA_DOT_REF] = {"theta_dot_ref", "rad/s", "the shadow model's theta_dot"},
+    [TM_GAMMA_REF] = {"gamma_ref", "rad", "the shadow model's gamma"},
+    [TM_X_REF] = {"x_ref", "m", "the shadow model's shell centre along the floor"},
+    [TM_Y_REF] = {"y_ref", "m", "the shadow model's shell centre height"},
+    [TM_TAU_REF] = {"tau_ref", "N m", "torque on the shadow's core (the drive, or what the tube model's core angle needs)"},
+    [TM_THETA_GAP] = {"theta_gap", "rad", "theta - theta_ref"},
+    [TM_THETA_DOT_GAP] = {"theta_dot_gap", "rad/s", "theta_dot - theta_dot_ref"},
+    [TM_X_GAP] = {"x_gap", "m", "x - x_ref"},
 };
 
 int telemetry_find(const char *name)

@@ -87,6 +87,17 @@ typedef enum TmCol {
     TM_FT,         ///< friction force of the floor on the shell, along +x, N (beside TM_FN)
     TM_WORK,       ///< energy put in by the drive torque and the air since the last reset, J
     TM_DISSIPATED, ///< energy taken by the modelled frictions since the last reset, J
+    /* the shadow model (shadow.h, `shadow analytic|arm|off`); 0 while off */
+    TM_SHADOW,        ///< shadow model: 0 off, 1 analytic, 2 arm
+    TM_THETA_REF,     ///< the shadow's theta, rad
+    TM_THETA_DOT_REF, ///< the shadow's theta_dot, rad/s
+    TM_GAMMA_REF,     ///< the shadow's gamma, rad
+    TM_X_REF,         ///< the shadow's shell centre along the floor, m
+    TM_Y_REF,         ///< the shadow's shell centre height, m
+    TM_TAU_REF,       ///< torque on the shadow's core (the drive, or what the prescribed angle needs), N m
+    TM_THETA_GAP,     ///< theta - theta_ref, rad
+    TM_THETA_DOT_GAP, ///< theta_dot - theta_dot_ref, rad/s
+    TM_X_GAP,         ///< x - x_ref, m
     TM_COUNT
 } TmCol;
 
