@@ -88,6 +88,8 @@ $(head -40 "$2")"; fi
 }
 # start SESSION COLS ROWS [ENV...]: the dashboard in a shell that saves stty before and after, its
 # pid in $T/SESSION/pid, its exit status in $T/SESSION/rc and its stderr in $T/SESSION/stderr
+# start SESSION COLS ROWS [VAR=VALUE...]: the dashboard in a new tmux session (options for it in
+# START_ARGS)
 start() {
     local s=$1 c=$2 r=$3; shift 3
     local d="$T/$s"
@@ -339,6 +341,9 @@ else fail "q quits" "$(screen "$S")"; fi
 
 # ---- the console as an instrument (issue 13): feedback, views, typed text ----------------------
 . "$TOP/tests/e2e_console.sh"
+
+# ---- the shadow model beside the arm rig, and --set in the dashboard -----------------------
+. "$TOP/tests/e2e_shadow.sh"
 
 # ---- job control: ^Z to the shell, fg back ---------------------------------------------------
 # The dashboard under an interactive dash (job control on).  Unlike bash, dash does not put back

@@ -312,6 +312,17 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
     double xc = sval(s, TM_XC) - x, yc = sval(s, TM_YC) - sval(s, TM_Y);
     double core_r = fmax(rb->rc * scale, 2.2);
     canvas_disc(&cv_xsec, cx + xc * scale, cy - yc * scale, core_r, C_CORE);
+    /* the shadow model (shadow.h): its core, and its shell where it has parted from this one */
+    if (s->v[TM_SHADOW] > 0.5) {
+        double dx = (s->v[TM_X_REF] - x) * scale, dy = (s->v[TM_Y_REF] - s->v[TM_Y]) * scale;
+        double phr = s->v[TM_THETA_REF] + s->v[TM_GAMMA_REF];
+        if (fabs(dx) < w && fabs(dy) < h && isfinite(phr)) {
+            if (hypot(dx, dy) >= 1.0)
+                canvas_circle(&cv_xsec, cx + dx, cy - dy, Rpx, C_S3);
+            canvas_circle(&cv_xsec, cx + dx + side * rb->r * sin(phr) * scale, cy - dy + rb->r * cos(phr) * scale,
+                          core_r, C_S3);
+        }
+    }
     if (tubes) {
         /* body angles are counter-clockwise (Box2D's sense); the shell has turned by -theta */
         double rr = rb->r * scale;
@@ -467,6 +478,15 @@ static void draw_numbers(Ui *ui, const TmSample *s, Rect r)
     int rows_for_values = last - y; /* keep one row for the parameters */
     int shown = 0;
     bool done[TM_COUNT] = {false};
+    if (s->v[TM_SHADOW] > 0.5 && shown + 1 < rows_for_values) {
+        /* the shadow model beside this one, in its colour (magenta on the cross-section and the
+         * floor): this model minus the shadow */
+        ink_on(C_S3, A_BOLD);
+        num_line(y + shown++, x, w, "theta_gap", s->v[TM_THETA_GAP], "rad");
+        num_line(y + shown++, x, w, "x_gap", s->v[TM_X_GAP], "m");
+        ink_off(C_S3, A_BOLD);
+        done[TM_SHADOW] = done[TM_THETA_GAP] = done[TM_X_GAP] = true;
+    }
     for (const NumRow *n = num_rows; n->col && shown < rows_for_values; n++) {
         int c = col(n->col);
         if (c < 0)
@@ -722,6 +742,13 @@ static void draw_floor(Ui *ui, const TmSample *now, Rect r)
             i = ring->count - step; /* the next pass is the ball */
     }
     double hd = cH >= 0 ? now->v[cH] : 0.0;
+    if (have_now && now->v[TM_SHADOW] > 0.5 && isfinite(hd)) {
+        /* the shadow model's ball: planar, so along the heading by its gap */
+        double g = now->v[TM_X_GAP];
+        double sxr = planar ? now->v[TM_X_REF] : X - g * cos(hd), syr = planar ? 0.0 : Y - g * sin(hd);
+        if (isfinite(sxr) && isfinite(syr) && fabs(sxr - X) < span && fabs(syr - Y) < span)
+            canvas_circle(&cv_floor, FLOOR_SX(sxr), FLOOR_SY(syr), fmax(ui->sim.robot.R * scale, 1.5), C_S3);
+    }
     if (have_now) {
         double bx = FLOOR_SX(X), by = FLOOR_SY(Y);
         canvas_circle(&cv_floor, bx, by, fmax(ui->sim.robot.R * scale, 1.5), C_SHELL);
