@@ -87,9 +87,8 @@ dashboard: $got
 $(head -40 "$2")"; fi
 }
 # start SESSION COLS ROWS [ENV...]: the dashboard in a shell that saves stty before and after, its
-# pid in $T/SESSION/pid, its exit status in $T/SESSION/rc and its stderr in $T/SESSION/stderr
-# start SESSION COLS ROWS [VAR=VALUE...]: the dashboard in a new tmux session (options for it in
-# START_ARGS)
+# pid in $T/SESSION/pid, its exit status in $T/SESSION/rc and its stderr in $T/SESSION/stderr; its
+# options in START_ARGS
 start() {
     local s=$1 c=$2 r=$3; shift 3
     local d="$T/$s"
