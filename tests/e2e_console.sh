@@ -90,7 +90,8 @@ for size in 80x24 120x40; do
     else fail "views $size: Tab cycles the layout" "$(screen "$S")"; fi
     typeline 'messages clear'
     # reverse: the gait panel shows the valves as set, the Table 2.2 row mirrored as applied,
-    # the state's name mirrored (P4 -> P3), its exit (the ring it waits on) and the cycles
+    # the state's name mirrored (P4 -> P3), its exit (the ring it waits on) and the cycles; the
+    # speed hold pulses the pushing port P4 (I, or O while it coasts), so either is as set
     typeline 'reset'
     typeline 'speed 0.25'
     tm send-keys -t "$S" S
@@ -98,7 +99,7 @@ for size in 80x24 120x40; do
         typeline 'pause on'
         scr=$(screen "$S")
         set_line=$(printf '%s\n' "$scr" | grep -oE 'set G [IV]+ [IV]+ [IV]+ [IV]+ P [OSIT] [OSIT] [OSIT] [OSIT]' | head -1)
-        if printf '%s\n' "$scr" | grep -q '>Step 3: MM alpha (mode a)' && [ "$set_line" = "set G I I II II P O O S I" ] &&
+        if printf '%s\n' "$scr" | grep -q '>Step 3: MM alpha (mode a)' && { [ "$set_line" = "set G I I II II P O O S I" ] || [ "$set_line" = "set G I I II II P O O S O" ]; } &&
            printf '%s\n' "$scr" | grep -qE 'until P3 lights' && printf '%s\n' "$scr" | grep -qE 'waits P3=[01]' &&
            printf '%s\n' "$scr" | grep -qE 'reverse: [0-9]+ cycles? done'; then
             pass "views $size: reverse in mode a: the valves as set (O O S I), its exit (P3, mirrored) and cycles shown"
