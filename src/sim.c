@@ -15,6 +15,7 @@
 static void turning_reset(Sim *sim);
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz);
 static void turning_fill(const Sim *sim, TmSample *s);
+static const ModelOps model_analytic;
 
 /* ---- the analytic planar model --------------------------------------------------------- */
 
@@ -72,8 +73,64 @@ static void analytic_check_floor(Sim *sim, double t, double tau)
                   sim->robot.mu_floor * fn);
 }
 
+/* Two-way coupling (docs/turning.md section 5): the 3D turning model integrates the forwarder core
+ * itself under the drive, so the core feels the lean and the turn, and the planar state is read
+ * back from it, so the rolling feels what the turn does to the shell.  The 3D equations are the
+ * consistent variant's: with `thesis` the coupling stays one-way. */
+static bool analytic_two_way(const Sim *sim)
+{
+    return sim->cfg.turning && sim->cfg.coupling == SIM_COUPLE_TWO_WAY && sim->cfg.variant == PLANAR_CONSISTENT;
+}
+
+static void turning_settings(Sim *sim)
+{
+    sim->turn.integrator = sim->cfg.integrator;
+    sim->turn.adaptive.rtol = sim->cfg.adaptive.rtol;
+    sim->turn.adaptive.atol = sim->cfg.adaptive.atol;
+    sim->turn.adaptive.h_min = sim->cfg.adaptive.h_min;
+}
+
+/* Who moves the forwarder core in the 3D model (for its plastic impacts too). */
+static TurnFwdMode turning_fwd_mode(const Sim *sim)
+{
+    return sim->model == &model_analytic && analytic_two_way(sim) ? TURN_FWD_TORQUE : TURN_FWD_PRESCRIBED;
+}
+
+static int analytic_step_3d(Sim *sim, double dt, double tau, char *err, size_t errsz)
+{
+    TurnInputs *in = &sim->turn_in;
+    in->fwd = TURN_FWD_TORQUE;
+    in->tau = tau;
+    turning_settings(sim);
+    const Robot *rb = &sim->robot;
+    TurnOutputs o;
+    turn_outputs(&sim->turn, rb, &o);
+    double w0 = o.omega_roll, gd0 = sim->turn.x[TS_GAMMA_DOT], p0 = turn_power(&sim->turn, rb, in);
+    if (turn_step(&sim->turn, rb, dt, in, err, errsz) != 0)
+        return -1;
+    turn_outputs(&sim->turn, rb, &o);
+    double gd1 = sim->turn.x[TS_GAMMA_DOT], p1 = turn_power(&sim->turn, rb, in);
+    sim->q[PL_THETA] += 0.5 * (w0 + o.omega_roll) * dt; /* the rolling about the axle */
+    sim->q[PL_THETA_DOT] = o.omega_roll;
+    sim->q[PL_GAMMA] = sim->turn.x[TS_GAMMA];
+    sim->q[PL_GAMMA_DOT] = gd1;
+    /* the energy budget of the 3D model (its energy is the `energy` column then) */
+    double work = tau * 0.5 * (gd0 + gd1) * dt;
+    sim->work += work;
+    sim->dissipated += work - 0.5 * (p0 + p1) * dt;
+    return 0;
+}
+
 static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
 {
+    if (analytic_two_way(sim)) {
+        if (analytic_step_3d(sim, dt, tau, err, errsz) != 0)
+            return -1;
+        if (watch_check_state(sim, err, errsz) != 0)
+            return SIM_MODEL_INVALID;
+        analytic_check_floor(sim, sim->t + dt, tau);
+        return 0;
+    }
     AnalyticCtx ctx = {
         .coef = &sim->coef, .drive = sim->drive.kind == DRIVE_STEPS ? &sim->drive : NULL, .tau = tau};
     double q0[PL_N];
@@ -105,7 +162,7 @@ static void analytic_fill(const Sim *sim, TmSample *s)
     s->v[TM_V] = rb->R * q[PL_THETA_DOT];
     s->v[TM_XC] = rb->R * q[PL_THETA] + side * rb->r * sin(phi);
     s->v[TM_YC] = rb->R - rb->r * cos(phi);
-    s->v[TM_ENERGY] = planar_energy(&sim->coef, q);
+    s->v[TM_ENERGY] = analytic_two_way(sim) ? turn_energy(&sim->turn, rb) : planar_energy(&sim->coef, q);
     planar_floor_force(&sim->coef, rb, q, sim->tau, &s->v[TM_FN], &s->v[TM_FT]);
 }
 
@@ -151,6 +208,7 @@ SimConfig sim_config_default(void)
 }
 
 static const char *const switch_names[] = {"off", "on", NULL};
+static const char *const coupling_names[] = {[SIM_COUPLE_ONE_WAY] = "one-way", [SIM_COUPLE_TWO_WAY] = "two-way", NULL};
 
 #define CFG(f) offsetof(SimConfig, f)
 const SimSetting sim_settings[] = {
@@ -165,13 +223,17 @@ const SimSetting sim_settings[] = {
     {"ring_dt", SIM_SET_REAL, "s", 1e-6, 10.0, NULL, CFG(ring_dt), "time between the dashboard's samples"},
     {"turning", SIM_SET_SWITCH, NULL, 0, 0, switch_names, CFG(turning),
      "the 3D turning model beside the planar one (off: the path is a straight line along X)"},
+    {"coupling", SIM_SET_CHOICE, NULL, 0, 0, coupling_names, CFG(coupling),
+     "planar and 3D turning models: one-way (the planar model prescribes the forwarder core) or two-way "
+     "(analytic, consistent: the 3D model moves the core and the planar state is read back)"},
     {"arm_substep", SIM_SET_REAL, "s", 1e-6, 0.01, NULL, CFG(arm_substep),
      "model arm: the largest Box2D step (a physics step takes ceil(dt / arm_substep))"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL},
 };
 #undef CFG
 /* a SIM_SET_CHOICE value is read and written as an int */
-_Static_assert(sizeof(OdeMethod) == sizeof(int) && sizeof(PlanarVariant) == sizeof(int), "enum settings are ints");
+_Static_assert(sizeof(OdeMethod) == sizeof(int) && sizeof(PlanarVariant) == sizeof(int) && sizeof(SimCoupling) == sizeof(int),
+               "enum settings are ints");
 
 const SimSetting *sim_setting_find(const char *name)
 {
@@ -526,12 +588,14 @@ static void turning_reset(Sim *sim)
 {
     turn_init(&sim->turn, &sim->robot);
     if (sim->turn_in.turner == TURNER_HOLD)
-        turn_place_turner(&sim->turn, &sim->robot, sim->turn_in.path, sim->turn_in.hold_s, true, TURN_FWD_PRESCRIBED);
+        turn_place_turner(&sim->turn, &sim->robot, sim->turn_in.path, sim->turn_in.hold_s, true, turning_fwd_mode(sim));
 }
 
 /* The planar model has stepped from q0 to sim->q: it supplies the forwarder core's motion. */
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz)
 {
+    if (sim->model == &model_analytic && analytic_two_way(sim))
+        return 0; /* the model stepped it (analytic_step_3d) */
     TurnInputs *in = &sim->turn_in;
     in->fwd = TURN_FWD_PRESCRIBED;
     in->gamma0 = q0[PL_GAMMA];
@@ -540,10 +604,7 @@ static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t
     in->gamma1 = q0[PL_GAMMA] + remainder(sim->q[PL_GAMMA] - q0[PL_GAMMA], 2.0 * M_PI);
     in->gamma_dot1 = sim->q[PL_GAMMA_DOT];
     in->gamma_ddot0 = in->gamma_ddot1 = NAN; /* cubic Hermite: works for every planar model */
-    sim->turn.integrator = sim->cfg.integrator;
-    sim->turn.adaptive.rtol = sim->cfg.adaptive.rtol;
-    sim->turn.adaptive.atol = sim->cfg.adaptive.atol;
-    sim->turn.adaptive.h_min = sim->cfg.adaptive.h_min;
+    turning_settings(sim);
     return turn_step(&sim->turn, &sim->robot, dt, in, err, errsz);
 }
 
@@ -585,7 +646,7 @@ int sim_turner(Sim *sim, TurnerMode mode, TurnPath path, double value, double ca
     in->push_N = mode == TURNER_PUSH ? value : 0.0;
     if (mode == TURNER_HOLD) {
         in->hold_s = value;
-        turn_place_turner(&sim->turn, &sim->robot, path, value, true, TURN_FWD_PRESCRIBED);
+        turn_place_turner(&sim->turn, &sim->robot, path, value, true, turning_fwd_mode(sim));
     }
     return 0;
 }

@@ -64,6 +64,12 @@ typedef struct ModelOps {
 extern const ModelOps *const sim_models[];
 const ModelOps *sim_model_find(const char *name);
 
+/// How the planar and the 3D turning model are coupled (docs/turning.md section 5).
+typedef enum SimCoupling {
+    SIM_COUPLE_ONE_WAY = 0, ///< the planar model prescribes the forwarder core; it feels nothing of the 3D motion
+    SIM_COUPLE_TWO_WAY = 1, ///< analytic (consistent): the 3D model integrates the core; the planar state is read back
+} SimCoupling;
+
 typedef struct SimConfig {
     double dt;                ///< physics step, s
     OdeMethod integrator;     ///< for the analytic model and the 3D turning model
@@ -73,6 +79,7 @@ typedef struct SimConfig {
     double ring_dt;           ///< seconds between ring-buffer samples
     double arm_substep;       ///< model arm: the largest Box2D step, s (a step dt takes ceil(dt / it))
     bool turning;             ///< step the 3D turning model after the planar one (`set turning on|off`)
+    SimCoupling coupling;     ///< planar and 3D models coupled one way or both (`set coupling`)
 } SimConfig;
 
 SimConfig sim_config_default(void);

@@ -251,12 +251,13 @@ static void test_coulomb_drilling(void **state)
  * little above H the contact never slips and the run is the stuck one; set at a fraction of H it
  * slips first in the step the stuck run needed more than the limit (not later), gives exactly the
  * limit while it slips, and really spins (mrad/s to 0.1 rad/s). */
-static void coupled_turn_drill(double mu_drill, long n, double *held, double *wz, double *lean)
+static void coupled_turn_drill(const char *coupling, double mu_drill, long n, double *held, double *wz, double *lean)
 {
     Sim sim;
     char err[256], buf[32];
     assert_int_equal(sim_init(&sim, err, sizeof err), 0);
     assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "coupling", coupling, err, sizeof err), 0);
     assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
     snprintf(buf, sizeof buf, "%.17g", mu_drill);
     assert_int_equal(sim_set(&sim, "mu_drill", buf, err, sizeof err), 0);
@@ -274,30 +275,38 @@ static void coupled_turn_drill(double mu_drill, long n, double *held, double *wz
     sim_free(&sim);
 }
 
+static void drilling_slips_at_its_limit(const char *coupling);
+
 static void test_drilling_slips_at_its_limit(void **state)
 {
     (void)state;
+    for (int two = 0; two < 2; two++)
+        drilling_slips_at_its_limit(two ? "two-way" : "one-way");
+}
+
+static void drilling_slips_at_its_limit(const char *coupling)
+{
     enum { N = 20000 }; /* 20 s */
     static double held[N], wz[N], lean[N], h2[N], w2[N], l2[N];
     Robot rb = robot_default();
     const double W = (rb.Ms + rb.mc + rb.mt) * rb.g;
-    coupled_turn_drill(0.1, N, held, wz, lean);
+    coupled_turn_drill(coupling, 0.1, N, held, wz, lean);
     double H = 0.0;
     for (int i = 0; i < N; i++) {
         assert_true(wz[i] == 0.0);
         H = fmax(H, fabs(held[i]));
     }
-    print_message("coupled turn, d = 0.1 m, 3 rad/s, always stuck: the contact holds up to H = %.5f N m (the default "
-                  "limit %.5f N m)\n", H, rb.mu_drill * W);
+    print_message("%s coupled turn, d = 0.1 m, 3 rad/s, always stuck: the contact holds up to H = %.5f N m (the "
+                  "default limit %.5f N m)\n", coupling, H, rb.mu_drill * W);
     assert_true(H > rb.mu_drill * W); /* the default limit lets it slip in this turn */
     /* just above H: never slips, the same run to the last bit */
-    coupled_turn_drill(1.001 * H / W, N, h2, w2, l2);
+    coupled_turn_drill(coupling, 1.001 * H / W, N, h2, w2, l2);
     for (int i = 0; i < N; i++)
         assert_true(w2[i] == 0.0 && l2[i] == lean[i]);
     const double fr[] = {0.9, 0.5};
     for (int j = 0; j < 2; j++) {
         double limit = fr[j] * H / W * W;
-        coupled_turn_drill(fr[j] * H / W, N, h2, w2, l2);
+        coupled_turn_drill(coupling, fr[j] * H / W, N, h2, w2, l2);
         int first_need = -1, first_slip = -1, slipping = 0, at_limit = 0;
         double most = 0.0;
         for (int i = 0; i < N; i++) {
@@ -911,6 +920,97 @@ static void test_driven_turn_radius(void **state)
     }
 }
 
+/* ---- two-way coupling --------------------------------------------------------------------- */
+
+/* A coupled turn in model analytic: from upright at 3 rad/s, the turner core held on the GB at d,
+ * no rolling resistance, no drilling friction; radius (path / heading change) and mean lean over
+ * 8-40 s, as the MuJoCo reference of issue 11 measures them. */
+static RadiusWin mujoco_turn(const char *coupling, double d, TurnModel *own)
+{
+    Sim sim;
+    char err[256];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "coupling", coupling, err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "mu_drill", "0", err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "theta_dot", 3.0, err, sizeof err), 0);
+    assert_int_equal(sim_set_state(&sim, "gamma_dot", -3.0, err, sizeof err), 0);
+    assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, d, NAN, err, sizeof err), 0);
+    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
+    if (own)
+        *own = sim.turn;
+    double t = 0.0, to = 0.0;
+    RadiusWin w = radius_window(&sim, NULL, NULL, &t, 8.0, 40.0);
+    if (own) { /* the same turn in a standalone 3D model that integrates the forwarder core */
+        radius_window(&sim, own, &in, &to, 8.0, 40.0);
+        TmSample s;
+        sim_sample(&sim, &s);
+        double res = s.v[TM_ENERGY] - (s.v[TM_WORK] - s.v[TM_DISSIPATED]), e0 = turn_energy(own, &sim.robot);
+        print_message("  two-way, d = %.3f: the coupled run against a standalone 3D model: |dX| %.1e m, |dY| %.1e m; "
+                      "planar theta_dot %.6f = omega_3d %.6f; energy %.6f J (standalone %.6f)\n", d,
+                      fabs(s.v[TM_XF] - own->x[TS_X]), fabs(s.v[TM_YF] - own->x[TS_Y]), s.v[TM_THETA_DOT],
+                      s.v[TM_OMEGA_3D], res, e0);
+        assert_true(fabs(s.v[TM_XF] - own->x[TS_X]) < 1e-9 && fabs(s.v[TM_YF] - own->x[TS_Y]) < 1e-9);
+        assert_true(s.v[TM_THETA_DOT] == s.v[TM_OMEGA_3D]);
+        assert_true(fabs(res - e0) < 1e-9);
+    }
+    sim_free(&sim);
+    return w;
+}
+
+/* Issue 11's MuJoCo 3.12 model of the robot (free shell, hinge-driven forwarder core free to swing,
+ * welded turner core, stiff contact, RK4 at 1 ms): 3.888 m at d = 0.1 m, 1.486 m at the axle end
+ * with a mean lean of -20.4 deg.  The two-way coupling meets them; the one-way form (the planar
+ * model's gamma prescribed: the core does not feel the lean) is 3.9 % and 18 % short. */
+static void test_two_way_against_mujoco(void **state)
+{
+    (void)state;
+    const double ds[2] = {0.1, 0.317}, mj[2] = {3.888, 1.486};
+    for (int i = 0; i < 2; i++) {
+        TurnModel own;
+        RadiusWin two = mujoco_turn("two-way", ds[i], &own), one = mujoco_turn("one-way", ds[i], NULL);
+        print_message("d = %.3f m: radius two-way %.4f m, one-way %.4f m, MuJoCo %.3f m (%+.2f %%, %+.2f %%); mean lean "
+                      "%.2f / %.2f deg\n", ds[i], two.rho, one.rho, mj[i], 100.0 * (two.rho / mj[i] - 1.0),
+                      100.0 * (one.rho / mj[i] - 1.0), two.lean * DEG, one.lean * DEG);
+        assert_true(fabs(two.rho / mj[i] - 1.0) < 0.01);
+        assert_true(fabs(one.rho / mj[i] - 1.0) > 0.03);
+        if (i == 1)
+            assert_true(fabs(two.lean * DEG + 20.4) < 0.2);
+    }
+}
+
+/* Rolling straight (Fig 4.4: 1 N m for 1 s, no friction, 5 s) with the turner core's mass all but
+ * gone (mt 1 g, its least), the two-way planar state is the one-way one (the planar model's own
+ * equations) to 3e-4 of theta (mt R^2 over the rolling inertia: 1.7e-4): the 3D equations reduce
+ * to the planar ones.  With the 1.05 kg turner core the ball rolls as the 3D model says, 15 %
+ * slower: more inertia about the contact, a mass the planar model does not have. */
+static void test_two_way_planar_limit(void **state)
+{
+    (void)state;
+    double th[2][2];
+    for (int heavy = 0; heavy < 2; heavy++) {
+        for (int two = 0; two < 2; two++) {
+            Sim sim;
+            char err[256];
+            assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+            assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+            if (!heavy)
+                assert_int_equal(sim_set(&sim, "mt", "0.001", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "coupling", two ? "two-way" : "one-way", err, sizeof err), 0);
+            sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
+            assert_int_equal(sim_run(&sim, 5.0, err, sizeof err), SIM_OK);
+            th[heavy][two] = sim.q[PL_THETA];
+            sim_free(&sim);
+        }
+    }
+    print_message("Fig 4.4 drive, 5 s: theta one-way / two-way: mt 1 g %.8f / %.8f rad, mt 1.05 kg %.6f / %.6f rad\n",
+                  th[0][0], th[0][1], th[1][0], th[1][1]);
+    assert_true(fabs(th[0][1] - th[0][0]) < 3e-4 * fabs(th[0][0]));
+    assert_true(th[1][1] / th[1][0] < 0.9);
+}
+
 /* The adaptive integrator and RK4 agree on a turning run. */
 static void test_dopri5_matches_rk4(void **state)
 {
@@ -953,6 +1053,8 @@ int main(void)
         cmocka_unit_test(test_dams_ends_junctions),
         cmocka_unit_test(test_sim_hook),
         cmocka_unit_test(test_dopri5_matches_rk4),
+        cmocka_unit_test(test_two_way_against_mujoco),
+        cmocka_unit_test(test_two_way_planar_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
