@@ -555,6 +555,18 @@ b2sWorld b2s_world_create(const b2sWorldDef *def, char *err, size_t errsz)
         set_err(err, errsz, "%s", b2s_strerror(rc));
         return none;
     }
+    /* Box2D 2.4 does not check its own allocations (b2Alloc's malloc is used as it comes): short of
+     * memory, it would crash in a body's fixture or the first contact instead of saying so.  What can
+     * be checked is checked here: a scene and the contacts a run makes take well under
+     * kBox2dReserve, and if that much address space cannot be had now the world is refused. */
+    const size_t kBox2dReserve = size_t(4) << 20;
+    void *probe = std::malloc(kBox2dReserve);
+    if (!probe) {
+        table_release(g_worlds, idx);
+        set_err(err, errsz, "out of memory (a Box2D scene needs some 4 MB more than there is)");
+        return none;
+    }
+    std::free(probe);
     b2World *w = new (std::nothrow) b2World(to_b2(def->gravity, s));
     if (!w) {
         table_release(g_worlds, idx);

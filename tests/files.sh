@@ -28,40 +28,27 @@ if [ $rc != 0 ] || ! no_nul same.csv || [ "$lines" != 12 ] || ! whole_csv same.c
     fail "log to the path already open" "exit $rc, $(wc -c < same.csv) bytes, $lines lines (want 12), NULs: $(no_nul same.csv && echo no || echo yes)"
 fi
 
+# exits2 NAME MACRO PATTERN: the macro (printf format) exits 2 with PATTERN (grep) on stderr
+exits2() {
+    check
+    printf "$2" > m.rr
+    run m.rr; local rc=$?
+    if [ $rc != 2 ] || ! grep -q -- "$3" err; then fail "$1" "exit $rc (want 2); stderr: $(cat err)"; return 1; fi
+}
+
 # --- a write error is said where it happens and sets the exit status (10.5)
-check
-printf 'model analytic\nlog /dev/full\nrun 0.1\nlog ok.csv\nrun 0.1\n' > m.rr
-run m.rr; rc=$?
-if [ $rc != 2 ] || ! grep -q "^m.rr:4: .*/dev/full.*No space left" err; then
-    fail "a failing log replaced by a new one" "exit $rc (want 2); stderr: $(cat err)"
-fi
-check
-printf 'model analytic\nlog /dev/full\nrun 2\nexpect t < 0\n' > m.rr
-run m.rr; rc=$?
-if [ $rc != 2 ] || ! grep -q "^m.rr:3: .*/dev/full.*No space left" err || grep -q "expect failed" err; then
-    fail "a log failing during a run stops it there" "exit $rc (want 2); stderr: $(cat err)"
-fi
-check
-printf 'model analytic\nlog /dev/full\nrun 0.01\n' > m.rr
-run m.rr; rc=$?
-if [ $rc != 2 ] || ! grep -q "m.rr: at the end: .*/dev/full.*No space left" err; then
-    fail "a log failing at its last flush" "exit $rc (want 2); stderr: $(cat err)"
-fi
+exits2 "a failing log replaced by a new one" 'model analytic\nlog /dev/full\nrun 0.1\nlog ok.csv\nrun 0.1\n' \
+    "^m.rr:4: .*/dev/full.*No space left"
+exits2 "a log failing during a run stops it there" 'model analytic\nlog /dev/full\nrun 2\nexpect t < 0\n' \
+    "^m.rr:3: .*/dev/full.*No space left" && grep -q "expect failed" err && fail "the run went on past the failing log"
+exits2 "a log failing at its last flush" 'model analytic\nlog /dev/full\nrun 0.01\n' "m.rr: at the end: .*/dev/full.*No space left"
 
 # --- what log replaces (10.10): its own CSV or an empty file; not a symlink, not other files
-check
 echo precious > victim; ln -s victim link.csv; : > empty.csv
-printf 'model analytic\nlog link.csv\nrun 0.01\n' > m.rr
-run m.rr; rc=$?
-if [ $rc != 2 ] || [ "$(cat victim)" != precious ] || ! grep -q "m.rr:2: .*symbolic link.*force" err; then
-    fail "log refuses a symbolic link" "exit $rc; victim: $(head -c 40 victim); stderr: $(cat err)"
-fi
-check
-printf 'model analytic\nlog victim every 0.005\nrun 0.01\n' > m.rr
-run m.rr; rc=$?
-if [ $rc != 2 ] || [ "$(cat victim)" != precious ] || ! grep -q "m.rr:2: .*not a telemetry CSV.*force" err; then
-    fail "log refuses to replace a file that is not its CSV" "exit $rc; victim: $(head -c 40 victim); stderr: $(cat err)"
-fi
+exits2 "log refuses a symbolic link" 'model analytic\nlog link.csv\nrun 0.01\n' "m.rr:2: .*symbolic link.*force"
+exits2 "log refuses to replace a file that is not its CSV" 'model analytic\nlog victim every 0.005\nrun 0.01\n' \
+    "m.rr:2: .*not a telemetry CSV.*force"
+[ "$(cat victim)" = precious ] || fail "a refused log left its file alone" "victim: $(head -c 40 victim)"
 check
 printf 'model analytic\nlog empty.csv\nrun 0.01\nlog victim every 0.005 force\nrun 0.01\nlog victim\nrun 0.01\nlog link.csv force\nrun 0.002\n' > m.rr
 run m.rr; rc=$?
@@ -143,6 +130,23 @@ for pair in "HUP 1" "TERM 15"; do
         fail "SIG$sig mid-run: exit $want, every row on disk and whole" "exit $rc, $rows rows, last t $last; $(cat err)"
     fi
 done
+
+# --- a tight address-space limit (ulimit -v): Box2D's scene is refused with "out of memory",
+# never a crash (11).  Not under ASan, which cannot start with a limit on its address space.
+if (ulimit -v 200000; "$BIN" --version >/dev/null 2>&1); then
+    check
+    printf 'model tubes\nrun 0.05\necho ok\n' > m.rr
+    printf 'echo ok\n' > e.rr
+    base=8000; while [ $base -lt 200000 ] && ! (ulimit -v $base; "$BIN" --headless e.rr >/dev/null 2>&1); do base=$((base + 250)); done
+    bad=""
+    for v in $(seq $base 100 $((base + 4000))); do
+        (ulimit -v $v; "$BIN" --headless m.rr >out 2>err); rc=$?
+        if [ $rc -ge 128 ] || { [ $rc != 0 ] && ! grep -q "out of memory" err; } || { [ $rc = 0 ] && ! grep -q ok out; }; then
+            bad="$bad; ulimit -v $v: exit $rc $(head -c 100 err)"
+        fi
+    done
+    [ -z "$bad" ] || fail "model tubes under ulimit -v: out of memory said, no crash" "${bad#; }"
+fi
 
 [ $fails = 0 ] && echo "files ok    $n checks of files and signals"
 exit $(( fails > 0 ))
