@@ -259,26 +259,24 @@ bool get_fixture(b2sFixture h, FixtureCtx *c)
     return true;
 }
 
-struct JointCtx {
-    b2Joint *joint;
-    WorldRec *world;
-    double s;
-};
-
-bool get_joint(b2sJoint h, JointCtx *c)
+const char *status_text(int status)
 {
-    JointRec *r = table_get(g_joints, h.id);
-    if (!r || !g_worlds.slots[r->world].live)
-        return false;
-    c->joint = r->joint;
-    c->world = &g_worlds.slots[r->world].rec;
-    c->s = c->world->scale;
-    return true;
-}
-
-b2RevoluteJoint *as_revolute(b2Joint *j)
-{
-    return j->GetType() == e_revoluteJoint ? static_cast<b2RevoluteJoint *>(j) : nullptr;
+    switch (status) {
+    case B2S_ERR_HANDLE:
+        return "null or stale handle";
+    case B2S_ERR_ARG:
+        return "bad argument";
+    case B2S_ERR_GEOMETRY:
+        return "degenerate geometry";
+    case B2S_ERR_STATE:
+        return "not allowed in this state";
+    case B2S_ERR_NOMEM:
+        return "out of memory";
+    case B2S_ERR_LIMIT:
+        return "handle table full";
+    default:
+        return "unknown error";
+    }
 }
 
 bool locked(const b2Body *b)
@@ -408,7 +406,7 @@ b2sFixture attach_shape(b2sBody body, const b2sFixtureDef *fd, const b2Shape &sh
     uint32_t idx;
     int rc = table_alloc(g_fixtures, &idx);
     if (rc != B2S_OK) {
-        set_err(err, errsz, "%s", b2s_strerror(rc));
+        set_err(err, errsz, "%s", status_text(rc));
         return null_fixture();
     }
     b2sFixture h;
@@ -426,32 +424,6 @@ b2sFixture attach_shape(b2sBody body, const b2sFixtureDef *fd, const b2Shape &sh
     r.filter = fd->filter;
     r.collide = true;
     return h;
-}
-
-struct WakeQuery : public b2QueryCallback {
-    bool ReportFixture(b2Fixture *fixture) override
-    {
-        fixture->GetBody()->SetAwake(true);
-        return true;
-    }
-};
-
-// Wake the fixture's body and every body whose fixtures overlap its bounding box, so that a
-// filter change acts on sleeping bodies too. Box2D itself wakes bodies when it destroys a touching
-// contact (a gate opening under a resting core), but not when a new overlap appears (a gate
-// closing onto a sleeping core, which would stay inside the gate).
-void wake_around(b2Fixture *f)
-{
-    b2Body *b = f->GetBody();
-    b->SetAwake(true);
-    if (!b->IsEnabled()) // a disabled body has no broad-phase proxies
-        return;
-    const int32 n = f->GetShape()->GetChildCount();
-    b2AABB box = f->GetAABB(0);
-    for (int32 i = 1; i < n; ++i)
-        box.Combine(f->GetAABB(i));
-    WakeQuery q;
-    b->GetWorld()->QueryAABB(&q, box);
 }
 
 float slop_sq()
@@ -486,36 +458,6 @@ int dynamic_body(b2sBody body, BodyCtx *c)
 extern "C" {
 
 /* ------------------------------------------------------------------ general */
-
-const char *b2s_version(void)
-{
-    static char buf[64];
-    std::snprintf(buf, sizeof buf, "box2d %d.%d.%d (b2shim 1)", b2_version.major,
-                  b2_version.minor, b2_version.revision);
-    return buf;
-}
-
-const char *b2s_strerror(int status)
-{
-    switch (status) {
-    case B2S_OK:
-        return "ok";
-    case B2S_ERR_HANDLE:
-        return "null or stale handle";
-    case B2S_ERR_ARG:
-        return "bad argument";
-    case B2S_ERR_GEOMETRY:
-        return "degenerate geometry";
-    case B2S_ERR_STATE:
-        return "not allowed in this state";
-    case B2S_ERR_NOMEM:
-        return "out of memory";
-    case B2S_ERR_LIMIT:
-        return "handle table full";
-    default:
-        return "unknown error";
-    }
-}
 
 /* ------------------------------------------------------------------ world */
 
@@ -552,7 +494,7 @@ b2sWorld b2s_world_create(const b2sWorldDef *def, char *err, size_t errsz)
     uint32_t idx;
     int rc = table_alloc(g_worlds, &idx);
     if (rc != B2S_OK) {
-        set_err(err, errsz, "%s", b2s_strerror(rc));
+        set_err(err, errsz, "%s", status_text(rc));
         return none;
     }
     /* Box2D 2.4 does not check its own allocations (b2Alloc's malloc is used as it comes): short of
@@ -625,57 +567,6 @@ int b2s_world_step(b2sWorld world, double dt_s, int velocity_iterations, int pos
     r->step_count++;
     r->step_total_ms += r->world->GetProfile().step;
     return B2S_OK;
-}
-
-int b2s_world_set_gravity(b2sWorld world, b2sVec2 gravity)
-{
-    WorldRec *r = get_world(world);
-    if (!r)
-        return B2S_ERR_HANDLE;
-    if (!vec_ok(gravity, r->scale))
-        return B2S_ERR_ARG;
-    r->world->SetGravity(to_b2(gravity, r->scale));
-    return B2S_OK;
-}
-
-int b2s_world_get_gravity(b2sWorld world, b2sVec2 *gravity)
-{
-    WorldRec *r = get_world(world);
-    if (!r)
-        return B2S_ERR_HANDLE;
-    if (!gravity)
-        return B2S_ERR_ARG;
-    *gravity = from_b2(r->world->GetGravity(), r->scale);
-    return B2S_OK;
-}
-
-int b2s_world_get_length_scale(b2sWorld world, double *length_scale)
-{
-    WorldRec *r = get_world(world);
-    if (!r)
-        return B2S_ERR_HANDLE;
-    if (!length_scale)
-        return B2S_ERR_ARG;
-    *length_scale = r->scale;
-    return B2S_OK;
-}
-
-int b2s_world_body_count(b2sWorld world)
-{
-    WorldRec *r = get_world(world);
-    return r ? r->world->GetBodyCount() : B2S_ERR_HANDLE;
-}
-
-int b2s_world_joint_count(b2sWorld world)
-{
-    WorldRec *r = get_world(world);
-    return r ? r->world->GetJointCount() : B2S_ERR_HANDLE;
-}
-
-int b2s_world_contact_count(b2sWorld world)
-{
-    WorldRec *r = get_world(world);
-    return r ? r->world->GetContactCount() : B2S_ERR_HANDLE;
 }
 
 int b2s_world_get_profile(b2sWorld world, b2sProfile *profile)
@@ -766,7 +657,7 @@ b2sBody b2s_body_create(b2sWorld world, const b2sBodyDef *def, char *err, size_t
     uint32_t idx;
     int rc = table_alloc(g_bodies, &idx);
     if (rc != B2S_OK) {
-        set_err(err, errsz, "%s", b2s_strerror(rc));
+        set_err(err, errsz, "%s", status_text(rc));
         return none;
     }
     b2sBody h;
@@ -795,45 +686,6 @@ b2sBody b2s_body_create(b2sWorld world, const b2sBodyDef *def, char *err, size_t
     g_bodies.slots[idx].rec.body = b;
     g_bodies.slots[idx].rec.world = widx;
     return h;
-}
-
-int b2s_body_destroy(b2sBody body)
-{
-    BodyCtx c;
-    uint32_t idx;
-    if (!table_get(g_bodies, body.id, &idx) || !get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (locked(c.body))
-        return B2S_ERR_STATE;
-    for (b2Fixture *f = c.body->GetFixtureList(); f; f = f->GetNext())
-        table_release_id(g_fixtures, f->GetUserData().pointer);
-    for (b2JointEdge *je = c.body->GetJointList(); je; je = je->next)
-        table_release_id(g_joints, je->joint->GetUserData().pointer);
-    table_release(g_bodies, idx);
-    c.world->world->DestroyBody(c.body);
-    return B2S_OK;
-}
-
-int b2s_body_get_world(b2sBody body, b2sWorld *world)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!world)
-        return B2S_ERR_ARG;
-    *world = world_handle(c.world_index);
-    return B2S_OK;
-}
-
-int b2s_body_get_type(b2sBody body, b2sBodyType *type)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!type)
-        return B2S_ERR_ARG;
-    *type = static_cast<b2sBodyType>(static_cast<int>(c.body->GetType()));
-    return B2S_OK;
 }
 
 int b2s_body_get_transform(b2sBody body, b2sVec2 *position, double *angle)
@@ -900,17 +752,6 @@ int b2s_body_set_velocity(b2sBody body, b2sVec2 linear, double angular)
     return B2S_OK;
 }
 
-int b2s_body_get_point_velocity(b2sBody body, b2sVec2 world_point, b2sVec2 *velocity)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!velocity || !vec_ok(world_point, c.s))
-        return B2S_ERR_ARG;
-    *velocity = from_b2(c.body->GetLinearVelocityFromWorldPoint(to_b2(world_point, c.s)), c.s);
-    return B2S_OK;
-}
-
 int b2s_body_apply_force(b2sBody body, b2sVec2 force, b2sVec2 point, bool wake)
 {
     BodyCtx c;
@@ -947,57 +788,6 @@ int b2s_body_apply_torque(b2sBody body, double torque, bool wake)
     return B2S_OK;
 }
 
-int b2s_body_apply_linear_impulse(b2sBody body, b2sVec2 impulse, b2sVec2 point, bool wake)
-{
-    BodyCtx c;
-    int rc = dynamic_body(body, &c);
-    if (rc != B2S_OK)
-        return rc;
-    if (!vec_ok(impulse, c.s) || !vec_ok(point, c.s))
-        return B2S_ERR_ARG;
-    c.body->ApplyLinearImpulse(to_b2(impulse, c.s), to_b2(point, c.s), wake);
-    return B2S_OK;
-}
-
-int b2s_body_apply_linear_impulse_to_center(b2sBody body, b2sVec2 impulse, bool wake)
-{
-    BodyCtx c;
-    int rc = dynamic_body(body, &c);
-    if (rc != B2S_OK)
-        return rc;
-    if (!vec_ok(impulse, c.s))
-        return B2S_ERR_ARG;
-    c.body->ApplyLinearImpulseToCenter(to_b2(impulse, c.s), wake);
-    return B2S_OK;
-}
-
-int b2s_body_apply_angular_impulse(b2sBody body, double impulse, bool wake)
-{
-    BodyCtx c;
-    int rc = dynamic_body(body, &c);
-    if (rc != B2S_OK)
-        return rc;
-    if (!num_ok(impulse, c.s * c.s))
-        return B2S_ERR_ARG;
-    c.body->ApplyAngularImpulse(static_cast<float>(impulse * c.s * c.s), wake);
-    return B2S_OK;
-}
-
-int b2s_body_get_mass_data(b2sBody body, b2sMassData *mass_data)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!mass_data)
-        return B2S_ERR_ARG;
-    b2MassData md;
-    c.body->GetMassData(&md);
-    mass_data->mass = md.mass;
-    mass_data->center = from_b2(md.center, c.s);
-    mass_data->inertia = static_cast<double>(md.I) / (c.s * c.s);
-    return B2S_OK;
-}
-
 int b2s_body_set_mass_data(b2sBody body, const b2sMassData *mass_data)
 {
     BodyCtx c;
@@ -1031,80 +821,6 @@ int b2s_body_set_mass_data(b2sBody body, const b2sMassData *mass_data)
     }
     c.body->SetMassData(&md);
     return B2S_OK;
-}
-
-int b2s_body_reset_mass_data(b2sBody body)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (locked(c.body))
-        return B2S_ERR_STATE;
-    if (!mass_reset_safe(c.body, nullptr, nullptr, 0.0f))
-        return B2S_ERR_GEOMETRY;
-    c.body->ResetMassData();
-    return B2S_OK;
-}
-
-int b2s_body_get_world_point(b2sBody body, b2sVec2 local_point, b2sVec2 *world_point)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!world_point || !vec_ok(local_point, c.s))
-        return B2S_ERR_ARG;
-    *world_point = from_b2(c.body->GetWorldPoint(to_b2(local_point, c.s)), c.s);
-    return B2S_OK;
-}
-
-int b2s_body_get_world_vector(b2sBody body, b2sVec2 local_vector, b2sVec2 *world_vector)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!world_vector || !vec_ok(local_vector, 1.0))
-        return B2S_ERR_ARG;
-    *world_vector = from_b2(c.body->GetWorldVector(to_b2(local_vector, 1.0)), 1.0);
-    return B2S_OK;
-}
-
-int b2s_body_get_local_point(b2sBody body, b2sVec2 world_point, b2sVec2 *local_point)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!local_point || !vec_ok(world_point, c.s))
-        return B2S_ERR_ARG;
-    *local_point = from_b2(c.body->GetLocalPoint(to_b2(world_point, c.s)), c.s);
-    return B2S_OK;
-}
-
-int b2s_body_get_local_vector(b2sBody body, b2sVec2 world_vector, b2sVec2 *local_vector)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    if (!local_vector || !vec_ok(world_vector, 1.0))
-        return B2S_ERR_ARG;
-    *local_vector = from_b2(c.body->GetLocalVector(to_b2(world_vector, 1.0)), 1.0);
-    return B2S_OK;
-}
-
-int b2s_body_set_awake(b2sBody body, bool awake)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    c.body->SetAwake(awake);
-    return B2S_OK;
-}
-
-int b2s_body_is_awake(b2sBody body)
-{
-    BodyCtx c;
-    if (!get_body(body, &c))
-        return B2S_ERR_HANDLE;
-    return c.body->IsAwake() ? 1 : 0;
 }
 
 /* ------------------------------------------------------------------ fixtures */
@@ -1425,102 +1141,6 @@ int b2s_fixture_destroy(b2sFixture fixture)
     return B2S_OK;
 }
 
-int b2s_fixture_get_body(b2sFixture fixture, b2sBody *body)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    if (!body)
-        return B2S_ERR_ARG;
-    *body = body_handle_of(c.fixture->GetBody());
-    return B2S_OK;
-}
-
-int b2s_fixture_set_filter(b2sFixture fixture, b2sFilter filter)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    if (locked(c.fixture->GetBody()))
-        return B2S_ERR_STATE;
-    c.rec->filter = filter;
-    if (c.rec->collide) {
-        c.fixture->SetFilterData(to_filter(c.rec->filter));
-        wake_around(c.fixture);
-    }
-    return B2S_OK;
-}
-
-int b2s_fixture_get_filter(b2sFixture fixture, b2sFilter *filter)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    if (!filter)
-        return B2S_ERR_ARG;
-    *filter = c.rec->filter;
-    return B2S_OK;
-}
-
-int b2s_fixture_set_collision_enabled(b2sFixture fixture, bool enabled)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    if (locked(c.fixture->GetBody()))
-        return B2S_ERR_STATE;
-    if (enabled == c.rec->collide)
-        return B2S_OK;
-    c.rec->collide = enabled;
-    b2Filter off;
-    off.categoryBits = 0;
-    off.maskBits = 0;
-    off.groupIndex = 0;
-    c.fixture->SetFilterData(enabled ? to_filter(c.rec->filter) : off);
-    wake_around(c.fixture);
-    return B2S_OK;
-}
-
-int b2s_fixture_is_collision_enabled(b2sFixture fixture)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    return c.rec->collide ? 1 : 0;
-}
-
-int b2s_fixture_set_friction(b2sFixture fixture, double friction)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    if (!(num_ok(friction) && friction >= 0.0))
-        return B2S_ERR_ARG;
-    c.fixture->SetFriction(static_cast<float>(friction));
-    return B2S_OK;
-}
-
-int b2s_fixture_set_restitution(b2sFixture fixture, double restitution)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    if (!(num_ok(restitution) && restitution >= 0.0))
-        return B2S_ERR_ARG;
-    c.fixture->SetRestitution(static_cast<float>(restitution));
-    return B2S_OK;
-}
-
-int b2s_fixture_set_sensor(b2sFixture fixture, bool is_sensor)
-{
-    FixtureCtx c;
-    if (!get_fixture(fixture, &c))
-        return B2S_ERR_HANDLE;
-    c.fixture->SetSensor(is_sensor);
-    wake_around(c.fixture);
-    return B2S_OK;
-}
-
 /* ------------------------------------------------------------------ revolute joints */
 
 b2sRevoluteDef b2s_revolute_default_def(void)
@@ -1584,7 +1204,7 @@ b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
     uint32_t idx;
     int rc = table_alloc(g_joints, &idx);
     if (rc != B2S_OK) {
-        set_err(err, errsz, "%s", b2s_strerror(rc));
+        set_err(err, errsz, "%s", status_text(rc));
         return none;
     }
     b2sJoint h;
@@ -1608,134 +1228,6 @@ b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
     g_joints.slots[idx].rec.joint = j;
     g_joints.slots[idx].rec.world = a.world_index;
     return h;
-}
-
-int b2s_joint_destroy(b2sJoint joint)
-{
-    uint32_t idx;
-    JointCtx c;
-    if (!table_get(g_joints, joint.id, &idx) || !get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    if (c.world->world->IsLocked())
-        return B2S_ERR_STATE;
-    table_release(g_joints, idx);
-    c.world->world->DestroyJoint(c.joint);
-    return B2S_OK;
-}
-
-int b2s_joint_get_bodies(b2sJoint joint, b2sBody *body_a, b2sBody *body_b)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    if (body_a)
-        *body_a = body_handle_of(c.joint->GetBodyA());
-    if (body_b)
-        *body_b = body_handle_of(c.joint->GetBodyB());
-    return B2S_OK;
-}
-
-int b2s_joint_get_anchors(b2sJoint joint, b2sVec2 *anchor_a, b2sVec2 *anchor_b)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    if (anchor_a)
-        *anchor_a = from_b2(c.joint->GetAnchorA(), c.s);
-    if (anchor_b)
-        *anchor_b = from_b2(c.joint->GetAnchorB(), c.s);
-    return B2S_OK;
-}
-
-int b2s_revolute_get_angle(b2sJoint joint, double *angle)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    b2RevoluteJoint *r = as_revolute(c.joint);
-    if (!r)
-        return B2S_ERR_STATE;
-    if (!angle)
-        return B2S_ERR_ARG;
-    *angle = r->GetJointAngle();
-    return B2S_OK;
-}
-
-int b2s_revolute_get_speed(b2sJoint joint, double *speed)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    b2RevoluteJoint *r = as_revolute(c.joint);
-    if (!r)
-        return B2S_ERR_STATE;
-    if (!speed)
-        return B2S_ERR_ARG;
-    *speed = r->GetJointSpeed();
-    return B2S_OK;
-}
-
-int b2s_joint_get_reaction(b2sJoint joint, b2sVec2 *force, double *torque)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    const float inv_dt = c.world->last_dt > 0.0 ? static_cast<float>(1.0 / c.world->last_dt) : 0.0f;
-    if (force)
-        *force = from_b2(c.joint->GetReactionForce(inv_dt), c.s);
-    if (torque)
-        *torque = static_cast<double>(c.joint->GetReactionTorque(inv_dt)) / (c.s * c.s);
-    return B2S_OK;
-}
-
-int b2s_revolute_get_motor_torque(b2sJoint joint, double *torque)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    b2RevoluteJoint *r = as_revolute(c.joint);
-    if (!r)
-        return B2S_ERR_STATE;
-    if (!torque)
-        return B2S_ERR_ARG;
-    const float inv_dt = c.world->last_dt > 0.0 ? static_cast<float>(1.0 / c.world->last_dt) : 0.0f;
-    *torque = static_cast<double>(r->GetMotorTorque(inv_dt)) / (c.s * c.s);
-    return B2S_OK;
-}
-
-int b2s_revolute_set_motor(b2sJoint joint, bool enable, double speed, double max_torque)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    b2RevoluteJoint *r = as_revolute(c.joint);
-    if (!r)
-        return B2S_ERR_STATE;
-    if (!num_ok(speed) || !(num_ok(max_torque, c.s * c.s) && max_torque >= 0.0))
-        return B2S_ERR_ARG;
-    r->EnableMotor(enable);
-    r->SetMotorSpeed(static_cast<float>(speed));
-    r->SetMaxMotorTorque(static_cast<float>(max_torque * c.s * c.s));
-    r->GetBodyA()->SetAwake(true);
-    r->GetBodyB()->SetAwake(true);
-    return B2S_OK;
-}
-
-int b2s_revolute_set_limits(b2sJoint joint, bool enable, double lower, double upper)
-{
-    JointCtx c;
-    if (!get_joint(joint, &c))
-        return B2S_ERR_HANDLE;
-    b2RevoluteJoint *r = as_revolute(c.joint);
-    if (!r)
-        return B2S_ERR_STATE;
-    if (!(num_ok(lower) && num_ok(upper) && lower <= upper))
-        return B2S_ERR_ARG;
-    r->EnableLimit(enable);
-    r->SetLimits(static_cast<float>(lower), static_cast<float>(upper));
-    r->GetBodyA()->SetAwake(true);
-    r->GetBodyB()->SetAwake(true);
-    return B2S_OK;
 }
 
 /* ------------------------------------------------------------------ contacts */
@@ -1789,18 +1281,6 @@ int b2s_body_get_contacts(b2sBody body, b2sContactInfo *out, int capacity)
         }
         ++n;
     }
-    return n;
-}
-
-int b2s_body_count_contacts_with(b2sBody body_a, b2sBody body_b)
-{
-    BodyCtx a, b;
-    if (!get_body(body_a, &a) || !get_body(body_b, &b))
-        return B2S_ERR_HANDLE;
-    int n = 0;
-    for (b2ContactEdge *ce = a.body->GetContactList(); ce; ce = ce->next)
-        if (ce->other == b.body && ce->contact->IsTouching())
-            ++n;
     return n;
 }
 

@@ -4,8 +4,10 @@
  * Shape of the API
  *   - Objects are named by handles (index + generation packed in 32 bits, id 0 = null), never by
  *     pointers. A handle of a destroyed object is stale: every call refuses it with B2S_ERR_HANDLE
- *     (or returns a null handle); nothing crashes. Destroying a body invalidates its fixtures and
- *     joints; destroying a world invalidates everything in it.
+ *     (or returns a null handle); nothing crashes. Destroying a world invalidates everything in
+ *     it (a model rebuilds its scene as a new world).
+ *   - It offers what the models (src/arm.c, src/tubes.c, src/b2floor.c) and bench/bench_box2d.c
+ *     use, and no more: add a function when a model needs it, with its input checks and a test.
  *   - Creation takes a definition struct; b2s_*_default_def() is the one place defaults live.
  *     Creation functions return a null handle on failure and write a message to (err, errsz) when
  *     err is not NULL.
@@ -82,7 +84,7 @@ typedef struct b2sBody {
     uint32_t id; ///< opaque; 0 means null
 } b2sBody;
 
-/// A joint between two bodies of one world (revolute only, for now).
+/// A joint between two bodies of one world (a revolute pin: the arm rig's pivot).
 typedef struct b2sJoint {
     uint32_t id; ///< opaque; 0 means null
 } b2sJoint;
@@ -111,12 +113,6 @@ typedef enum b2sStatus {
 
 /// Largest magnitude accepted for any value once converted to Box2D units.
 #define B2S_MAX_ABS 1e15
-
-/// "box2d 2.4.1 (b2shim 1)": the Box2D version the shim runs against (static string).
-const char *b2s_version(void);
-
-/// A short English text for a b2sStatus value (static string, never NULL).
-const char *b2s_strerror(int status);
 
 /* ---------------------------------------------------------------- world */
 
@@ -156,24 +152,6 @@ int b2s_world_destroy(b2sWorld world);
 /// Advance by dt_s seconds (>= 0; 0 only updates contacts). velocity_iterations in [1, 1000],
 /// position_iterations in [0, 1000]; Box2D suggests 8 and 3.
 int b2s_world_step(b2sWorld world, double dt_s, int velocity_iterations, int position_iterations);
-
-/// Set gravity, m/s^2 (SI; scaled by length_scale inside). Does not wake sleeping bodies.
-int b2s_world_set_gravity(b2sWorld world, b2sVec2 gravity);
-
-/// Get gravity, m/s^2.
-int b2s_world_get_gravity(b2sWorld world, b2sVec2 *gravity);
-
-/// Get the world's length scale (Box2D metres per SI metre).
-int b2s_world_get_length_scale(b2sWorld world, double *length_scale);
-
-/// Number of bodies (>= 0) or a negative b2sStatus.
-int b2s_world_body_count(b2sWorld world);
-
-/// Number of joints (>= 0) or a negative b2sStatus.
-int b2s_world_joint_count(b2sWorld world);
-
-/// Number of contacts Box2D holds (overlapping bounding boxes, touching or not), or an error.
-int b2s_world_contact_count(b2sWorld world);
 
 /// Timing of the last step and the running totals.
 int b2s_world_get_profile(b2sWorld world, b2sProfile *profile);
@@ -220,15 +198,6 @@ b2sBodyDef b2s_body_default_def(void);
 /// Create a body in a world. Returns a null handle (and a message in err) on bad input.
 b2sBody b2s_body_create(b2sWorld world, const b2sBodyDef *def, char *err, size_t errsz);
 
-/// Destroy a body with its fixtures and joints; their handles become stale.
-int b2s_body_destroy(b2sBody body);
-
-/// The world a body belongs to.
-int b2s_body_get_world(b2sBody body, b2sWorld *world);
-
-/// The body type.
-int b2s_body_get_type(b2sBody body, b2sBodyType *type);
-
 /// Position of the body origin (m) and angle (rad). Either pointer may be NULL.
 int b2s_body_get_transform(b2sBody body, b2sVec2 *position, double *angle);
 
@@ -246,9 +215,6 @@ int b2s_body_get_velocity(b2sBody body, b2sVec2 *linear, double *angular);
 /// Wakes the body. Static bodies cannot move (B2S_ERR_STATE).
 int b2s_body_set_velocity(b2sBody body, b2sVec2 linear, double angular);
 
-/// Velocity (m/s) of the material point of the body now at world point (m).
-int b2s_body_get_point_velocity(b2sBody body, b2sVec2 world_point, b2sVec2 *velocity);
-
 /// Apply a force (N, world frame) at a world point (m) until the end of the next step.
 /// Dynamic bodies only (others: B2S_ERR_STATE). wake: wake the body if it sleeps; with
 /// wake = false a sleeping body ignores the force (Box2D's rule, for all the apply functions).
@@ -260,48 +226,11 @@ int b2s_body_apply_force_to_center(b2sBody body, b2sVec2 force, bool wake);
 /// Apply a torque (N m, counter-clockwise) until the end of the next step.
 int b2s_body_apply_torque(b2sBody body, double torque, bool wake);
 
-/// Apply a linear impulse (N s, world frame) at a world point (m): changes velocity now.
-int b2s_body_apply_linear_impulse(b2sBody body, b2sVec2 impulse, b2sVec2 point, bool wake);
-
-/// Apply a linear impulse (N s, world frame) at the centre of mass.
-int b2s_body_apply_linear_impulse_to_center(b2sBody body, b2sVec2 impulse, bool wake);
-
-/// Apply an angular impulse (N m s = kg m^2/s, counter-clockwise).
-int b2s_body_apply_angular_impulse(b2sBody body, double impulse, bool wake);
-
-/// Current mass properties (inertia about the body origin). Static and kinematic bodies report 0.
-int b2s_body_get_mass_data(b2sBody body, b2sMassData *mass_data);
-
 /// Override the mass properties of a dynamic body (others: B2S_ERR_STATE). Requires mass > 0 and
 /// inertia either 0 (the body cannot rotate) or larger than mass * |center|^2 (inertia about the
 /// centre must be > 0). Creating or destroying a fixture later recomputes the mass from the
 /// fixtures' densities and discards this override.
 int b2s_body_set_mass_data(b2sBody body, const b2sMassData *mass_data);
-
-/// Recompute the mass properties from the fixtures' densities (a dynamic body with no mass gets
-/// 1 kg, Box2D's rule). Refused with B2S_ERR_GEOMETRY if the result would have an inertia about
-/// the centre below 1e-4 of the inertia about the origin (tiny shapes far from the centre of
-/// mass, where Box2D's float arithmetic would reach its assertion); fixture creation applies
-/// the same check.
-int b2s_body_reset_mass_data(b2sBody body);
-
-/// Body-local point (m) -> world point (m).
-int b2s_body_get_world_point(b2sBody body, b2sVec2 local_point, b2sVec2 *world_point);
-
-/// Body-local vector -> world vector (rotation only; any unit).
-int b2s_body_get_world_vector(b2sBody body, b2sVec2 local_vector, b2sVec2 *world_vector);
-
-/// World point (m) -> body-local point (m).
-int b2s_body_get_local_point(b2sBody body, b2sVec2 world_point, b2sVec2 *local_point);
-
-/// World vector -> body-local vector (rotation only; any unit).
-int b2s_body_get_local_vector(b2sBody body, b2sVec2 world_vector, b2sVec2 *local_vector);
-
-/// Wake (true) or put to sleep (false).
-int b2s_body_set_awake(b2sBody body, bool awake);
-
-/// 1 if awake, 0 if asleep, or a negative b2sStatus.
-int b2s_body_is_awake(b2sBody body);
 
 /* ---------------------------------------------------------------- fixtures */
 
@@ -380,36 +309,10 @@ b2sFixture b2s_fixture_create_chain(b2sBody body, const b2sFixtureDef *def,
 
 /// Destroy a fixture (the body's mass is recomputed if the fixture had density). Refused with
 /// B2S_ERR_GEOMETRY, changing nothing, if the remaining fixtures would leave a dynamic body with
-/// an inertia about its centre too small for Box2D (see b2s_body_reset_mass_data).
+/// an inertia about its centre below 1e-4 of its inertia about the origin (tiny shapes far from the
+/// centre of mass, where Box2D's float arithmetic would reach its assertion); fixture creation
+/// applies the same check.
 int b2s_fixture_destroy(b2sFixture fixture);
-
-/// The body a fixture is attached to.
-int b2s_fixture_get_body(b2sFixture fixture, b2sBody *body);
-
-/// Set the collision filter (takes effect at the next step). Wakes the body and every body
-/// overlapping the fixture's bounding box.
-int b2s_fixture_set_filter(b2sFixture fixture, b2sFilter filter);
-
-/// The collision filter last set (also while collision is disabled).
-int b2s_fixture_get_filter(b2sFixture fixture, b2sFilter *filter);
-
-/// Disable (false) or re-enable (true) all collision of a fixture, e.g. a gate that opens and
-/// closes: Box2D is given the filter {0, 0, 0} while disabled and the stored filter when enabled.
-/// Takes effect at the next step. Wakes the body and every body overlapping the fixture's
-/// bounding box (Box2D alone would leave a sleeping core inside a gate that closes on it).
-int b2s_fixture_set_collision_enabled(b2sFixture fixture, bool enabled);
-
-/// 1 if collision is enabled, 0 if disabled, or a negative b2sStatus.
-int b2s_fixture_is_collision_enabled(b2sFixture fixture);
-
-/// Friction coefficient (>= 0) for contacts created from now on.
-int b2s_fixture_set_friction(b2sFixture fixture, double friction);
-
-/// Restitution (>= 0) for contacts created from now on.
-int b2s_fixture_set_restitution(b2sFixture fixture, double restitution);
-
-/// Make the fixture a sensor (true) or solid (false).
-int b2s_fixture_set_sensor(b2sFixture fixture, bool is_sensor);
 
 /* ---------------------------------------------------------------- revolute joints */
 
@@ -434,36 +337,6 @@ b2sRevoluteDef b2s_revolute_default_def(void);
 /// Create a revolute joint. Returns a null handle (and a message in err) on bad input.
 b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz);
 
-/// Destroy a joint.
-int b2s_joint_destroy(b2sJoint joint);
-
-/// The two bodies of a joint. Either pointer may be NULL.
-int b2s_joint_get_bodies(b2sJoint joint, b2sBody *body_a, b2sBody *body_b);
-
-/// World positions (m) of the anchor on body a and on body b (equal when the pin holds).
-/// Either pointer may be NULL.
-int b2s_joint_get_anchors(b2sJoint joint, b2sVec2 *anchor_a, b2sVec2 *anchor_b);
-
-/// Joint angle, rad: angle_b - angle_a - (its value at creation).
-int b2s_revolute_get_angle(b2sJoint joint, double *angle);
-
-/// Joint speed, rad/s: angular velocity of b minus that of a.
-int b2s_revolute_get_speed(b2sJoint joint, double *speed);
-
-/// Reaction on body b over the last step: force (N, world frame, at the anchor) and torque (N m:
-/// motor plus limit). 0 before the first step. Either pointer may be NULL.
-int b2s_joint_get_reaction(b2sJoint joint, b2sVec2 *force, double *torque);
-
-/// Torque (N m) the motor applied to body b over the last step.
-int b2s_revolute_get_motor_torque(b2sJoint joint, double *torque);
-
-/// Motor on/off, target speed (rad/s) and largest torque (N m, >= 0). Wakes both bodies.
-int b2s_revolute_set_motor(b2sJoint joint, bool enable, double speed, double max_torque);
-
-/// Limit on/off and range (rad, lower <= upper). Wakes both bodies. Under load Box2D lets the
-/// angle pass a limit by up to its angular slop, 2 degrees (0.035 rad).
-int b2s_revolute_set_limits(b2sJoint joint, bool enable, double lower, double upper);
-
 /* ---------------------------------------------------------------- contacts */
 
 /// One touching contact of a body, as seen from that body.
@@ -486,9 +359,6 @@ typedef struct b2sContactInfo {
 /// capacity entries to out (out may be NULL when capacity is 0) and returns the total number of
 /// touching contacts, which may exceed capacity, or a negative b2sStatus.
 int b2s_body_get_contacts(b2sBody body, b2sContactInfo *out, int capacity);
-
-/// Number of touching contacts between two bodies (>= 0), or a negative b2sStatus.
-int b2s_body_count_contacts_with(b2sBody body_a, b2sBody body_b);
 
 #ifdef __cplusplus
 }

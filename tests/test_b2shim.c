@@ -1,5 +1,6 @@
-/* The Box2D shim: SI units at any length scale, chain winding, handles, input checks, mass data,
- * revolute joints, filters (gates), contact impulses. Everything goes through b2shim.h only. */
+/* The Box2D shim: SI units at any length scale, chain winding, handles and their generations, input
+ * checks, mass data, revolute joints, filters, contact impulses. Everything goes through b2shim.h
+ * only, and only what the models use is there (tests of the functions dropped with it went too). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -119,17 +120,6 @@ static b2sVec2 vel_of(b2sBody b, double *omega)
 
 /* ------------------------------------------------------------------------------------------ */
 
-static void test_version(void **state)
-{
-    (void)state;
-    const char *v = b2s_version();
-    assert_non_null(v);
-    assert_non_null(strstr(v, "2.4"));
-    assert_string_equal(b2s_strerror(B2S_OK), "ok");
-    assert_true(strcmp(b2s_strerror(B2S_ERR_HANDLE), b2s_strerror(B2S_ERR_ARG)) != 0);
-    assert_non_null(b2s_strerror(12345));
-}
-
 /* Box2D integrates semi-implicit (symplectic) Euler: v_n = -g h n, y_n = y0 - g h^2 n (n+1) / 2.
  * Against the exact y0 - g t^2 / 2 the error is exactly g h t / 2 (4.9 mm at t = 1 s, h = 1 ms),
  * up to float rounding, which is what the test states and checks. */
@@ -154,14 +144,6 @@ static void test_free_fall(void **state)
     ASSERT_NEAR(p.x, 0.0, 1e-9);
     ASSERT_NEAR(omega, 0.0, 1e-9);
 
-    /* gravity off: the ball coasts at constant velocity */
-    assert_int_equal(b2s_world_set_gravity(w, v2(0, 0)), B2S_OK);
-    b2sVec2 g;
-    assert_int_equal(b2s_world_get_gravity(w, &g), B2S_OK);
-    ASSERT_NEAR(g.y, 0.0, 0.0);
-    step_n(w, h, 100);
-    ASSERT_NEAR(vel_of(ball, NULL).y, -G * t, 1e-4);
-    ASSERT_NEAR(pos_of(ball).y, p.y - G * t * 0.1, 1e-3);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
 }
 
@@ -195,30 +177,28 @@ static void test_rolling_no_slip(void **state)
         ASSERT_NEAR(v.x, -omega * r, 0.03 * v.x);
         ASSERT_NEAR(v.x, v0 / (1.0 + r * r / (2.0 * r_eff * r_eff)), 2e-3 * v0);
         /* the material point at the contact does not slide */
-        b2sVec2 vp;
-        assert_int_equal(b2s_body_get_point_velocity(ball, ci.point, &vp), B2S_OK);
-        ASSERT_NEAR(vp.x, 0.0, 2e-3);
+        const double vp_x = v.x - omega * (ci.point.y - c.y); /* v + omega x (point - centre) */
+        ASSERT_NEAR(vp_x, 0.0, 2e-3);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
     }
 }
 
 /* The same SI scene at length_scale 1 and 10: a falling ball and a pendulum on a revolute joint
- * must give the same SI trajectories, joint angles and reaction forces. */
+ * must give the same SI trajectories and pendulum angles and rates. */
 typedef struct {
     b2sVec2 fall[4], bob[4];
     double angle[4], speed[4];
-    b2sVec2 reaction[4];
 } Trace;
 
 static void run_scale_scene(double scale, Trace *tr)
 {
-    b2sWorld w = make_world(scale, -G, false);
-    /* tilted gravity, set after creation: SI in, SI out */
-    assert_int_equal(b2s_world_set_gravity(w, v2(0.5, -G)), B2S_OK);
-    b2sVec2 g;
-    assert_int_equal(b2s_world_get_gravity(w, &g), B2S_OK);
-    ASSERT_NEAR(g.x, 0.5, 1e-6);
-    ASSERT_NEAR(g.y, -G, 1e-6);
+    /* tilted gravity: SI in, SI out */
+    b2sWorldDef wd = b2s_world_default_def();
+    wd.length_scale = scale;
+    wd.gravity = v2(0.5, -G);
+    wd.allow_sleep = false;
+    b2sWorld w = b2s_world_create(&wd, NULL, 0);
+    assert_true(w.id != 0);
     b2sBody ball = make_ball(w, -2.0, 5.0, 0.05, 0.5, 0.2, 0.0, NULL);
     assert_int_equal(b2s_body_set_velocity(ball, v2(1.5, 2.0), -3.0), B2S_OK);
     b2sBody pivot = make_body(w, B2S_BODY_STATIC, 1.0, 2.0);
@@ -234,13 +214,10 @@ static void run_scale_scene(double scale, Trace *tr)
         step_n(w, 1e-3, 400);
         tr->fall[k] = pos_of(ball);
         tr->bob[k] = pos_of(bob);
-        assert_int_equal(b2s_revolute_get_angle(j, &tr->angle[k]), B2S_OK);
-        assert_int_equal(b2s_revolute_get_speed(j, &tr->speed[k]), B2S_OK);
-        assert_int_equal(b2s_joint_get_reaction(j, &tr->reaction[k], NULL), B2S_OK);
+        /* the pivot is static: the joint angle and rate are the bob's */
+        assert_int_equal(b2s_body_get_transform(bob, NULL, &tr->angle[k]), B2S_OK);
+        vel_of(bob, &tr->speed[k]);
     }
-    double s;
-    assert_int_equal(b2s_world_get_length_scale(w, &s), B2S_OK);
-    ASSERT_NEAR(s, scale, 0.0);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
 }
 
@@ -257,8 +234,6 @@ static void test_scale_invariance(void **state)
         ASSERT_NEAR(a.bob[k].y, b.bob[k].y, 1e-3);
         ASSERT_NEAR(a.angle[k], b.angle[k], 1e-3);
         ASSERT_NEAR(a.speed[k], b.speed[k], 1e-2);
-        ASSERT_NEAR(a.reaction[k].x, b.reaction[k].x, 0.01 * 2.0 * G);
-        ASSERT_NEAR(a.reaction[k].y, b.reaction[k].y, 0.01 * 2.0 * G);
     }
     /* and the pendulum really swung: from horizontal (angle 0) down past -1 rad */
     assert_true(a.angle[1] < -1.0 || a.angle[2] < -1.0 || a.angle[3] < -1.0);
@@ -415,6 +390,8 @@ static void test_chain_ends(void **state)
     }
 }
 
+/* Generational handles: a destroyed object's handle is refused, never reaching freed memory, also
+ * after its slot was reused by a rebuilt scene (a model rebuilds its world at every `set`). */
 static void test_stale_handles(void **state)
 {
     (void)state;
@@ -427,73 +404,67 @@ static void test_stale_handles(void **state)
     rd.body_b = ball;
     b2sJoint j = b2s_revolute_create(&rd, NULL, 0);
     assert_true(j.id != 0);
-    assert_int_equal(b2s_world_body_count(w), 2);
-    assert_int_equal(b2s_world_joint_count(w), 1);
-    b2sBody owner;
-    assert_int_equal(b2s_fixture_get_body(bf, &owner), B2S_OK);
-    assert_int_equal(owner.id, ball.id);
 
-    /* destroying the body kills its fixture and joint handles too */
-    assert_int_equal(b2s_body_destroy(ball), B2S_OK);
+    /* a destroyed fixture: its handle is dead, its body lives on */
+    b2sFixtureDef fd = b2s_fixture_default_def();
+    fd.density = 1.0;
+    b2sFixture extra = b2s_fixture_create_circle(ball, &fd, v2(0, 0), 0.05, NULL, 0);
+    assert_true(extra.id != 0);
+    assert_int_equal(b2s_fixture_destroy(extra), B2S_OK);
+    assert_int_equal(b2s_fixture_destroy(extra), B2S_ERR_HANDLE);
     b2sVec2 p;
     double a;
-    assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_body_destroy(ball), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_body_apply_force_to_center(ball, v2(1, 0), true), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_fixture_set_collision_enabled(bf, false), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_fixture_destroy(bf), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_revolute_get_angle(j, &a), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_joint_destroy(j), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_world_body_count(w), 1);
-    assert_int_equal(b2s_world_joint_count(w), 0);
+    assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_OK);
 
     /* null and forged handles */
     b2sBody nb = {0};
     b2sWorld nw = {0};
     b2sFixture nf = {0};
-    b2sJoint nj = {0};
     b2sBody forged = {0xFFFFFFFFu};
     assert_int_equal(b2s_body_get_transform(nb, &p, &a), B2S_ERR_HANDLE);
     assert_int_equal(b2s_body_get_transform(forged, &p, &a), B2S_ERR_HANDLE);
     assert_int_equal(b2s_world_step(nw, 1e-3, 8, 3), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_world_body_count(nw), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_world_destroy(nw), B2S_ERR_HANDLE);
     assert_int_equal(b2s_fixture_destroy(nf), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_joint_destroy(nj), B2S_ERR_HANDLE);
     assert_int_equal(b2s_body_get_contacts(nb, NULL, 0), B2S_ERR_HANDLE);
     assert_true(b2s_body_create(nw, NULL, NULL, 0).id == 0);
-    b2sFixtureDef fd = b2s_fixture_default_def();
     assert_true(b2s_fixture_create_circle(nb, &fd, v2(0, 0), 0.1, NULL, 0).id == 0);
 
-    /* churn the slots so they get reused: the old handles stay dead, new ones differ */
-    b2sBody first = make_body(w, B2S_BODY_DYNAMIC, 0, 0);
-    b2sBody prev = first;
-    assert_int_equal(b2s_body_destroy(first), B2S_OK);
-    for (int i = 0; i < 500; ++i) {
-        b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 0, i * 0.01);
-        assert_true(b.id != prev.id && b.id != first.id && b.id != ball.id);
-        assert_int_equal(b2s_body_get_transform(prev, &p, NULL), B2S_ERR_HANDLE);
-        assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_ERR_HANDLE);
-        assert_int_equal(b2s_body_get_transform(b, &p, NULL), B2S_OK);
-        ASSERT_NEAR(p.y, i * 0.01, 1e-6);
-        assert_int_equal(b2s_body_destroy(b), B2S_OK);
-        prev = b;
-    }
-
     /* destroying the world kills everything in it */
-    b2sBody late = make_body(w, B2S_BODY_DYNAMIC, 0, 0);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
     assert_int_equal(b2s_world_destroy(w), B2S_ERR_HANDLE);
     assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_body_get_transform(late, &p, NULL), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_ERR_HANDLE);
     assert_int_equal(b2s_body_get_transform(base, &p, NULL), B2S_ERR_HANDLE);
-    /* a new world does not revive them */
-    b2sWorld w2 = make_world(1.0, -G, true);
-    assert_true(w2.id != w.id);
-    make_body(w2, B2S_BODY_STATIC, 0, 0);
-    assert_int_equal(b2s_body_get_transform(late, &p, NULL), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_world_body_count(w), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_world_body_count(w2), 1);
-    assert_int_equal(b2s_world_destroy(w2), B2S_OK);
+    assert_int_equal(b2s_body_apply_force_to_center(ball, v2(1, 0), true), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_body_set_velocity(ball, v2(1, 0), 0.0), B2S_ERR_HANDLE);
+    assert_int_equal(b2s_fixture_destroy(bf), B2S_ERR_HANDLE);
+    assert_true(b2s_revolute_create(&rd, NULL, 0).id == 0);
+
+    /* scenes rebuilt 500 times: the slots are reused (after 64 free ones), the old handles stay
+     * dead and no new handle repeats an old one */
+    enum { REBUILDS = 500 };
+    static uint32_t seen[2 * REBUILDS];
+    b2sBody prev = ball;
+    b2sFixture prev_f = bf;
+    for (int i = 0; i < REBUILDS; ++i) {
+        b2sWorld wi = make_world(1.0, -G, true);
+        b2sFixture fi;
+        b2sBody bi = make_ball(wi, 0.0, i * 0.01, 0.1, 1.0, 0.2, 0.0, &fi);
+        for (int k = 0; k < 2 * i; ++k)
+            assert_true(seen[k] != bi.id || k % 2 == 1);
+        seen[2 * i] = bi.id;
+        seen[2 * i + 1] = wi.id;
+        assert_int_equal(b2s_body_get_transform(prev, &p, NULL), B2S_ERR_HANDLE);
+        assert_int_equal(b2s_fixture_destroy(prev_f), B2S_ERR_HANDLE);
+        assert_int_equal(b2s_body_get_transform(bi, &p, NULL), B2S_OK);
+        ASSERT_NEAR(p.y, i * 0.01, 1e-6);
+        assert_int_equal(b2s_world_destroy(wi), B2S_OK);
+        assert_int_equal(b2s_world_step(wi, 1e-3, 8, 3), B2S_ERR_HANDLE);
+        prev = bi;
+        prev_f = fi;
+    }
+    assert_int_equal(b2s_body_get_transform(ball, &p, NULL), B2S_ERR_HANDLE);
 }
 
 static void test_bad_input(void **state)
@@ -518,12 +489,12 @@ static void test_bad_input(void **state)
     assert_int_equal(b2s_world_destroy(tmp), B2S_OK);
 
     b2sWorld w = make_world(1.0, -G, true);
+    wd.gravity.x = INFINITY;
+    assert_true(b2s_world_create(&wd, NULL, 0).id == 0);
     assert_int_equal(b2s_world_step(w, NAN, 8, 3), B2S_ERR_ARG);
     assert_int_equal(b2s_world_step(w, -1e-3, 8, 3), B2S_ERR_ARG);
     assert_int_equal(b2s_world_step(w, 1e-3, 0, 3), B2S_ERR_ARG);
     assert_int_equal(b2s_world_step(w, 1e-3, 8, -1), B2S_ERR_ARG);
-    assert_int_equal(b2s_world_set_gravity(w, v2(INFINITY, 0)), B2S_ERR_ARG);
-    assert_int_equal(b2s_world_get_gravity(w, NULL), B2S_ERR_ARG);
 
     b2sBodyDef bd = b2s_body_default_def();
     bd.position.x = NAN;
@@ -540,7 +511,6 @@ static void test_bad_input(void **state)
     bd.angular_velocity = 0.0;
     bd.position.y = 1e300;
     assert_true(b2s_body_create(w, &bd, err, sizeof err).id == 0);
-    assert_int_equal(b2s_world_body_count(w), 0);
 
     b2sBody b = make_body(w, B2S_BODY_DYNAMIC, 0, 0);
     b2sBody st = make_body(w, B2S_BODY_STATIC, 5, 0);
@@ -652,11 +622,9 @@ static void test_bad_input(void **state)
     assert_int_equal(b2s_body_apply_force(b, v2(1, 0), v2(0, INFINITY), true), B2S_ERR_ARG);
     assert_int_equal(b2s_body_apply_torque(b, NAN, true), B2S_ERR_ARG);
     assert_int_equal(b2s_body_apply_torque(st, 1.0, true), B2S_ERR_STATE);
-    assert_int_equal(b2s_body_apply_linear_impulse_to_center(st, v2(1, 0), true), B2S_ERR_STATE);
     assert_int_equal(b2s_body_set_velocity(st, v2(1, 0), 0.0), B2S_ERR_STATE);
     assert_int_equal(b2s_body_set_velocity(b, v2(1, 0), NAN), B2S_ERR_ARG);
     assert_int_equal(b2s_body_set_transform(b, v2(0, NAN), 0.0), B2S_ERR_ARG);
-    assert_int_equal(b2s_body_get_world_point(b, v2(0, 0), NULL), B2S_ERR_ARG);
 
     /* joints */
     b2sRevoluteDef rd = b2s_revolute_default_def();
@@ -676,6 +644,10 @@ static void test_bad_input(void **state)
     rd.anchor.x = NAN;
     assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
     assert_true(b2s_revolute_create(NULL, err, sizeof err).id == 0);
+    rd.motor_speed = NAN;
+    rd.anchor.x = 0.0;
+    assert_true(b2s_revolute_create(&rd, err, sizeof err).id == 0);
+    rd.motor_speed = 0.0;
     b2sWorld other = make_world(1.0, -G, true);
     rd.anchor.x = 0.0;
     rd.body_b = make_body(other, B2S_BODY_DYNAMIC, 0, 0);
@@ -685,10 +657,6 @@ static void test_bad_input(void **state)
     rd.body_b = st;
     b2sJoint j = b2s_revolute_create(&rd, err, sizeof err);
     assert_true(j.id != 0);
-    assert_int_equal(b2s_revolute_set_limits(j, true, 1.0, 0.0), B2S_ERR_ARG);
-    assert_int_equal(b2s_revolute_set_motor(j, true, NAN, 1.0), B2S_ERR_ARG);
-    assert_int_equal(b2s_revolute_set_motor(j, true, 1.0, -1.0), B2S_ERR_ARG);
-    assert_int_equal(b2s_revolute_get_angle(j, NULL), B2S_ERR_ARG);
 
     /* contacts */
     b2sContactInfo ci[2];
@@ -701,7 +669,7 @@ static void test_bad_input(void **state)
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
 }
 
-/* Mass data round trip, and its meaning: the inertia is about the body origin. */
+/* Mass data and its meaning: the inertia is about the body origin. */
 static void test_mass_data(void **state)
 {
     (void)state;
@@ -713,23 +681,14 @@ static void test_mass_data(void **state)
         b2sFixtureDef fd = b2s_fixture_default_def();
         fd.density = 10.0;
         assert_true(b2s_fixture_create_circle(b, &fd, v2(0.2, 0.0), 0.1, NULL, 0).id != 0);
-        b2sMassData got;
-        assert_int_equal(b2s_body_get_mass_data(b, &got), B2S_OK);
-        const double m = 10.0 * M_PI * 0.01;
-        ASSERT_NEAR(got.mass, m, 1e-5 * m);
-        ASSERT_NEAR(got.center.x, 0.2, 1e-6);
-        ASSERT_NEAR(got.center.y, 0.0, 1e-6);
-        ASSERT_NEAR(got.inertia, m * (0.005 + 0.04), 1e-5 * m * 0.045);
+        b2sVec2 wc;
+        assert_int_equal(b2s_body_get_world_center(b, &wc), B2S_OK);
+        ASSERT_NEAR(wc.x, 1.2, 1e-6);
+        ASSERT_NEAR(wc.y, 2.0, 1e-6);
 
-        /* set and get back */
+        /* set: the centre moves, and a force acts on the mass given */
         b2sMassData md = {2.0, {0.1, 0.05}, 0.3};
         assert_int_equal(b2s_body_set_mass_data(b, &md), B2S_OK);
-        assert_int_equal(b2s_body_get_mass_data(b, &got), B2S_OK);
-        ASSERT_NEAR(got.mass, 2.0, 1e-6);
-        ASSERT_NEAR(got.center.x, 0.1, 1e-6);
-        ASSERT_NEAR(got.center.y, 0.05, 1e-6);
-        ASSERT_NEAR(got.inertia, 0.3, 1e-6);
-        b2sVec2 wc;
         assert_int_equal(b2s_body_get_world_center(b, &wc), B2S_OK);
         ASSERT_NEAR(wc.x, 1.1, 1e-6);
         ASSERT_NEAR(wc.y, 2.05, 1e-6);
@@ -746,17 +705,16 @@ static void test_mass_data(void **state)
         assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
         vel_of(b, &omega);
         ASSERT_NEAR(omega, torque * dt / ic, 1e-5);
-
-        /* reset goes back to the fixture's mass */
-        assert_int_equal(b2s_body_reset_mass_data(b), B2S_OK);
-        assert_int_equal(b2s_body_get_mass_data(b, &got), B2S_OK);
-        ASSERT_NEAR(got.mass, m, 1e-5 * m);
+        /* F dt / m */
+        assert_int_equal(b2s_body_apply_force_to_center(b, v2(4.0, 0.0), true), B2S_OK);
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
+        ASSERT_NEAR(vel_of(b, NULL).x, 4.0 * dt / 2.0, 1e-6);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
     }
 }
 
-/* Forces, impulses and their points of application, at two scales (checks the F*s, T*s^2,
- * J*s, H*s^2 rules). */
+/* Forces, torques and their points of application, at two scales (checks the F*s and T*s^2
+ * rules). */
 static void test_forces_and_impulses(void **state)
 {
     (void)state;
@@ -774,23 +732,12 @@ static void test_forces_and_impulses(void **state)
         b2sVec2 v = vel_of(b, &om);
         ASSERT_NEAR(v.y, 4.0 * dt / 2.0, 1e-6);
         ASSERT_NEAR(om, 4.0 * dt / 0.5, 1e-5);
-        /* linear impulse (3, 0) N s at the centre, angular impulse -0.2 N m s */
+        /* torque 0.3 N m: domega = T dt / I */
         assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
-        assert_int_equal(b2s_body_apply_linear_impulse_to_center(b, v2(3, 0), true), B2S_OK);
-        assert_int_equal(b2s_body_apply_angular_impulse(b, -0.2, true), B2S_OK);
+        assert_int_equal(b2s_body_apply_torque(b, 0.3, true), B2S_OK);
+        assert_int_equal(b2s_world_step(w, dt, 8, 3), B2S_OK);
         v = vel_of(b, &om);
-        ASSERT_NEAR(v.x, 1.5, 1e-6);
-        ASSERT_NEAR(om, -0.4, 1e-6);
-        /* impulse (1, 0) N s applied 0.5 m above the centre: dv = J / m and
-         * domega = (r x J) / I = (0 * 0 - 0.5 * 1) / 0.5 */
-        b2sVec2 c;
-        assert_int_equal(b2s_body_get_world_center(b, &c), B2S_OK);
-        assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
-        assert_int_equal(b2s_body_apply_linear_impulse(b, v2(1, 0), v2(c.x, c.y + 0.5), true),
-                         B2S_OK);
-        v = vel_of(b, &om);
-        ASSERT_NEAR(v.x, 0.5, 1e-6);
-        ASSERT_NEAR(om, -0.5 * 1.0 / 0.5, 1e-6);
+        ASSERT_NEAR(om, 0.3 * dt / 0.5, 1e-6);
         /* force to the centre: no rotation */
         assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
         assert_int_equal(b2s_body_apply_force_to_center(b, v2(-10, 0), true), B2S_OK);
@@ -809,29 +756,13 @@ static void test_frames_and_body_types(void **state)
     for (int k = 0; k < 2; ++k) {
         b2sWorld w = make_world(scales[k], -G, false);
         b2sBody b = make_body(w, B2S_BODY_STATIC, 1.0, 2.0);
-        assert_int_equal(b2s_body_set_transform(b, v2(1.0, 2.0), M_PI / 2), B2S_OK);
-        b2sVec2 p, q;
-        assert_int_equal(b2s_body_get_world_point(b, v2(1.0, 0.0), &p), B2S_OK);
-        ASSERT_NEAR(p.x, 1.0, 1e-6);
-        ASSERT_NEAR(p.y, 3.0, 1e-6);
-        assert_int_equal(b2s_body_get_local_point(b, p, &q), B2S_OK);
-        ASSERT_NEAR(q.x, 1.0, 1e-6);
-        ASSERT_NEAR(q.y, 0.0, 1e-6);
-        assert_int_equal(b2s_body_get_world_vector(b, v2(0.0, 2.0), &p), B2S_OK);
-        ASSERT_NEAR(p.x, -2.0, 1e-6);
-        ASSERT_NEAR(p.y, 0.0, 1e-6);
-        assert_int_equal(b2s_body_get_local_vector(b, p, &q), B2S_OK);
-        ASSERT_NEAR(q.x, 0.0, 1e-6);
-        ASSERT_NEAR(q.y, 2.0, 1e-6);
+        assert_int_equal(b2s_body_set_transform(b, v2(1.5, 2.5), M_PI / 2), B2S_OK);
+        b2sVec2 p;
         double a;
         assert_int_equal(b2s_body_get_transform(b, &p, &a), B2S_OK);
+        ASSERT_NEAR(p.x, 1.5, 1e-6);
+        ASSERT_NEAR(p.y, 2.5, 1e-6);
         ASSERT_NEAR(a, M_PI / 2, 1e-6);
-        b2sBodyType t;
-        assert_int_equal(b2s_body_get_type(b, &t), B2S_OK);
-        assert_int_equal(t, B2S_BODY_STATIC);
-        b2sWorld bw;
-        assert_int_equal(b2s_body_get_world(b, &bw), B2S_OK);
-        assert_int_equal(bw.id, w.id);
 
         /* kinematic: moves at the set velocity, ignores gravity, has no mass */
         b2sBodyDef bd = b2s_body_default_def();
@@ -845,9 +776,6 @@ static void test_frames_and_body_types(void **state)
         ASSERT_NEAR(p.x, 0.5, 1e-4);
         ASSERT_NEAR(p.y, 0.0, 1e-9);
         ASSERT_NEAR(a, 1.0, 1e-4);
-        b2sMassData md;
-        assert_int_equal(b2s_body_get_mass_data(kin, &md), B2S_OK);
-        ASSERT_NEAR(md.mass, 0.0, 0.0);
 
         /* fixed rotation and damping from the definition */
         bd = b2s_body_default_def();
@@ -871,8 +799,9 @@ static void test_frames_and_body_types(void **state)
     }
 }
 
-/* Revolute joint: angle = angle_b - angle_a - reference, speed = omega_b - omega_a; a motor
- * reaches its speed; a motor holding a horizontal arm delivers m g L; the pin carries m g. */
+/* Revolute joint: a motor given in the definition reaches its speed (omega_b - omega_a); a locked
+ * motor holds a horizontal arm when m g L is within its torque and gives way when it is not; a
+ * limit from the definition stops the motor at the upper angle. */
 static void test_revolute_joint(void **state)
 {
     (void)state;
@@ -898,176 +827,122 @@ static void test_revolute_joint(void **state)
         rd.enable_motor = true;
         rd.motor_speed = 3.0;
         rd.max_motor_torque = 100.0;
-        b2sJoint j = b2s_revolute_create(&rd, NULL, 0);
-        assert_true(j.id != 0);
-        double ang;
-        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
-        ASSERT_NEAR(ang, 0.0, 1e-6);
+        assert_true(b2s_revolute_create(&rd, NULL, 0).id != 0);
         for (int i = 0; i < 500; ++i) {
             assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_OK);
-            double aa, ab, wa, wb, sp;
-            assert_int_equal(b2s_body_get_transform(a, NULL, &aa), B2S_OK);
-            assert_int_equal(b2s_body_get_transform(b, NULL, &ab), B2S_OK);
+            double wa, wb;
             vel_of(a, &wa);
             vel_of(b, &wb);
-            assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
-            assert_int_equal(b2s_revolute_get_speed(j, &sp), B2S_OK);
-            ASSERT_NEAR(ang, (ab - aa) - (-0.5), 1e-5);
-            ASSERT_NEAR(sp, wb - wa, 1e-5);
             if (i > 50)
-                ASSERT_NEAR(sp, 3.0, 1e-3);
+                ASSERT_NEAR(wb - wa, 3.0, 1e-3);
         }
-        b2sVec2 pa, pb;
-        assert_int_equal(b2s_joint_get_anchors(j, &pa, &pb), B2S_OK);
-        ASSERT_NEAR(pa.x, pb.x, 1e-3);
-        ASSERT_NEAR(pa.y, pb.y, 1e-3);
-        b2sBody ja, jb;
-        assert_int_equal(b2s_joint_get_bodies(j, &ja, &jb), B2S_OK);
-        assert_true(ja.id == a.id && jb.id == b.id);
-        /* limits: a joint limited to [-0.1, 0.1] with the motor pushing stops at 0.1 */
-        assert_int_equal(b2s_revolute_set_limits(j, true, -0.1, 0.1), B2S_OK);
-        assert_int_equal(b2s_revolute_set_motor(j, true, 1.0, 5.0), B2S_OK);
-        assert_int_equal(b2s_body_set_velocity(b, v2(0, 0), 0.0), B2S_OK);
-        assert_int_equal(b2s_body_set_velocity(a, v2(0, 0), 0.0), B2S_OK);
-        step_n(w, 1e-3, 2000);
-        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
-        /* the motor had turned it to about 1.4 rad: the limit brings it back to 0.1 and holds
-         * it there, loaded by the motor, within Box2D's angular slop of 2 degrees */
-        assert_true(ang >= 0.1 - 1e-3 && ang <= 0.1 + 0.035 + 1e-3);
-        double sp, mt;
-        assert_int_equal(b2s_revolute_get_speed(j, &sp), B2S_OK);
-        ASSERT_NEAR(sp, 0.0, 0.05);
-        /* the motor, short of its speed, pushes against the limit with its full 5 N m */
-        assert_int_equal(b2s_revolute_get_motor_torque(j, &mt), B2S_OK);
-        ASSERT_NEAR(mt, 5.0, 1e-3);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
 
-        /* a 2 kg bob on a 0.8 m arm held horizontal by a locked motor (speed 0) */
-        w = make_world(scales[k], -G, false);
-        b2sBody pivot = make_body(w, B2S_BODY_STATIC, 0.0, 1.0);
-        b2sBody bob = make_ball(w, 0.8, 1.0, 0.05, 2.0, 0.2, 0.0, NULL);
-        rd = b2s_revolute_default_def();
-        rd.body_a = pivot;
-        rd.body_b = bob;
-        rd.anchor = v2(0.0, 1.0);
-        rd.enable_motor = true;
-        rd.motor_speed = 0.0;
-        rd.max_motor_torque = 1000.0;
-        rd.max_motor_torque = 10.0; /* short of m g L = 15.7 N m: it gives way, at full torque */
-        j = b2s_revolute_create(&rd, NULL, 0);
-        assert_true(j.id != 0);
-        step_n(w, 1e-3, 100);
-        double torque, rt;
-        assert_int_equal(b2s_revolute_get_motor_torque(j, &torque), B2S_OK);
-        ASSERT_NEAR(torque, 10.0, 1e-3);
-        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
-        assert_true(ang < -0.01);
-        assert_int_equal(b2s_joint_destroy(j), B2S_OK);
-        assert_int_equal(b2s_body_set_transform(bob, v2(0.8, 1.0), 0.0), B2S_OK);
-        assert_int_equal(b2s_body_set_velocity(bob, v2(0, 0), 0.0), B2S_OK);
-        rd.max_motor_torque = 1000.0;
-        j = b2s_revolute_create(&rd, NULL, 0);
-        assert_true(j.id != 0);
-        /* the solver starts from zero impulse and converges over steps through warm starting
-         * (about 2 % short after 0.5 s at 8 iterations): give it 1.5 s */
-        step_n(w, 1e-3, 1500);
-        b2sVec2 f;
-        assert_int_equal(b2s_revolute_get_motor_torque(j, &torque), B2S_OK);
-        assert_int_equal(b2s_joint_get_reaction(j, &f, &rt), B2S_OK);
-        ASSERT_NEAR(torque, 2.0 * G * 0.8, 0.002 * 2.0 * G * 0.8);
-        ASSERT_NEAR(rt, torque, 1e-3 * torque);
-        ASSERT_NEAR(f.x, 0.0, 0.002 * 2.0 * G);
-        ASSERT_NEAR(f.y, 2.0 * G, 0.002 * 2.0 * G);
-        /* motor off: it falls and swings */
-        assert_int_equal(b2s_revolute_set_motor(j, false, 0.0, 0.0), B2S_OK);
-        step_n(w, 1e-3, 300);
-        assert_int_equal(b2s_revolute_get_angle(j, &ang), B2S_OK);
-        assert_true(ang < -0.5);
-        assert_int_equal(b2s_joint_destroy(j), B2S_OK);
-        assert_int_equal(b2s_world_joint_count(w), 0);
+        /* the same pair with a limit of [-0.1, 0.1] rad: the motor turns it to 0.1 and no further,
+         * within Box2D's angular slop of 2 degrees */
+        w = make_world(scales[k], 0.0, false);
+        bd.angle = 0.3;
+        bd.position = v2(0.0, 0.0);
+        a = b2s_body_create(w, &bd, NULL, 0);
+        bd.angle = -0.2;
+        bd.position = v2(0.5, 0.0);
+        b = b2s_body_create(w, &bd, NULL, 0);
+        assert_true(b2s_fixture_create_box(a, &fd, 0.3, 0.1, v2(0, 0), 0, NULL, 0).id != 0);
+        assert_true(b2s_fixture_create_circle(b, &fd, v2(0, 0), 0.1, NULL, 0).id != 0);
+        rd.body_a = a;
+        rd.body_b = b;
+        rd.enable_limit = true;
+        rd.lower_angle = -0.1;
+        rd.upper_angle = 0.1;
+        rd.motor_speed = 1.0;
+        rd.max_motor_torque = 5.0;
+        assert_true(b2s_revolute_create(&rd, NULL, 0).id != 0);
+        step_n(w, 1e-3, 2000);
+        double aa, ab, wa, wb;
+        assert_int_equal(b2s_body_get_transform(a, NULL, &aa), B2S_OK);
+        assert_int_equal(b2s_body_get_transform(b, NULL, &ab), B2S_OK);
+        const double ang = (ab - aa) - (-0.5); /* from its value at creation */
+        assert_true(ang >= 0.1 - 1e-3 && ang <= 0.1 + 0.035 + 1e-3);
+        vel_of(a, &wa);
+        vel_of(b, &wb);
+        ASSERT_NEAR(wb - wa, 0.0, 0.05);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
+
+        /* a 2 kg bob on a 0.8 m arm held horizontal by a locked motor (speed 0): m g L = 15.7 N m */
+        const double torques[] = {10.0, 1000.0};
+        for (int t = 0; t < 2; ++t) {
+            w = make_world(scales[k], -G, false);
+            b2sBody pivot = make_body(w, B2S_BODY_STATIC, 0.0, 1.0);
+            b2sBody bob = make_ball(w, 0.8, 1.0, 0.05, 2.0, 0.2, 0.0, NULL);
+            rd = b2s_revolute_default_def();
+            rd.body_a = pivot;
+            rd.body_b = bob;
+            rd.anchor = v2(0.0, 1.0);
+            rd.enable_motor = true;
+            rd.motor_speed = 0.0;
+            rd.max_motor_torque = torques[t];
+            assert_true(b2s_revolute_create(&rd, NULL, 0).id != 0);
+            step_n(w, 1e-3, 300);
+            double angle;
+            b2sVec2 p;
+            assert_int_equal(b2s_body_get_transform(bob, &p, &angle), B2S_OK);
+            if (t == 0) {
+                assert_true(angle < -0.05); /* it gives way */
+            } else {
+                ASSERT_NEAR(angle, 0.0, 2e-3); /* held: the pin at 0.8 m, the arm level */
+                ASSERT_NEAR(p.y, 1.0, 2e-3);
+            }
+            ASSERT_NEAR(hypot(p.x, p.y - 1.0), 0.8, 2e-3); /* the pin holds */
+            assert_int_equal(b2s_world_destroy(w), B2S_OK);
+        }
     }
 }
 
-/* A gate: a ball rests (and falls asleep) on a thin static gate above the floor; disabling the
- * gate's collision drops it to the floor; enabling it again catches the ball again. Also plain
- * category/mask filtering. */
-static void test_filter_gate(void **state)
+/* Touching contacts of body a with body b. */
+static int touching(b2sBody a, b2sBody b)
+{
+    b2sContactInfo ci[8];
+    int n = b2s_body_get_contacts(a, ci, 8), hits = 0;
+    assert_true(n >= 0 && n <= 8);
+    for (int i = 0; i < n; ++i)
+        hits += ci[i].other.id == b.id && !ci[i].is_sensor;
+    return hits;
+}
+
+/* Collision filters from the fixture definition: a ball that does not accept the gate's category
+ * falls through it onto the floor; another rests on the gate; a negative group never collides. */
+static void test_filter(void **state)
 {
     (void)state;
     b2sWorld w = make_world(1.0, -G, true);
-    b2sFixture floor_f, gate_f, ball_f;
+    b2sFixture floor_f;
     b2sBody floor_b = make_ground(w, 0.0, 0.5, &floor_f);
     b2sBody gate = make_body(w, B2S_BODY_STATIC, 0.0, 1.0);
     b2sFixtureDef fd = b2s_fixture_default_def();
-    gate_f = b2s_fixture_create_box(gate, &fd, 0.5, 0.02, v2(0, 0), 0, NULL, 0);
-    assert_true(gate_f.id != 0);
-    b2sBody ball = make_ball(w, 0.0, 1.3, 0.05, 0.2, 0.5, 0.0, &ball_f);
-    /* at rest: gate top + radius + skin (0.01 m), less an overlap of at most the slop (5 mm) */
-    const double rest_y = 1.02 + 0.05 + 0.01 - 0.0025;
+    fd.filter.category_bits = 0x0002;
+    assert_true(b2s_fixture_create_box(gate, &fd, 2.0, 0.02, v2(0, 0), 0, NULL, 0).id != 0);
+    b2sBody rests = make_ball(w, -1.0, 1.3, 0.05, 0.2, 0.5, 0.0, NULL);
+    b2sBody passes = make_body(w, B2S_BODY_DYNAMIC, 1.0, 1.3);
+    b2sFixtureDef bd = b2s_fixture_default_def();
+    bd.density = 25.0;
+    bd.filter.mask_bits = 0xFFFF & ~0x0002; /* everything but the gate */
+    assert_true(b2s_fixture_create_circle(passes, &bd, v2(0, 0), 0.05, NULL, 0).id != 0);
+    /* below the gate, a shelf in group -3 and a ball in group -3 above it: the ball passes */
+    b2sBody never = make_body(w, B2S_BODY_DYNAMIC, 0.0, 0.4);
+    bd.filter = (b2sFilter){0x0001, 0xFFFF, -3};
+    assert_true(b2s_fixture_create_circle(never, &bd, v2(0, 0), 0.05, NULL, 0).id != 0);
+    b2sBody shelf = make_body(w, B2S_BODY_STATIC, 0.0, 0.2);
+    assert_true(b2s_fixture_create_box(shelf, &bd, 0.5, 0.01, v2(0, 0), 0, NULL, 0).id != 0);
     step_n(w, 1e-3, 2500);
-    ASSERT_NEAR(pos_of(ball).y, rest_y, 0.0026);
-    assert_true(b2s_body_count_contacts_with(ball, gate) >= 1);
-    assert_int_equal(b2s_body_count_contacts_with(ball, floor_b), 0);
-    assert_int_equal(b2s_body_is_awake(ball), 0); /* asleep on the gate */
-
-    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, false), B2S_OK);
-    assert_int_equal(b2s_fixture_is_collision_enabled(gate_f), 0);
-    step_n(w, 1e-3, 1000);
-    assert_true(pos_of(ball).y < 0.2);
-    assert_int_equal(b2s_body_count_contacts_with(ball, gate), 0);
-    assert_true(b2s_body_count_contacts_with(ball, floor_b) >= 1);
-
-    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, true), B2S_OK);
-    assert_int_equal(b2s_fixture_is_collision_enabled(gate_f), 1);
-    assert_int_equal(b2s_body_is_awake(ball), 0); /* asleep on the floor, at rest */
-    assert_int_equal(b2s_body_set_transform(ball, v2(0.0, 1.3), 0.0), B2S_OK); /* wakes it */
-    step_n(w, 1e-3, 1000);
-    ASSERT_NEAR(pos_of(ball).y, rest_y, 0.0026);
-    assert_true(b2s_body_count_contacts_with(ball, gate) >= 1);
-
-    /* mask: the ball stops accepting the gate's category (1) but keeps the floor (2) */
-    b2sFilter floor_filter = {0x0002, 0xFFFF, 0};
-    assert_int_equal(b2s_fixture_set_filter(floor_f, floor_filter), B2S_OK);
-    b2sFilter ball_filter = {0x0004, 0x0002, 0};
-    assert_int_equal(b2s_fixture_set_filter(ball_f, ball_filter), B2S_OK);
-    step_n(w, 1e-3, 1000);
-    assert_true(pos_of(ball).y < 0.2);
-    assert_true(b2s_body_count_contacts_with(ball, floor_b) >= 1);
-    /* the stored filter is reported while collision is disabled, and restored after */
-    assert_int_equal(b2s_fixture_set_collision_enabled(ball_f, false), B2S_OK);
-    b2sFilter got;
-    assert_int_equal(b2s_fixture_get_filter(ball_f, &got), B2S_OK);
-    assert_true(got.category_bits == 0x0004 && got.mask_bits == 0x0002 && got.group_index == 0);
-    step_n(w, 1e-3, 500);
-    assert_true(pos_of(ball).y < -0.5); /* through the floor too */
-    assert_int_equal(b2s_fixture_set_collision_enabled(ball_f, true), B2S_OK);
-    assert_int_equal(b2s_fixture_get_filter(ball_f, &got), B2S_OK);
-    assert_true(got.category_bits == 0x0004 && got.mask_bits == 0x0002);
-    /* negative group: never collide, whatever the bits */
-    b2sBody b2 = make_ball(w, 3.0, 0.3, 0.05, 0.2, 0.5, 0.0, &ball_f);
-    b2sFilter neg = {0x0001, 0xFFFF, -3};
-    assert_int_equal(b2s_fixture_set_filter(ball_f, neg), B2S_OK);
-    floor_filter.group_index = -3;
-    assert_int_equal(b2s_fixture_set_filter(floor_f, floor_filter), B2S_OK);
-    step_n(w, 1e-3, 800);
-    assert_true(pos_of(b2).y < -0.5);
-    assert_int_equal(b2s_world_destroy(w), B2S_OK);
-
-    /* a gate closing onto a sleeping ball wakes it, and the ball is pushed out of the gate */
-    w = make_world(1.0, -G, true);
-    make_ground(w, 0.0, 0.5, NULL);
-    gate = make_body(w, B2S_BODY_STATIC, 0.0, 0.1);
-    gate_f = b2s_fixture_create_box(gate, &fd, 0.02, 0.2, v2(0, 0), 0, NULL, 0);
-    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, false), B2S_OK);
-    ball = make_ball(w, 0.01, 0.06, 0.05, 0.1, 0.5, 0.0, NULL);
-    step_n(w, 1e-3, 1500);
-    assert_int_equal(b2s_body_is_awake(ball), 0);
-    ASSERT_NEAR(pos_of(ball).x, 0.01, 1e-6); /* resting inside the open gate */
-    assert_int_equal(b2s_fixture_set_collision_enabled(gate_f, true), B2S_OK);
-    step_n(w, 1e-3, 500);
-    assert_true(pos_of(ball).x > 0.02 + 0.05); /* pushed clear of the gate's face */
-    assert_int_equal(b2s_body_count_contacts_with(ball, gate), 1);
+    /* at rest: gate top + radius + skin (0.01 m), less an overlap of at most the slop (5 mm) */
+    ASSERT_NEAR(pos_of(rests).y, 1.02 + 0.05 + 0.01 - 0.0025, 0.0026);
+    assert_true(touching(rests, gate) >= 1);
+    assert_true(pos_of(passes).y < 0.2);
+    assert_true(touching(passes, floor_b) >= 1);
+    assert_int_equal(touching(passes, gate), 0);
+    assert_true(pos_of(never).y < 0.1);
+    assert_int_equal(touching(never, shelf), 0);
+    assert_true(touching(never, floor_b) >= 1);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
 }
 
@@ -1118,7 +993,7 @@ static void test_contact_impulse(void **state)
         assert_int_equal(ci[0].other.id, ball.id);
         ASSERT_NEAR(ci[0].normal.y, 1.0, 1e-6);
         ASSERT_NEAR(ci[0].normal_impulse, impulse, 1e-9);
-        assert_int_equal(b2s_body_count_contacts_with(ground, ball), 1);
+        assert_int_equal(touching(ground, ball), 1);
         /* the count works without storage */
         assert_int_equal(b2s_body_get_contacts(ball, NULL, 0), 1);
         /* a sensor overlap is reported with no points and no impulse */
@@ -1136,7 +1011,6 @@ static void test_contact_impulse(void **state)
                 ASSERT_NEAR(ci[i].normal_impulse, 0.0, 0.0);
             }
         assert_true(saw_sensor);
-        assert_true(b2s_world_contact_count(w) >= 1);
         assert_int_equal(b2s_world_destroy(w), B2S_OK);
     }
 }
@@ -1174,14 +1048,13 @@ static void test_restitution_threshold(void **state)
     }
 }
 
-static void test_profile_and_counts(void **state)
+static void test_profile(void **state)
 {
     (void)state;
     b2sWorld w = make_world(1.0, -G, false);
     make_ground(w, 0.0, 0.5, NULL);
     for (int i = 0; i < 20; ++i)
         make_ball(w, -1.0 + 0.1 * i, 0.5 + 0.05 * i, 0.04, 0.1, 0.5, 0.2, NULL);
-    assert_int_equal(b2s_world_body_count(w), 21);
     b2sProfile p;
     assert_int_equal(b2s_world_get_profile(w, &p), B2S_OK);
     assert_true(p.step_count == 0 && p.step_total_ms == 0.0);
@@ -1194,6 +1067,19 @@ static void test_profile_and_counts(void **state)
     assert_true(p.solve_ms <= p.step_ms + 1e-6);
     assert_int_equal(b2s_world_get_profile(w, NULL), B2S_ERR_ARG);
     assert_int_equal(b2s_world_destroy(w), B2S_OK);
+}
+
+/* A body's mass as a force shows it: F dt / dv over one step of a horizontal force on a body that
+ * touches nothing (its velocity is put back after). */
+static double mass_of(b2sWorld w, b2sBody b)
+{
+    double om;
+    b2sVec2 v0 = vel_of(b, &om);
+    assert_int_equal(b2s_body_apply_force_to_center(b, v2(1.0, 0.0), true), B2S_OK);
+    assert_int_equal(b2s_world_step(w, 1e-3, 8, 3), B2S_OK);
+    double dv = vel_of(b, NULL).x - v0.x;
+    assert_int_equal(b2s_body_set_velocity(b, v0, om), B2S_OK);
+    return 1.0 * 1e-3 / dv;
 }
 
 /* Fixtures come and go: destroying one updates the body's mass; a polygon and an edge collide. */
@@ -1212,16 +1098,11 @@ static void test_fixture_lifecycle(void **state)
     b2sFixture f1 = b2s_fixture_create_polygon(b, &fd, hex, 6, NULL, 0);
     b2sFixture f2 = b2s_fixture_create_circle(b, &fd, v2(0.0, 0.2), 0.05, NULL, 0);
     assert_true(f1.id != 0 && f2.id != 0);
-    b2sMassData md;
-    assert_int_equal(b2s_body_get_mass_data(b, &md), B2S_OK);
     const double m_hex = 2.0 * 1.5 * sqrt(3.0) * 0.01, m_c = 2.0 * M_PI * 0.0025;
-    ASSERT_NEAR(md.mass, m_hex + m_c, 1e-5);
+    ASSERT_NEAR(mass_of(w, b), m_hex + m_c, 1e-5);
     assert_int_equal(b2s_fixture_destroy(f2), B2S_OK);
     assert_int_equal(b2s_fixture_destroy(f2), B2S_ERR_HANDLE);
-    assert_int_equal(b2s_body_get_mass_data(b, &md), B2S_OK);
-    ASSERT_NEAR(md.mass, m_hex, 1e-5);
-    assert_int_equal(b2s_fixture_set_friction(f1, 0.9), B2S_OK);
-    assert_int_equal(b2s_fixture_set_restitution(f1, -1.0), B2S_ERR_ARG);
+    ASSERT_NEAR(mass_of(w, b), m_hex, 1e-5);
     step_n(w, 1e-3, 1500);
     /* the hexagon rests flat on the two-sided edge: centre at its apothem plus the skins */
     ASSERT_NEAR(pos_of(b).y, 0.1 * sqrt(3.0) / 2.0 + 0.02, 0.01);
@@ -1231,8 +1112,7 @@ static void test_fixture_lifecycle(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_version),
-        cmocka_unit_test(test_free_fall),
+            cmocka_unit_test(test_free_fall),
         cmocka_unit_test(test_rolling_no_slip),
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_chain_winding),
@@ -1245,9 +1125,9 @@ int main(void)
         cmocka_unit_test(test_forces_and_impulses),
         cmocka_unit_test(test_frames_and_body_types),
         cmocka_unit_test(test_revolute_joint),
-        cmocka_unit_test(test_filter_gate),
+        cmocka_unit_test(test_filter),
         cmocka_unit_test(test_contact_impulse),
-        cmocka_unit_test(test_profile_and_counts),
+        cmocka_unit_test(test_profile),
         cmocka_unit_test(test_fixture_lifecycle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
