@@ -278,6 +278,7 @@ typedef struct GaitRun {
     double jump_h, jump_t;
     char last[256];
     char why[128];            ///< what ended the last state (the trace, step gait)
+    bool jump_weak;           ///< jump: the throw did not lift the shell (jump_too_weak said so)
 } GaitRun;
 
 static const int mirror_gate[GAIT_NJ] = {0, 3, 2, 1};
@@ -509,6 +510,26 @@ static bool jump_throw(Sim *sim, GaitRun *r, const SensorView *v)
     return true;
 }
 
+/* The throw did not lift the shell: the push could not carry the core round the ring over the top,
+ * so it met the closed gate moving sideways, not upwards.  Says so, and what push would: on the
+ * default robot (1 kg core) 7 kPa is the least that lifts it (0.17 mm) and 10 kPa throws it 4.8 mm;
+ * the push needed grows with the core's weight, about as its power 0.6 (measured: a 0.7 kg core lifts
+ * from 6 kPa, 1.3 kg from 8-9). */
+static void jump_too_weak(Sim *sim, GaitRun *r)
+{
+    const Robot *rb = &sim->robot;
+    /* measured thresholds grow about as the weight to the power 0.6 */
+    double w = pow(rb->mc * rb->g / (1.0 * 9.8), 0.6), p = 0.5 * (rb->p_supply + rb->p_suction);
+    double least = fmax(ceil(14.0 * w) / 2.0, 0.5 * floor(2e-3 * p) + 0.5), good = fmax(ceil(20.0 * w) / 2.0, least + 2.0);
+    snprintf(r->last, sizeof r->last,
+             "gait jump: the shell did not leave the floor: at %.3g kPa the core cannot circle the ring over the "
+             "top, so the closed gate cannot throw it upwards; p_supply = p_suction of about %.3g kPa would "
+             "(%.3g kPa at least)",
+             1e-3 * p, good, least);
+    r->jump_weak = true;
+    warn_once(&sim->warn, WARN_JUMP_WEAK, "%s", r->last);
+}
+
 void gait_tick(GaitRun *r, Sim *sim)
 {
     if (!r || !r->def)
@@ -598,7 +619,9 @@ void gait_tick(GaitRun *r, Sim *sim)
         }
         if (st->next == GAIT_DONE) {
             char why[sizeof r->last];
-            if (r->jump_t > 0.0) /* keep what the jump measured */
+            if (r->jump_weak) /* keep why it did not lift */
+                snprintf(why, sizeof why, "%s", r->last);
+            else if (r->jump_t > 0.0) /* keep what the jump measured */
                 snprintf(why, sizeof why, "%.240s; done", r->last);
             else
                 snprintf(why, sizeof why, "gait %s: done", r->def->name);
@@ -614,6 +637,8 @@ void gait_tick(GaitRun *r, Sim *sim)
         timeout = fmax(timeout, GAIT_SLOW_MARGIN * 0.5 * M_PI / r->opt.speed);
     if (timeout > 0.0 && sim->t - r->t_enter >= timeout - 1e-9) {
         set_why(r, st, timeout);
+        if (r->def->states == jump_states && st->exit == GX_AIRBORNE)
+            jump_too_weak(sim, r);
         if (st->on_timeout == GAIT_DONE) {
             char why[256];
             snprintf(why, sizeof why, "gait %s: %s did not end within %g s; gait ended", r->def->name, st->name,
@@ -686,6 +711,7 @@ int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, c
     r->t_air = -1.0;
     r->vz = r->hz = r->hz_max = 0.0;
     r->jump_h = r->jump_t = 0.0;
+    r->jump_weak = false;
     r->last[0] = '\0';
     snprintf(r->why, sizeof r->why, "gait %s started", name);
     enter(sim, r, 0);
