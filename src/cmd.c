@@ -873,7 +873,13 @@ static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
         cmd_printf(ctx, OUT_INFO, "%s", buf);
         return CMD_OK;
     }
-    return gaits_run(ctx->sim, argc - 1, argv + 1, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
+    if (gaits_run(ctx->sim, argc - 1, argv + 1, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    GaitTurnStatus ts;
+    gaits_turn_status(ctx->sim, &ts);
+    if (ts.name && strcmp(ts.name, "angular") == 0 && ts.last[0]) /* its plan, before the first move */
+        cmd_printf(ctx, OUT_INFO, "%s", ts.last);
+    return CMD_OK;
 }
 
 static CmdStatus do_run(CmdCtx *ctx, int argc, char **argv)

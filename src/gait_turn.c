@@ -175,6 +175,9 @@ typedef struct TgRun {
     char last[256];
 } TgRun;
 
+static double ang_expect(const TgRun *r, int half, double kpa);
+static void ang_preview(const TgRun *r, double e, int pref, double tol, char *buf, size_t bufsz);
+
 GaitTurnRun *gait_turn_new(void)
 {
     return calloc(1, sizeof(TgRun));
@@ -354,6 +357,9 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
     r->mv_half = 1; /* the first move sweeps the front half */
     r->done = false;
     r->last[0] = '\0';
+    if (d->kind == TG_ANGULAR) /* say the plan before the first move (issue 13: a move back with no word why) */
+        ang_preview(r, r->target * 180.0 / M_PI, 0, push_kpa > 0.0 ? 0.5 * ang_expect(r, 0, push_kpa) : TG_ANG_TOL,
+                    r->last, sizeof r->last);
     enter(sim, r, 0);
     return 0;
 }
@@ -515,6 +521,75 @@ static double ang_kpa_for(const TgRun *r, int half, double size)
     return sqrt(lo * hi);
 }
 
+/* The next move for e deg still to go, the halves taking turns from pref: its signed size (deg) and
+ * half (0 front, 1 back), from what the moves so far taught.  Returns a word on why, for the plan. */
+static const char *ang_choose(const TgRun *r, double e, int pref, double *size_out, int *half_out)
+{
+    bool fixed = r->kpa_fixed > 0.0;
+    int half = pref;
+    double lo[2], hi[2]; /* what a move can do on each half */
+    for (int h = 0; h < 2; h++)
+        lo[h] = ang_expect(r, h, ang_push[ANG_N - 1]), hi[h] = ang_expect(r, h, ang_push[0]);
+    double E = fabs(e), size = NAN; /* this move's, signed */
+    const char *why = "one move does it";
+    if (fixed)
+        size = copysign(ang_expect(r, pref, r->kpa_fixed), e), why = "the push is fixed";
+    for (int i = 0; i < 2 && isnan(size); i++) { /* one move does it */
+        int h = pref ^ i;
+        if (E >= lo[h] && E <= hi[h])
+            size = copysign(E, e), half = h;
+    }
+    if (isnan(size) && E > fmax(hi[0], hi[1])) { /* several moves: even ones, else the largest */
+        double n = ceil(E / hi[pref]), each = E / n;
+        size = copysign(each >= lo[pref] ? each : hi[pref], e);
+        why = "more than one move can do";
+    }
+    for (int i = 0; i < 4 && isnan(size) && E < fmin(lo[0], lo[1]); i++) {
+        /* less than any move: one back by A on half h1, then one forward by E + A on h2 */
+        int h1 = i < 2 ? pref ^ i : pref ^ (i - 2), h2 = i < 2 ? h1 ^ 1 : h1;
+        double a0 = fmax(lo[h1], lo[h2] - E), a1 = fmin(hi[h1], hi[h2] - E);
+        if (a0 <= a1)
+            size = -copysign(0.5 * (a0 + a1), e), half = h1, why = "less than any one move: a move back first";
+    }
+    if (isnan(size))
+        size = copysign(lo[pref], e), why = "the smallest move, past the aim"; /* then back and forward */
+    *size_out = size;
+    *half_out = half;
+    return why;
+}
+
+/* The moves the planner expects to make for e deg from half pref on, as text (the plan `gait angular`
+ * shows before its first move: each one is planned anew at rest from what the IMU measured). */
+static void ang_preview(const TgRun *r, double e, int pref, double tol, char *buf, size_t bufsz)
+{
+    static const char *const half_name[] = {"front", "back"};
+    char moves[400] = "";
+    size_t n = 0;
+    int k = 0;
+    const char *first_why = "";
+    double e0 = e;
+    while (fabs(e) > tol && k < TG_ANG_MOVES && n < sizeof moves) {
+        double size;
+        int half;
+        const char *why = ang_choose(r, e, pref, &size, &half);
+        if (k == 0)
+            first_why = why;
+        double kpa = r->kpa_fixed > 0.0 ? r->kpa_fixed : ang_kpa_for(r, half, fabs(size));
+        n += (size_t)snprintf(moves + n, sizeof moves - n, "%s%+.1f deg on the %s half (%.0f kPa)", k ? ", then " : "",
+                              size, half_name[half], kpa);
+        e -= size;
+        pref = half ^ 1;
+        k++;
+    }
+    double lo = fmin(ang_expect(r, 0, ang_push[ANG_N - 1]), ang_expect(r, 1, ang_push[ANG_N - 1]));
+    double hi = fmax(ang_expect(r, 0, ang_push[0]), ang_expect(r, 1, ang_push[0]));
+    if (k == 0)
+        snprintf(buf, bufsz, "gait angular %g: plan: no move (within %.2g deg of it already)", e, tol);
+    else
+        snprintf(buf, bufsz, "gait angular %g: plan: %d move%s (%s; a move turns %.1f-%.1f deg): %s", e0, k,
+                 k == 1 ? "" : "s", first_why, lo, hi, moves);
+}
+
 /* At rest: the next move, or done.  Sizes in deg, + the shell's turn to the left. */
 static void angular_plan(Sim *sim, TgRun *r)
 {
@@ -529,10 +604,7 @@ static void angular_plan(Sim *sim, TgRun *r)
         r->nseen++;
     }
     bool fixed = r->kpa_fixed > 0.0;
-    int pref = r->mv_half ^ 1, half = pref; /* the halves take turns where they can */
-    double lo[2], hi[2]; /* what a move can do on each half */
-    for (int h = 0; h < 2; h++)
-        lo[h] = ang_expect(r, h, ang_push[ANG_N - 1]), hi[h] = ang_expect(r, h, ang_push[0]);
+    int pref = r->mv_half ^ 1, half; /* the halves take turns where they can */
     double tol = fixed ? 0.5 * ang_expect(r, pref, r->kpa_fixed) : TG_ANG_TOL;
     if (fabs(e) <= tol || r->moves >= TG_ANG_MOVES) {
         r->done = fabs(e) <= tol;
@@ -541,27 +613,8 @@ static void angular_plan(Sim *sim, TgRun *r)
         r->def = NULL;
         return;
     }
-    double E = fabs(e), size = NAN; /* this move's, signed */
-    if (fixed)
-        size = copysign(ang_expect(r, pref, r->kpa_fixed), e);
-    for (int i = 0; i < 2 && isnan(size); i++) { /* one move does it */
-        int h = pref ^ i;
-        if (E >= lo[h] && E <= hi[h])
-            size = copysign(E, e), half = h;
-    }
-    if (isnan(size) && E > fmax(hi[0], hi[1])) { /* several moves: even ones, else the largest */
-        double n = ceil(E / hi[pref]), each = E / n;
-        size = copysign(each >= lo[pref] ? each : hi[pref], e);
-    }
-    for (int i = 0; i < 4 && isnan(size) && E < fmin(lo[0], lo[1]); i++) {
-        /* less than any move: one back by A on half h1, then one forward by E + A on h2 */
-        int h1 = i < 2 ? pref ^ i : pref ^ (i - 2), h2 = i < 2 ? h1 ^ 1 : h1;
-        double a0 = fmax(lo[h1], lo[h2] - E), a1 = fmin(hi[h1], hi[h2] - E);
-        if (a0 <= a1)
-            size = -copysign(0.5 * (a0 + a1), e), half = h1;
-    }
-    if (isnan(size))
-        size = copysign(lo[pref], e); /* past it, then back and forward */
+    double size;
+    ang_choose(r, e, pref, &size, &half);
     r->mv_kpa = fixed ? r->kpa_fixed : ang_kpa_for(r, half, fabs(size));
     r->mv_half = half;
     r->mv_sense = size > 0.0 ? 1 : -1;

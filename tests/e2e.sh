@@ -175,6 +175,10 @@ if wait_for "$S" 'tubes/' 3; then
     typeline "set zeta 0.8"
     wait_for "$S" 'zeta 0\.8 ' 3
     tm send-keys -t "$S" x
+    # its plan in the message area before the first move (issue 13 s5)
+    if wait_for "$S" 'gait angular 15: plan: 2 moves \(less than any one move: a move back first' 3; then
+        pass "x: the message area shows angular 15's plan (2 moves, the first back) before it moves"
+    else fail "x: the message area shows angular 15's plan (2 moves, the first back) before it moves" "$(screen "$S")"; fi
     if wait_for "$S" 'angular \+15\.0 deg' 3 && wait_for "$S" '>case' 2; then
         typeline "speed 16"
         if wait_gone "$S" 'angular \+15\.0 deg' 15 && wait_for "$S" 'hdg \+1[45]\.[0-9] deg' 3; then
