@@ -304,10 +304,14 @@ static double mode_push(const Robot *rb)
  * sin L = zeta w, so F = 2 mc g sin L there.  No lead balances a push above mc g + zeta w / r: the
  * core is carried over the top, behind the contact point, and the ball slows, stalls and rolls back
  * (at 16 kPa 0.45 rad/s mean, at 20 kPa -0.15).  So the duty is capped at the push that holds the
- * core at GAIT_LEAD_CAP at the rate the IMU reads: from rest mc g sin L, rising as the ball speeds up. */
+ * core at GAIT_LEAD_CAP at the rate the IMU reads: from rest mc g sin L, rising as the ball speeds up;
+ * a push the weight holds at full speed (below 2 mc g sin L) is left alone. */
 static double push_cap(const Robot *rb, double rate)
 {
-    double hold = rb->mc * rb->g * sin(GAIT_LEAD_CAP) + rb->zeta * fabs(rate) / rb->r, full = mode_push(rb);
+    double weight = rb->mc * rb->g * sin(GAIT_LEAD_CAP), full = mode_push(rb);
+    if (full <= 2.0 * weight) /* a push the weight holds at full speed: no cap (6 and 8 kPa as before) */
+        return 1.0;
+    double hold = weight + rb->zeta * fabs(rate) / rb->r;
     return full > hold ? hold / full : 1.0;
 }
 
