@@ -103,15 +103,21 @@ $(FUZZ_DIR)/fuzz_%: tests/fuzz_%.c tests/fuzz_sandbox.h $(FUZZ_OBJ)
 	    -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(CPPFLAGS) $< $(FUZZ_OBJ) $(LDLIBS_CORE) -o $@
 
 # Each target for FUZZ_SECONDS: the macro language (file commands included), then INI configs.
+# The corpora grow in build/fuzz; the seeds and the inputs once found (regress) start each run.
+FUZZ_CORPUS     ?= $(FUZZ_ABS)/corpus
+FUZZ_CORPUS_INI ?= $(FUZZ_ABS)/corpus_ini
 fuzz: deps $(FUZZ_BINS)
-	@mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/corpus_ini
+	@mkdir -p $(FUZZ_CORPUS) $(FUZZ_CORPUS_INI)
 	$(FUZZ_DIR)/fuzz_script $(FUZZ_RUN) -max_len=2048 -dict=$(abspath tests/fuzz/macro.dict) \
-	    $(FUZZ_ABS)/corpus $(abspath tests/fuzz/seeds)
+	    $(FUZZ_CORPUS) $(abspath $(wildcard tests/fuzz/seeds tests/fuzz/regress))
 	$(FUZZ_DIR)/fuzz_ini $(FUZZ_RUN) -max_len=4096 -dict=$(abspath tests/fuzz/ini.dict) \
-	    $(FUZZ_ABS)/corpus_ini $(abspath tests/fuzz/ini/seeds)
+	    $(FUZZ_CORPUS_INI) $(abspath $(wildcard tests/fuzz/ini/seeds tests/fuzz/ini/regress))
 
+# In `make test`: 10 s each from the seeds alone (a grown corpus would take its own time to replay).
 fuzz-short:
-	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10
+	@rm -rf $(FUZZ_ABS)/short
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10 FUZZ_CORPUS=$(FUZZ_ABS)/short/corpus \
+	    FUZZ_CORPUS_INI=$(FUZZ_ABS)/short/corpus_ini
 
 # Every bench/bench_*.c is one benchmark program; each is run with the program's path.
 BENCH_C   := $(wildcard bench/bench_*.c)
