@@ -235,6 +235,136 @@ static bool changes_sim(const Command *c, int argc, char **argv)
     return !(strcmp(c->name, "gait") == 0 && (strcmp(argv[1], "explain") == 0 || strcmp(argv[1], "trace") == 0));
 }
 
+/* ---- suggestions for an unknown word of any kind ------------------------------------------ */
+
+#define POOL_MAX 400
+
+static int pool_add(const char **pool, int n, const char *name)
+{
+    if (n < POOL_MAX && name && name[0])
+        pool[n++] = name;
+    return n;
+}
+
+static int pool_list(const char **pool, int n, const char *const *names)
+{
+    for (int i = 0; names[i]; i++)
+        n = pool_add(pool, n, names[i]);
+    return n;
+}
+
+/* The names command C takes at its arguments (ARGV: the words so far), for "did you mean". */
+static int word_pool(const Command *c, int argc, char **argv, const char **pool)
+{
+    static const char *const state_names[] = {"theta", "theta_dot", "gamma", "gamma_dot", "phi", NULL};
+    static const char *const expr_words[] = {"abs", "sqrt", "sin", "cos", "deg", "mean", "std", "min", "max", "ptp",
+                                             "rms", "pi", "and", "or", "not", "within", "until", "timeout", NULL};
+    static const char *const gait_words[] = {"explain", "stop", "cycles", "speed", "push", "radius", NULL};
+    static const char *const turner_words[] = {"hold", "free", "push", "mm", "gb", "front", "back", "left", "right",
+                                               "centre", "catch", NULL};
+    static const char *const valve_words[] = {"G1", "G2", "G3", "G4", "P1", "P2", "P3", "P4",
+                                              "I", "II", "III", "O", "S", "T", NULL};
+    static const struct {
+        const char *cmd;
+        const char *const words[8];
+    } literals[] = {
+        {"torque", {"off", "for", "step", NULL}}, {"log", {"every", "off", "force", NULL}},
+        {"reset", {"all", NULL}},                 {"play", {"stop", NULL}},
+        {"record", {"stop", NULL}},               {"pause", {"on", "off", NULL}},
+        {"speed", {"up", "down", NULL}},          {"messages", {"older", "newer", "clear", NULL}},
+        {"stats", {"start", "stop", NULL}},       {"plot", {"next", NULL}},
+        {"layout", {"auto", "numbers", "gait", "next", NULL}},
+    };
+    const char *name = c->name;
+    int n = 0;
+    for (size_t i = 0; i < sizeof literals / sizeof literals[0]; i++)
+        if (strcmp(literals[i].cmd, name) == 0)
+            n = pool_list(pool, n, literals[i].words);
+    bool set = strcmp(name, "set") == 0, get = strcmp(name, "get") == 0;
+    bool expr = strcmp(name, "expect") == 0 || strcmp(name, "echo") == 0 || strcmp(name, "wait") == 0 ||
+                strcmp(name, "pause") == 0;
+    if (set || get || expr) {
+        for (const RobotParam *p = robot_params; p->name; p++)
+            n = pool_add(pool, n, p->name);
+        for (const SimSetting *st = sim_settings; st->name && !expr; st++)
+            n = pool_add(pool, n, st->name);
+        const SimSetting *st = set && argc >= 3 ? sim_setting_find(argv[1]) : NULL;
+        if (st && st->choices)
+            n = pool_list(pool, n, st->choices);
+    }
+    if (get || expr || strcmp(name, "stats") == 0 || strcmp(name, "plot") == 0)
+        for (int i = 0; i < TM_COUNT; i++)
+            n = pool_add(pool, n, telemetry_columns[i].name);
+    if (expr)
+        n = pool_list(pool, n, expr_words);
+    if (strcmp(name, "model") == 0)
+        for (int i = 0; sim_models[i]; i++)
+            n = pool_add(pool, n, sim_models[i]->name);
+    if (strcmp(name, "preset") == 0)
+        for (const RobotPreset *p = robot_presets; p->name; p++)
+            n = pool_add(pool, n, p->name);
+    if (strcmp(name, "gait") == 0) {
+        for (int i = 0; gaits_name(i); i++)
+            n = pool_add(pool, n, gaits_name(i));
+        n = pool_list(pool, n, gait_words);
+    }
+    if (strcmp(name, "state") == 0)
+        n = pool_list(pool, n, state_names);
+    if (strcmp(name, "turner") == 0)
+        n = pool_list(pool, n, turner_words);
+    if (strcmp(name, "gate") == 0 || strcmp(name, "port") == 0)
+        n = pool_list(pool, n, valve_words);
+    pool[n] = NULL;
+    return n;
+}
+
+static void suggest_among(const char *word, const char *const *pool, char *buf, size_t bufsz)
+{
+    int best[4], n = 0;
+    const char *picks[4];
+    buf[0] = '\0';
+    for (int i = 0; pool[i]; i++)
+        if (strcmp(pool[i], word) == 0)
+            return; /* a known name: the error is about something else */
+    for (int i = 0; pool[i]; i++)
+        suggest_from(word, pool[i], best, picks, &n);
+    for (int d = 0; d <= 2; d++)
+        for (int i = 0; i < n; i++)
+            if (best[i] == d) {
+                size_t len = strlen(buf);
+                snprintf(buf + len, bufsz - len, "%s%s", len ? ", " : "", picks[i]);
+            }
+}
+
+/* After a refused command line: the closest known names for the word it did not know (the one
+ * the message quotes, else the first argument close to a name), whatever kind of name it was. */
+static void add_suggestion(char *err, size_t errsz, const Command *c, int argc, char **argv)
+{
+    if (strstr(err, "did you mean"))
+        return;
+    const char *pool[POOL_MAX + 1];
+    if (word_pool(c, argc, argv, pool) == 0)
+        return;
+    char word[64] = "", sugg[256] = "";
+    const char *q = strchr(err, '\''), *q2 = q ? strchr(q + 1, '\'') : NULL;
+    bool quoted = q && q2 && q2 - q - 1 > 0 && q2 - q - 1 < (long)sizeof word && !memchr(q + 1, ' ', (size_t)(q2 - q - 1));
+    if (quoted) {
+        snprintf(word, sizeof word, "%.*s", (int)(q2 - q - 1), q + 1);
+        suggest_among(word, pool, sugg, sizeof sugg);
+    }
+    for (int i = 1; i < argc && !sugg[0] && !quoted; i++) {
+        char *end;
+        strtod(argv[i], &end);
+        if (end != argv[i] && *end == '\0')
+            continue; /* a number */
+        snprintf(word, sizeof word, "%s", argv[i]);
+        suggest_among(word, pool, sugg, sizeof sugg);
+    }
+    size_t len = strlen(err);
+    if (sugg[0] && len < errsz)
+        snprintf(err + len, errsz - len, " (did you mean: %s?)", sugg);
+}
+
 /* The handlers a front end registered, by row index (cmd_register). */
 #define CMD_ROWS_MAX 128
 static CmdFn cmd_registered[CMD_ROWS_MAX];
@@ -275,6 +405,8 @@ CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
     double dt = ctx->sim ? ctx->sim->cfg.dt : 0.0;
     CmdFn fn = cmd_registered[c - cmd_table] ? cmd_registered[c - cmd_table] : c->fn;
     CmdStatus st = fn(ctx, argc, argv);
+    if (st == CMD_BAD_INPUT)
+        add_suggestion(ctx->err, sizeof ctx->err, c, argc, argv);
     if (ctx->journal && (st == CMD_OK || st == CMD_ADVANCE) && changes_sim(c, argc, argv))
         ctx->journal(ctx->journal_user, c->name, steps, dt, argc, argv);
     return st;
@@ -380,10 +512,12 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
                       !(argc == 3 && strcmp(argv[2], "off") == 0);
     if (strcmp(c->name, "echo") == 0) {
         char out[1];
-        return join_whole(text, sizeof text, argv + 1, argc - 1, "echo", err, errsz) != 0 ||
-                       echo_expand(text, NULL, out, sizeof out, err, errsz) != 0
-                   ? -1
-                   : 0;
+        if (join_whole(text, sizeof text, argv + 1, argc - 1, "echo", err, errsz) != 0 ||
+            echo_expand(text, NULL, out, sizeof out, err, errsz) != 0) {
+            add_suggestion(err, errsz, c, argc, argv);
+            return -1;
+        }
+        return 0;
     }
     if (strcmp(c->name, "expect") != 0 && !wait_until && !pause_when)
         return 0;
@@ -392,6 +526,7 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
         return -1;
     if (expr_check(text, why, sizeof why) != 0) {
         snprintf(err, errsz, "%s", why);
+        add_suggestion(err, errsz, c, argc, argv);
         return -1;
     }
     return 0;
@@ -514,19 +649,8 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
         return CMD_OK;
     }
     if (argc == 2) {
-        if (sim_get(sim, argv[1], buf, sizeof buf) != 0) {
-            char sugg[256];
-            const char *names[64];
-            int n = 0;
-            for (const RobotParam *p = robot_params; p->name && n < 40; p++)
-                names[n++] = p->name;
-            for (const SimSetting *s = sim_settings; s->name && n < 63; s++)
-                names[n++] = s->name;
-            names[n] = NULL;
-            cmd_suggest(argv[1], names, sugg, sizeof sugg);
-            return cmd_fail(ctx, "set: unknown parameter '%s'%s%s%s", argv[1], sugg[0] ? " (did you mean: " : "",
-                            sugg, sugg[0] ? "?)" : "");
-        }
+        if (sim_get(sim, argv[1], buf, sizeof buf) != 0)
+            return cmd_fail(ctx, "set: unknown parameter '%s'", argv[1]);
         cmd_printf(ctx, OUT_INFO, "%s = %s", argv[1], buf);
         return CMD_OK;
     }

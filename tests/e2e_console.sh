@@ -97,13 +97,20 @@ for size in 80x24 120x40; do
     tm send-keys -t "$S" S
     if wait_for "$S" '>Step 3: MM alpha \(mode a\)' 8; then
         typeline 'pause on'
+        typeline 'gate'
+        wait_for "$S" '^ G1 [IV]+  G2' 3
         scr=$(screen "$S")
         set_line=$(printf '%s\n' "$scr" | grep -oE 'set G [IV]+ [IV]+ [IV]+ [IV]+ P [OSIT] [OSIT] [OSIT] [OSIT]' | head -1)
-        if printf '%s\n' "$scr" | grep -q '>Step 3: MM alpha (mode a)' && { [ "$set_line" = "set G I I II II P O O S I" ] || [ "$set_line" = "set G I I II II P O O S O" ]; } &&
+        # what `gate` reads back from the model, in the panel's form (the governor may pulse
+        # the pushing ports off: the panel shows what is set, whatever it is)
+        model_line=$(printf '%s\n' "$scr" | grep -E '^ G1 [IV]+  G2' | tail -1 |
+            sed -E 's/^ G1 ([IV]+)  G2 ([IV]+)  G3 ([IV]+)  G4 ([IV]+)  P1 ([OSIT]) .* P2 ([OSIT]) .* P3 ([OSIT]) .* P4 ([OSIT]) .*/set G \1 \2 \3 \4 P \5 \6 \7 \8/')
+        if printf '%s\n' "$scr" | grep -q '>Step 3: MM alpha (mode a)' && [ -n "$set_line" ] && [ "$set_line" = "$model_line" ] &&
+           printf '%s\n' "$set_line" | grep -qE '^set G I I II II P O O [SO] [IO]$' &&
            printf '%s\n' "$scr" | grep -qE 'until P3 lights' && printf '%s\n' "$scr" | grep -qE 'waits P3=[01]' &&
            printf '%s\n' "$scr" | grep -qE 'reverse: [0-9]+ cycles? done'; then
-            pass "views $size: reverse in mode a: the valves as set (O O S I), its exit (P3, mirrored) and cycles shown"
-        else fail "views $size: reverse in mode a: valves as set, exit and cycles (set line: '$set_line')" "$scr"; fi
+            pass "views $size: reverse in mode a: the valves as set (as 'gate' reads them: $set_line), its exit (P3, mirrored), cycles"
+        else fail "views $size: reverse in mode a: valves as set, exit and cycles (set line: '$set_line', model: '$model_line')" "$scr"; fi
         if [ "$size" = 120x40 ]; then
             if printf '%s\n' "$scr" | grep -qE '│a G I I II II P O O S I MM'; then
                 pass "views $size: Table 2.2 mirrored for reverse: row a reads as the valves are set"
@@ -145,5 +152,56 @@ for size in 80x24 120x40; do
     wait_file "$T/$S/rc" 5
     tm kill-session -t "$S" 2>/dev/null
 done
+
+# ---- the first screen, plays that say how they went, feedback (issue 13 sections 1, 2, 5) ----
+S=feedback
+start "$S" 80 24
+if wait_for "$S" 'numbers' 10; then
+    # the first screen says in one line what to press to drive: the gait keys
+    if screen "$S" | tail -1 | grep -q 'W/S gait  a/d turn  Bksp stop' && screen "$S" | grep -q 'drive with the gaits: W forward'; then
+        pass "first screen (80x24): one line says what to press to drive, the gait keys first"
+    else fail "first screen (80x24): one line says what to press to drive, the gait keys first" "$(screen "$S")"; fi
+    typeline 'model tubes'
+    wait_for "$S" 'tubes/' 3
+    # every key that changes the drive, a gait or the model says so in one line
+    for kv in 'W|W: gait forward' 'Up|Up: torque -1' 'Space|Space: torque off' 'BSpace|Backspace: gait stop' \
+              '1|1: model analytic' 'r|r: reset' '3|3: model tubes'; do
+        k=${kv%%|*}; want=${kv#*|}
+        tm send-keys -t "$S" "$k"
+        if wait_for "$S" "^ $want *\$" 3; then pass "key $k says what it did: '$want'"
+        else fail "key $k says what it did: '$want'" "$(screen "$S")"; fi
+    done
+    # a mistyped name of any kind gets a suggestion
+    typeline 'set zeat 1'
+    if wait_for "$S" "did you mean: zeta" 3; then pass "set zeat 1: did you mean zeta"
+    else fail "set zeat 1: did you mean zeta" "$(screen "$S")"; fi
+    # play's closing line counts the expects that failed
+    printf 'model analytic\nrun 0.1\nexpect t < 0\nexpect t > 0\nexpect theta > 1\n' > "$T/fails.rr"
+    printf 'model analytic\nrun 0.1\nexpect t > 0\n' > "$T/holds.rr"
+    typeline "play $T/fails.rr"
+    if wait_for "$S" 'fails.rr: done at t = [0-9.]+ s; 2 expects failed' 5; then pass "play: the closing line counts the expects that failed (2)"
+    else fail "play: the closing line counts the expects that failed (2)" "$(screen "$S")"; fi
+    typeline "play $T/holds.rr"
+    if wait_for "$S" 'holds.rr: done at t = [0-9.]+ s; no expect failed' 5; then pass "play: a play whose expects held says so"
+    else fail "play: a play whose expects held says so" "$(screen "$S")"; fi
+    # q while recording asks first; another key stays (and a line typed at once still runs)
+    typeline "record $T/q.rr"
+    wait_for "$S" 'record: writing' 3
+    tm send-keys -t "$S" q
+    if wait_for "$S" 'quit and close it\? q or y quits' 3; then
+        tm send-keys -t "$S" -l ":echo sadr typedq"; tm send-keys -t "$S" Enter
+        if wait_for "$S" '^ sadr typedq' 3 && wait_for "$S" 'not quitting: still recording' 1 && [ ! -s "$T/$S/rc" ] &&
+           ! screen "$S" | grep -qE 'is not bound|turn-left|reverse'; then
+            pass "q while recording asks; a line typed at once cancels it and runs, no key leaks"
+        else fail "q while recording asks; a line typed at once cancels it and runs" "$(screen "$S")"; fi
+        tm send-keys -t "$S" q
+        wait_for "$S" 'quit and close it' 3
+        tm send-keys -t "$S" y
+        if wait_file "$T/$S/rc" 5 && [ "$(cat "$T/$S/rc")" = 0 ] && grep -q '^# end of the recording' "$T/q.rr"; then
+            pass "q then y quits (exit 0) and closes the recording"
+        else fail "q then y quits (exit 0) and closes the recording" "rc $(cat "$T/$S/rc" 2>/dev/null); $(tail -3 "$T/q.rr")"; fi
+    else fail "q while recording asks before quitting" "$(screen "$S")"; fi
+else fail "feedback: the dashboard did not open at 80x24" "$(screen "$S")"; fi
+tm kill-session -t "$S" 2>/dev/null
 
 S=$S_saved

@@ -398,6 +398,32 @@ static void test_register_handler(void **state)
     harness_free(h);
 }
 
+/* Every kind of name a command takes gets a suggestion when mistyped (issue 13: `set zeat 1`
+ * got none): parameters, settings and their values, columns, models, presets, gaits, state
+ * variables, turner positions, expression names, a command's own words. */
+static void test_suggestions_for_every_kind_of_name(void **state)
+{
+    (void)state;
+    static const char *const cases[][2] = {
+        {"set zeat 1\n", "did you mean: zeta"},          {"set zeat\n", "did you mean: zeta"},
+        {"get thta\n", "did you mean: theta"},           {"set variant thesys\n", "did you mean: thesis"},
+        {"set integrator rk5\n", "did you mean: rk4"},   {"model tubez\n", "did you mean: tubes"},
+        {"preset simulnk\n", "did you mean: simulink"}, {"gait forwrd\n", "did you mean: forward"},
+        {"gait explain revers\n", "did you mean: reverse"}, {"state thta 1\n", "did you mean: theta"},
+        {"turner hold centr\n", "did you mean: centre"}, {"torque of\n", "did you mean: off"},
+        {"reset al\n", "did you mean: all"},             {"expect thta > 0\n", "did you mean: theta"},
+        {"echo {thta_dot}\n", "did you mean: theta_dot"}, {"wait until thta > 1\n", "did you mean: theta"},
+        {"stats strt\n", "did you mean: start"},
+    };
+    Harness *h = harness_new();
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int rc = run(h, cases[i][0]);
+        if (rc != 2 || !strstr(h->in.err, cases[i][1]))
+            fail_msg("%s -> %d '%s' (wanted '%s')", cases[i][0], rc, h->in.err, cases[i][1]);
+    }
+    harness_free(h);
+}
+
 static void test_log_csv(void **state)
 {
     (void)state;
@@ -787,6 +813,7 @@ int main(void)
         cmocka_unit_test(test_expect_and_wait),
         cmocka_unit_test(test_echo_get_set_help),
         cmocka_unit_test(test_register_handler),
+        cmocka_unit_test(test_suggestions_for_every_kind_of_name),
         cmocka_unit_test(test_log_csv),
         cmocka_unit_test(test_log_columns_command),
         cmocka_unit_test(test_model_switch_refused),

@@ -350,7 +350,11 @@ static CmdStatus ui_cmd_play(CmdCtx *ctx, int argc, char **argv)
             return CMD_OK;
         }
         if (ui->playing)
-            ui_messagef(ui, OUT_INFO, "play %s: stopped at t = %.6g s", ui->play_file, ui->sim.t);
+        {
+            char tally[64];
+            ui_play_tally(ui, tally, sizeof tally);
+            ui_messagef(ui, OUT_INFO, "play %s: stopped at t = %.6g s%s", ui->play_file, ui->sim.t, tally);
+        }
         else
             ui_message(ui, OUT_INFO, "stopped");
         interp_abort(&ui->in);
@@ -366,6 +370,7 @@ static CmdStatus ui_cmd_play(CmdCtx *ctx, int argc, char **argv)
     if (interp_load_file(ctx->interp, path) != 0)
         return cmd_fail(ctx, "%s", ctx->interp->err);
     ui->playing = true;
+    ui->play_expects0 = ui->in.expect_failures;
     ui->paused = false; /* a demo run starts the clock */
     snprintf(ui->play_file, sizeof ui->play_file, "%s", path);
     ui_messagef(ui, OUT_INFO, "play %s: from t = %.6g s (Esc stops it, p pauses)", path, ui->sim.t);

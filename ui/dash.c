@@ -242,7 +242,10 @@ static void draw_bottom(Ui *ui, int y)
     mvhline(y, 0, ' ', COLS);
     if (cmdline_is_open())
         return; /* drawn last, with the cursor */
-    const char *hint = " q quit  : command line  ? keys  Up/Down drive  Space stop  p pause  +/- speed  r reset";
+    /* what to press to drive, in one line: the gait keys first */
+    const char *hint = COLS >= 128 ? " drive: W/S gait forward/reverse  a/d turn  Backspace stop  Up/Down torque  "
+                                     "Space off   : command line  ? keys  p pause  q quit"
+                                   : " W/S gait  a/d turn  Bksp stop  Up/Down torque  Space off  : cmd  ? keys q quit";
     ink_on(C_DIM, 0);
     put_clip(y, 0, COLS, hint);
     ink_off(C_DIM, 0);

@@ -52,13 +52,35 @@ static const char *strip_where(const char *err, const char *file)
     return err;
 }
 
+void ui_play_tally(const Ui *ui, char *buf, size_t bufsz)
+{
+    int failed = ui->in.expect_failures - ui->play_expects0;
+    if (failed > 0)
+        snprintf(buf, bufsz, "; %d expect%s failed", failed, failed == 1 ? "" : "s");
+    else
+        snprintf(buf, bufsz, "; no expect failed");
+}
+
+void ui_request_quit(Ui *ui)
+{
+    if (ui->rec && !ui->quit_ask) {
+        ui->quit_ask = true;
+        ui_messagef(ui, OUT_ERROR, "recording to %s: quit and close it? q or y quits, any other key stays",
+                    ui->rec_path);
+        return;
+    }
+    ui->quit = true;
+}
+
 static void script_status(Ui *ui, Interp *in, ScriptStatus st, const char *file)
 {
+    char tally[64];
     bool main_in = in == &ui->in;
     switch (st) {
     case SCRIPT_DONE:
         if (main_in && ui->playing) {
-            ui_messagef(ui, OUT_INFO, "play %s: done at t = %.6g s", ui->play_file, ui->sim.t);
+            ui_play_tally(ui, tally, sizeof tally);
+            ui_messagef(ui, OUT_INFO, "play %s: done at t = %.6g s%s", ui->play_file, ui->sim.t, tally);
             ui->playing = false;
         }
         break;
@@ -72,16 +94,18 @@ static void script_status(Ui *ui, Interp *in, ScriptStatus st, const char *file)
     case SCRIPT_ERROR:
         ui_message(ui, OUT_ERROR, strip_where(in->err, file));
         if (main_in && ui->playing) {
-            ui_messagef(ui, OUT_ERROR, "play %s: stopped by the error", ui->play_file);
+            ui_play_tally(ui, tally, sizeof tally);
+            ui_messagef(ui, OUT_ERROR, "play %s: stopped by the error%s", ui->play_file, tally);
             ui->playing = false;
         }
         break;
     case SCRIPT_QUIT:
         if (main_in && ui->playing) {
-            ui_messagef(ui, OUT_INFO, "play %s: the macro quit; the dashboard stays", ui->play_file);
+            ui_play_tally(ui, tally, sizeof tally);
+            ui_messagef(ui, OUT_INFO, "play %s: the macro quit%s; the dashboard stays", ui->play_file, tally);
             ui->playing = false;
         } else {
-            ui->quit = true;
+            ui_request_quit(ui);
         }
         break;
     }
@@ -117,7 +141,7 @@ static bool run_key_fast(Ui *ui, CmdCtx *ctx, const char *line)
             rec = false;
         break;
     case CMD_QUIT:
-        ui->quit = true;
+        ui_request_quit(ui);
         rec = false;
         break;
     }
@@ -310,6 +334,29 @@ static void physics(Ui *ui, PhysClock *pc)
         pc->sim_s += sim->t - simt0;
 }
 
+/* Does a key's command line change the drive, a gait, the model or the state?  (Those keys
+ * say what they did in one line, when the command itself printed nothing.) */
+static bool key_changes_sim(Ui *ui, const char *line)
+{
+    char copy[KEY_CMD_LEN + 8], *argv[SCRIPT_MAX_WORDS], err[256];
+    snprintf(copy, sizeof copy, "%s", line);
+    int argc = script_split(copy, argv, SCRIPT_MAX_WORDS, err, sizeof err);
+    if (argc <= 0 || interp_find_macro(&ui->in, argv[0]))
+        return false;
+    const Command *c = cmd_find(argv[0], err, sizeof err);
+    return c && (c->flags & CMD_F_STATE) && !(argc == 1 && strcmp(c->name, "reset") != 0);
+}
+
+/* One line for a key that changed something; a held key's repeats do not repeat it. */
+static void ui_key_feedback(Ui *ui, const char *key, const char *command)
+{
+    char line[UI_MSG_LEN];
+    snprintf(line, sizeof line, "%s: %s", key, command);
+    if (ui->msg_count > 0 && strcmp(ui->msgs[(ui->msg_head + ui->msg_count - 1) % UI_MSG_CAP].text, line) == 0)
+        return;
+    ui_message(ui, OUT_INFO, line);
+}
+
 static void handle_key(Ui *ui, int key)
 {
     if (key == KEY_RESIZE || key == ERR)
@@ -342,13 +389,26 @@ static void handle_key(Ui *ui, int key)
         }
         return;
     }
-    const KeyBinding *b = keys_lookup(&ui->keys, key);
-    if (b) {
-        ui_run_line(ui, b->command, true);
-        return;
+    if (ui->quit_ask) { /* q while recording asked: q or y quits, n or Esc stays, other keys stay and run */
+        ui->quit_ask = false;
+        if (key == 'q' || key == 'y' || key == 'Y') {
+            ui->quit = true;
+            return;
+        }
+        ui_messagef(ui, OUT_INFO, "not quitting: still recording to %s", ui->rec_path);
+        if (key == 'n' || key == 'N' || key == 27)
+            return;
     }
     char name[32];
     keys_name(key, name, sizeof name);
+    const KeyBinding *b = keys_lookup(&ui->keys, key);
+    if (b) {
+        long serial = ui->msg_serial;
+        ui_run_line(ui, b->command, true);
+        if (ui->msg_serial == serial && key_changes_sim(ui, b->command))
+            ui_key_feedback(ui, name, b->command);
+        return;
+    }
     ui_messagef(ui, OUT_INFO, "key %s is not bound (? lists the keys)", name);
 }
 
@@ -458,7 +518,8 @@ int ui_run(const char *config, const char *const *sets, int nsets, double bench_
     ui.utf8 = term_utf8();
     dash_init(&ui);
     cmdline_init(&(CmdlineHooks){.message = cmdline_message, .macro_name = cmdline_macro_name, .user = &ui});
-    ui_message(&ui, OUT_INFO, "rollroller: ? lists the keys, : opens the command line, q quits");
+    ui_message(&ui, OUT_INFO, "rollroller: drive with the gaits: W forward, S reverse, a/d turn, Backspace stops; "
+                              "Up/Down a steady torque, Space none; ? lists the keys, : opens the command line, q quits");
     if (bench_s > 0.0)
         ui_run_line(&ui, "torque -1", true);
     if (play) { /* --play FILE: as if `play FILE` were typed */

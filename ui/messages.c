@@ -25,6 +25,7 @@ static void msg_push(Ui *ui, OutKind kind, const char *text, size_t n)
         if (*p == '\t')
             *p = ' ';
     ui->msg_scroll = 0;
+    ui->msg_serial++;
 }
 
 void ui_message(Ui *ui, OutKind kind, const char *text)

@@ -80,6 +80,7 @@ typedef struct Ui {
     /* macros */
     bool playing;      ///< a `play FILE` is running in the main interpreter
     char play_file[256];
+    int play_expects0; ///< the main interpreter's failed expects when the play started
 
     /* recording */
     FILE *rec;         ///< the recording's temporary file (record.c), renamed onto rec_path at its end
@@ -97,6 +98,7 @@ typedef struct Ui {
     /* message area */
     UiMsg msgs[UI_MSG_CAP];
     int msg_head, msg_count;
+    long msg_serial;   ///< lines ever added (a key that printed nothing gets a line of its own)
     int msg_scroll;    ///< lines scrolled back (PgUp)
     int capture_lines; ///< lines printed by the command being run (for the pager)
     bool capturing;
@@ -111,6 +113,7 @@ typedef struct Ui {
 
     bool cmdline_open;
     bool quit;
+    bool quit_ask;     ///< `q` while recording: asking whether to quit (q or y quits)
     int exit_status;
     bool redraw_all;   ///< clear and repaint everything at the next frame
     bool suspend_req;  ///< ^Z was pressed: the loop suspends before reading more keys
@@ -121,6 +124,11 @@ typedef struct Ui {
     /// the free run; a hit pauses the clock.
     Follow follow;
 } Ui;
+
+/// `quit` from a key or the command line (loop.c): quits, or while recording first asks.
+void ui_request_quit(Ui *ui);
+/// "; 2 expects failed" / "; no expect failed" since the play started, for its closing line.
+void ui_play_tally(const Ui *ui, char *buf, size_t bufsz);
 
 /// Runs a command line as the user typed or keyed it (loop.c).  `from_key` skips history and echo.
 void ui_run_line(Ui *ui, const char *line, bool from_key);
