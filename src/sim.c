@@ -763,8 +763,14 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
         sim->watch.stopped = true;
         return SIM_INVALID;
     }
-    if (sim->cfg.turning && turning_step(sim, q0, dt, err, errsz) != 0)
-        return SIM_ERROR;
+    if (sim->cfg.turning && turning_step(sim, q0, dt, err, errsz) != 0) {
+        /* the 3D model could not follow the planar one: its state too has left what it holds */
+        char why[512];
+        snprintf(why, sizeof why, "%s", err);
+        snprintf(err, errsz, "t = %.6g s: %s", sim->t + dt, why);
+        sim->watch.stopped = true;
+        return SIM_INVALID;
+    }
     if (sim->shadow && shadow_step(sim, q0, dt, err, errsz) != 0)
         return SIM_ERROR;
     sim->steps++;

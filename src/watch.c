@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "sim.h"
 #include "tubenet.h"
@@ -27,9 +28,9 @@ int watch_check_state(const Sim *sim, char *err, size_t errsz)
 {
     for (int i = 0; i < PL_N; i++)
         if (!isfinite(sim->q[i])) {
-            snprintf(err, errsz, "t = %.6g s: the %s model's state is no longer finite (%s = %g; try a smaller dt)",
+            snprintf(err, errsz, "t = %.6g s: the %s model's state is no longer finite (%s = %g; try a smaller dt%s)",
                      sim->t + sim->cfg.dt, sim->model->name, i == PL_THETA ? "theta" : i == PL_THETA_DOT ? "theta_dot" : i == PL_GAMMA ? "gamma" : "gamma_dot",
-                     sim->q[i]);
+                     sim->q[i], strcmp(sim->model->name, "analytic") == 0 && sim->cfg.integrator == ODE_RK4 ? " or `set integrator dopri5`" : "");
             return -1;
         }
     return 0;
