@@ -65,13 +65,16 @@ static void point_text(const GaitPoint *p, char *buf, size_t bufsz)
 }
 
 /* Did the gaits change state between a and b?  Writes the trace line. */
-static bool gait_changed(const Sim *sim, const GaitPoint *a_seen, const GaitPoint *b, char *line, size_t linesz)
+static bool gait_changed(const Sim *sim, const GaitPoint *a_seen, const GaitPoint *b, char *line, size_t linesz,
+                         bool *turn_changed)
 {
     /* after a reset (the time went back) nothing ran before */
     GaitPoint none = {.t = b->t};
     const GaitPoint *a = b->t < a_seen->t - 1e-12 ? &none : a_seen;
     bool planar = a->def != b->def || a->state != b->state || (b->def && b->t_state < a->t_state - 1e-12);
     bool turn = a->tname != b->tname || a->tstep != b->tstep;
+    if (turn_changed)
+        *turn_changed = turn;
     if (!planar && !turn)
         return false;
     /* the time the state was entered (the step before the one that saw it) */
@@ -110,7 +113,7 @@ static void follow_sync(Follow *w, CmdCtx *ctx, GaitPoint *now)
 {
     gait_point(ctx->sim, now);
     char line[512];
-    if (w->trace && gait_changed(ctx->sim, &w->seen, now, line, sizeof line))
+    if (w->trace && gait_changed(ctx->sim, &w->seen, now, line, sizeof line, NULL))
         cmd_printf(ctx, OUT_INFO, "trace: %s", line);
     w->seen = *now;
 }
@@ -124,6 +127,7 @@ int follow_arm_gait(Follow *w, CmdCtx *ctx, char *err, size_t errsz)
         return -1;
     }
     w->gait_armed = true;
+    w->armed_turn = p.tname != NULL;
     return 0;
 }
 
@@ -136,10 +140,12 @@ FollowHit follow_after_step(Follow *w, CmdCtx *ctx)
         GaitPoint p;
         gait_point(ctx->sim, &p);
         char line[512];
-        if (gait_changed(ctx->sim, &w->seen, &p, line, sizeof line)) {
+        bool turn = false;
+        if (gait_changed(ctx->sim, &w->seen, &p, line, sizeof line, &turn)) {
             if (w->trace)
                 cmd_printf(ctx, OUT_INFO, "trace: %s", line);
-            if (w->gait_armed) { /* (the trace has printed it already) */
+            /* a turning gait is the one that runs: the forward gait under it only serves it */
+            if (w->gait_armed && (!w->armed_turn || turn)) { /* (the trace has printed it already) */
                 w->gait_armed = false;
                 snprintf(w->msg, sizeof w->msg, "step gait: %s", line);
                 hit = FOLLOW_GAIT;

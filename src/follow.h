@@ -37,6 +37,7 @@ typedef struct Follow {
     char expr[FOLLOW_MAX][FOLLOW_EXPR_LEN];
     bool was[FOLLOW_MAX];                ///< its value after the last step: it fires on false -> true
     bool gait_armed;                    ///< `step gait`: hit at the next gait state change
+    bool armed_turn;                    ///< ... of the turning gait (one ran when it was armed)
     bool trace;                         ///< `gait trace on`: print every state change
     FollowGaitPoint seen;                ///< the gaits at the last look (trace and step gait)
     FollowHit last;                      ///< the last hit, for the front end (it clears it)
