@@ -537,6 +537,24 @@ for sig in INT TERM HUP SEGV; do
     tm kill-session -t "$s" 2>/dev/null
 done
 
+# SIGTERM while recording: the recording is renamed into place, whole, and the status is 143
+s=sigrec
+start "$s" 100 30
+if wait_for "$s" 'numbers' 10; then
+    tm send-keys -t "$s" ':'; tm send-keys -t "$s" -l "record $T/sigrec.rr"; tm send-keys -t "$s" Enter
+    wait_for "$s" "record: writing" 3
+    tm send-keys -t "$s" ':'; tm send-keys -t "$s" -l 'set zeta 0.3'; tm send-keys -t "$s" Enter
+    wait_for "$s" ':set zeta 0.3' 3
+    child=$(cat "$T/$s/pid" 2>/dev/null)
+    [ -n "$child" ] && kill -TERM "$child"
+    if wait_file "$T/$s/rc" 5 && [ "$(cat "$T/$s/rc")" = 143 ] && grep -q '^set zeta 0.3$' "$T/sigrec.rr" &&
+       tail -1 "$T/sigrec.rr" | grep -q '^# end of the recording' && ! ls -a "$T" | grep -q '^\.sigrec\.rr\.'; then
+        pass "SIGTERM while recording: exit 143, the recording renamed into place, whole"
+    else fail "SIGTERM while recording: exit 143, the recording renamed into place, whole" \
+        "rc $(cat "$T/$s/rc" 2>/dev/null); $(ls -a "$T" | grep sigrec); $(tail -3 "$T/sigrec.rr" 2>/dev/null)"; fi
+else fail "SIGTERM while recording: the dashboard did not open" "$(screen "$s")"; fi
+tm kill-session -t "$s" 2>/dev/null
+
 # an unusable TERM
 s=badterm
 start "$s" 80 24 TERM=no-such-terminal

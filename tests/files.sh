@@ -133,11 +133,17 @@ done
 
 # --- a tight address-space limit (ulimit -v): Box2D's scene is refused with "out of memory",
 # never a crash (11).  Not under ASan, which cannot start with a limit on its address space.
-if (ulimit -v 200000; "$BIN" --version >/dev/null 2>&1); then
+if (ulimit -v 200000; "$BIN" --version >/dev/null 2>&1) 2>/dev/null; then
     check
     printf 'model tubes\nrun 0.05\necho ok\n' > m.rr
     printf 'echo ok\n' > e.rr
-    base=8000; while [ $base -lt 200000 ] && ! (ulimit -v $base; "$BIN" --headless e.rr >/dev/null 2>&1); do base=$((base + 250)); done
+    # base: about the least address space the program starts in (bisected to 250 kB)
+    lo=4000; hi=200000
+    while [ $((hi - lo)) -gt 250 ]; do
+        mid=$(( (lo + hi) / 2 ))
+        if (ulimit -v $mid; "$BIN" --headless e.rr >/dev/null 2>&1); then hi=$mid; else lo=$mid; fi
+    done
+    base=$hi
     bad=""
     for v in $(seq $base 100 $((base + 4000))); do
         (ulimit -v $v; "$BIN" --headless m.rr >out 2>err); rc=$?
