@@ -1400,7 +1400,8 @@ const Command cmd_table[] = {
      "  turner push 5 gb catch 0.05   air pushes it along the gb; a dam stops it at y = 0.05\n"
      "  turner free mm       let it slide; it enters the mm at the next axle end",
      do_turner, CMD_F_STATE},
-    {"quit", "", 0, 0, "stop the macro (the dashboard: leave)", NULL, do_quit, 0},
+    {"quit", "", 0, 0, "stop the macro (the dashboard: leave)",
+     "  the dashboard asks first while it records: q or y quits and closes the recording", do_quit, 0},
     {"repeat", "N ... end", 1, 1, "run the lines up to 'end' N times", NULL, do_block, CMD_F_BLOCK},
     {"macro", "NAME ... end", 1, 1, "define NAME as the lines up to 'end'; call it by name", NULL, do_block,
      CMD_F_BLOCK},
@@ -1408,6 +1409,7 @@ const Command cmd_table[] = {
     /* the dashboard's (ui/commands.c registers their handlers); headless, CMD_F_UI rows are
      * accepted and do nothing */
     {"play", "FILE|stop", 1, 1, "run a macro file (the dashboard: in real time; Esc stops it)",
+     "  the dashboard's closing line counts the expects that failed in it ('2 expects failed')\n"
      "  headless: runs FILE as a nested macro, then goes on with the next line", do_play, CMD_F_FILES},
     {"record", "FILE [force] | stop", 1, 2, "the dashboard: write what is typed and keyed, with its times, as a macro",
      "  replay it with --headless FILE or play FILE: it starts from the state recording began in\n"

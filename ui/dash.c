@@ -98,14 +98,16 @@ static int wrap_text(const char *text, int width, int *start, int *len, int max,
     while (lead < n && text[lead] == ' ')
         lead++;
     int ind = lead + 2 < width / 2 ? lead + 2 : lead < width / 2 ? lead : 0;
-    /* a two-column line ("  usage      what it does"): continue under its second column */
-    const char *gap = strstr(text + lead, "  ");
-    if (gap && gap > text + lead) {
+    /* a table line ("  usage      what it does", "keys  command  what"): continue under its
+     * last column that starts in the first two thirds */
+    for (const char *gap = strstr(text + lead, "  "); gap; gap = strstr(gap, "  ")) {
         int col2 = (int)(gap - text);
         while (text[col2] == ' ')
             col2++;
-        if (col2 < n && col2 < 2 * width / 3)
-            ind = col2;
+        if (col2 >= n || col2 >= 2 * width / 3)
+            break;
+        ind = col2;
+        gap = text + col2;
     }
     *indent = ind;
     int pieces = 0, at = 0;
