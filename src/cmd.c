@@ -819,12 +819,11 @@ int cmd_load_config_text(Sim *sim, const char *file, const char *text, size_t le
                  syntax ? "not a valid INI line (expected [SECTION], NAME = VALUE or a ; comment)" : cl.err);
         return -1;
     }
-    if (robot_check(&cl.robot, cl.err, sizeof cl.err) != 0) {
+    /* the robot as a whole, and what the model makes of it: at the last line that set it */
+    if (robot_check(&cl.robot, cl.err, sizeof cl.err) != 0 || sim_set_robot(sim, &cl.robot, cl.err, sizeof cl.err) != 0) {
         snprintf(err, errsz, "%s:%d: %s", file, cl.robot_line ? cl.robot_line : 1, cl.err);
         return -1;
     }
-    if (sim_set_robot(sim, &cl.robot, err, errsz) != 0)
-        return -1;
     sim_apply_config(sim, &cl.cfg);
     return 0;
 }

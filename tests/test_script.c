@@ -740,6 +740,10 @@ static void test_config_lines(void **state)
                    "whole.ini:4: ");
     /* a NUL byte is refused with its line and column; a byte-order mark is skipped */
     ASSERT_INI_ERR(h, "nul.ini", "[robot]\nzeta = 0.5\0\n", "nul.ini:2: a NUL byte at column 11");
+    /* what the model refuses names the line too (before: the tube model's message alone) */
+    assert_int_equal(run(h, "model tubes\n"), 0);
+    ASSERT_INI_ERR(h, "fit.ini", "[robot]\nrc = 0.041\n", "fit.ini:2: tube model: the tube does not fit");
+    assert_int_equal(run(h, "model analytic\n"), 0);
     static const char bom[] = "\xEF\xBB\xBF[robot]\nzeta = 0.25 ; comment\n";
     assert_int_equal(load_ini(h, "bom.ini", bom, sizeof bom - 1, err, sizeof err), 0);
     assert_true(h->sim.robot.zeta == 0.25);
