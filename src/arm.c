@@ -38,6 +38,8 @@ typedef struct Arm {
     double last_shell_angle, last_arm_angle; ///< rad, Box2D angles after the last step
     double box2d_s;         ///< wall-clock seconds inside b2s_world_step
     double fn, ft;          ///< N, the floor's normal (up) and friction (+x) force over the last step
+    B2FloorDef fdef;        ///< the floor as built (its spring, if compliant)
+    bool contact;           ///< the shell touched the floor in the last step
 } Arm;
 
 /* The core's inertia about its centre as the rig gives it to Box2D: Ic, but at least
@@ -111,10 +113,11 @@ static int arm_init(Sim *sim, char *err, size_t errsz)
         return -1;
     }
     sim->model_data = m;
-    B2FloorDef fdef = {.length_scale = ARM_SCALE, .friction = ARM_FRICTION, .floor_half_m = ARM_FLOOR_HALF,
-                       .continuous = true, .floor_category = 1, .floor_mask = 0xFFFF, .shell_category = 1,
-                       .shell_mask = 0xFFFF};
-    if (b2floor_build(rb, &fdef, &m->world, &m->floor, &m->shell, err, errsz) != 0)
+    m->fdef = (B2FloorDef){.length_scale = ARM_SCALE, .friction = ARM_FRICTION, .floor_half_m = ARM_FLOOR_HALF,
+                           .continuous = true, .floor_category = 1, .floor_mask = 0xFFFF, .shell_category = 1,
+                           .shell_mask = 0xFFFF, .stiffness = rb->floor_k, .damping = rb->floor_c,
+                           .preload = (rb->Ms + rb->mc) * rb->g};
+    if (b2floor_build(rb, &m->fdef, &m->world, &m->floor, &m->shell, err, errsz) != 0)
         goto fail;
     b2sBodyDef bd = b2s_body_default_def();
     bd.type = B2S_BODY_DYNAMIC;
@@ -204,6 +207,7 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
     if (n < 1)
         n = 1;
     double h = dt / (double)n, fn = 0.0, ft = 0.0;
+    m->contact = false;
     /* generalized forces Q_gamma = tau - zeta gamma_dot, Q_theta = -zeta theta_dot, as a torque
      * T_c on the arm and T_s on the shell (clockwise positive): Q_gamma = T_c, Q_theta = T_s + T_c.
      * Explicit, a viscous torque diverges once it takes more than the whole rate in a step (a
@@ -221,6 +225,7 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
         double ts = -tc - zt * q0[PL_THETA_DOT];
         rc |= b2s_body_apply_torque(m->arm, -tc, true);
         rc |= b2s_body_apply_torque(m->shell, -ts, true);
+        rc |= b2floor_spring(m->floor, &m->fdef);
         double t0 = wall_s();
         rc |= b2s_world_step(m->world, h, ARM_VEL_ITERS, ARM_POS_ITERS);
         m->box2d_s += wall_s() - t0;
@@ -231,7 +236,7 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
         arm_read(sim);
         b2sContactInfo ci; /* seen from the floor: it pushes the shell along +normal (up) and +x */
         if (b2s_body_get_contacts(m->floor, &ci, 1) > 0 && ci.point_count > 0)
-            fn += ci.normal_impulse, ft += ci.tangent_impulse;
+            fn += ci.normal_impulse, ft += ci.tangent_impulse, m->contact = true;
         /* the energy budget: each torque times the mean of the rates it acts on */
         double gm = 0.5 * (q0[PL_GAMMA_DOT] + sim->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + sim->q[PL_THETA_DOT]);
         sim->work += tau * gm * h;
@@ -265,6 +270,7 @@ static void arm_fill(const Sim *sim, TmSample *s)
     s->v[TM_PY] = rb->Ms * v.y;
     s->v[TM_FN] = m->fn;
     s->v[TM_FT] = m->ft;
+    s->v[TM_CONTACT] = m->contact;
     /* energy measured from the rig's bodies, with the same zero as the analytic model's
      * (shell centre at height R, core potential -mc g r cos phi) */
     double ke = 0.5 * rb->Ms * (v.x * v.x + v.y * v.y) + 0.5 * rb->Is * ws * ws +

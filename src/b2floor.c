@@ -26,6 +26,16 @@ int b2floor_build(const Robot *rb, const B2FloorDef *def, b2sWorld *world, b2sBo
         return -1;
 
     b2sBodyDef bd = b2s_body_default_def();
+    b2sBody ground = {0};
+    if (def->stiffness > 0.0) {
+        ground = b2s_body_create(*world, &bd, err, errsz); /* static, no fixture: the spring's anchor */
+        if (!ground.id)
+            return -1;
+        bd.type = B2S_BODY_DYNAMIC;
+        bd.allow_sleep = false;
+        bd.fixed_rotation = true;
+        bd.gravity_scale = 0.0; /* the spring carries the preload, the floor's own weight is not modelled */
+    }
     *floor = b2s_body_create(*world, &bd, err, errsz);
     b2sFixtureDef fd = b2s_fixture_default_def();
     fd.friction = def->friction;
@@ -36,6 +46,15 @@ int b2floor_build(const Robot *rb, const B2FloorDef *def, b2sWorld *world, b2sBo
                           .id)
         return -1;
 
+    if (def->stiffness > 0.0) {
+        b2sMassData md = {.mass = B2FLOOR_MASS, .center = {0, 0}, .inertia = 1.0};
+        b2sPrismaticDef pd = b2s_prismatic_default_def();
+        pd.body_a = ground;
+        pd.body_b = *floor;
+        if (b2s_body_set_mass_data(*floor, &md) != B2S_OK || !b2s_prismatic_create(&pd, err, errsz).id)
+            return -1;
+    }
+    bd = b2s_body_default_def();
     bd.type = B2S_BODY_DYNAMIC;
     bd.allow_sleep = false;
     bd.position = (b2sVec2){0.0, rb->R};
@@ -46,4 +65,15 @@ int b2floor_build(const Robot *rb, const B2FloorDef *def, b2sWorld *world, b2sBo
     if (!shell->id || !b2s_fixture_create_circle(*shell, &fd, (b2sVec2){0, 0}, rb->R + 0.5 * slop, err, errsz).id)
         return -1;
     return b2floor_shell_mass(rb, *shell, err, errsz);
+}
+
+int b2floor_spring(b2sBody floor, const B2FloorDef *def)
+{
+    if (!(def->stiffness > 0.0))
+        return 0;
+    b2sVec2 p, v;
+    if (b2s_body_get_transform(floor, &p, NULL) != B2S_OK || b2s_body_get_velocity(floor, &v, NULL) != B2S_OK)
+        return -1;
+    double f = def->preload - def->stiffness * p.y - def->damping * v.y;
+    return b2s_body_apply_force_to_center(floor, (b2sVec2){0.0, f}, true) == B2S_OK ? 0 : -1;
 }

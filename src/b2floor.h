@@ -19,7 +19,19 @@ typedef struct B2FloorDef {
     double floor_half_m;     ///< floor half-length, m
     bool continuous;         ///< Box2D continuous collision
     uint16_t floor_category, floor_mask, shell_category, shell_mask; ///< collision filter bits
+    /// Compliant floor (docs/models.md section 7, "A compliant floor"): stiffness > 0 makes the
+    /// floor a body of mass B2FLOOR_MASS on a vertical prismatic joint, held by a spring and a
+    /// damper (b2floor_spring, each Box2D step) that carry `preload` at the rigid floor's height.
+    double stiffness;        ///< N/m; 0: a rigid, static floor
+    double damping;          ///< N s/m
+    double preload;          ///< N, the weight it carries at rest (the robot's)
 } B2FloorDef;
+
+#define B2FLOOR_MASS 1.0 ///< kg, the compliant floor's moving mass
+
+/// The compliant floor's spring and damper force, applied to `floor` for the next Box2D step.
+/// Returns 0, or -1 when Box2D refused it.  Nothing to do (0) for a rigid floor.
+int b2floor_spring(b2sBody floor, const B2FloorDef *def);
 
 /// Creates the world (gravity -g, no sleeping), the floor edge and the shell (a dynamic circle at
 /// (0, R) with mass Ms and inertia Is about its centre).  Returns 0, or -1 with a message; the

@@ -1230,6 +1230,76 @@ b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
     return h;
 }
 
+/* ------------------------------------------------------------------ prismatic joints */
+
+b2sPrismaticDef b2s_prismatic_default_def(void)
+{
+    b2sPrismaticDef d;
+    d.body_a.id = 0;
+    d.body_b.id = 0;
+    d.anchor.x = 0.0;
+    d.anchor.y = 0.0;
+    d.axis.x = 0.0;
+    d.axis.y = 1.0;
+    d.collide_connected = false;
+    return d;
+}
+
+b2sJoint b2s_prismatic_create(const b2sPrismaticDef *def, char *err, size_t errsz)
+{
+    b2sJoint none;
+    none.id = 0;
+    if (!def) {
+        set_err(err, errsz, "prismatic definition is NULL");
+        return none;
+    }
+    BodyCtx a, b;
+    if (!get_body(def->body_a, &a) || !get_body(def->body_b, &b)) {
+        set_err(err, errsz, "stale or null body handle");
+        return none;
+    }
+    if (a.world_index != b.world_index) {
+        set_err(err, errsz, "the two bodies are in different worlds");
+        return none;
+    }
+    if (a.body == b.body) {
+        set_err(err, errsz, "a joint needs two different bodies");
+        return none;
+    }
+    const double s = a.s;
+    double n = std::hypot(def->axis.x, def->axis.y);
+    if (!vec_ok(def->anchor, s) || !num_ok(n) || !(n > 0.0)) {
+        set_err(err, errsz, "anchor must be finite and the axis finite and non-zero");
+        return none;
+    }
+    if (locked(a.body)) {
+        set_err(err, errsz, "world is locked (inside a step)");
+        return none;
+    }
+    uint32_t idx;
+    int rc = table_alloc(g_joints, &idx);
+    if (rc != B2S_OK) {
+        set_err(err, errsz, "%s", status_text(rc));
+        return none;
+    }
+    b2sJoint h;
+    h.id = make_id(g_joints, idx);
+    b2PrismaticJointDef jd;
+    jd.Initialize(a.body, b.body, to_b2(def->anchor, s),
+                  b2Vec2(static_cast<float>(def->axis.x / n), static_cast<float>(def->axis.y / n)));
+    jd.collideConnected = def->collide_connected;
+    jd.userData.pointer = h.id;
+    b2Joint *j = a.world->world->CreateJoint(&jd);
+    if (!j) {
+        table_release(g_joints, idx);
+        set_err(err, errsz, "Box2D refused the joint");
+        return none;
+    }
+    g_joints.slots[idx].rec.joint = j;
+    g_joints.slots[idx].rec.world = a.world_index;
+    return h;
+}
+
 /* ------------------------------------------------------------------ contacts */
 
 int b2s_body_get_contacts(b2sBody body, b2sContactInfo *out, int capacity)

@@ -84,7 +84,7 @@ typedef struct b2sBody {
     uint32_t id; ///< opaque; 0 means null
 } b2sBody;
 
-/// A joint between two bodies of one world (a revolute pin: the arm rig's pivot).
+/// A joint between two bodies of one world (revolute or prismatic).
 typedef struct b2sJoint {
     uint32_t id; ///< opaque; 0 means null
 } b2sJoint;
@@ -336,6 +336,23 @@ b2sRevoluteDef b2s_revolute_default_def(void);
 
 /// Create a revolute joint. Returns a null handle (and a message in err) on bad input.
 b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz);
+
+/* ---------------------------------------------------------------- prismatic joints */
+
+/// A prismatic joint: body_b slides along `axis` relative to body_a and does not turn.
+typedef struct b2sPrismaticDef {
+    b2sBody body_a;          ///< first body; default null (must be set)
+    b2sBody body_b;          ///< second body, same world, not body_a; default null
+    b2sVec2 anchor;          ///< m, world point on the axis; default (0, 0)
+    b2sVec2 axis;            ///< world direction of the slide, non-zero; default (0, 1)
+    bool collide_connected;  ///< let the two bodies collide with each other; default false
+} b2sPrismaticDef;
+
+/// The defaults listed in b2sPrismaticDef.
+b2sPrismaticDef b2s_prismatic_default_def(void);
+
+/// Create a prismatic joint. Returns a null handle (and a message in err) on bad input.
+b2sJoint b2s_prismatic_create(const b2sPrismaticDef *def, char *err, size_t errsz);
 
 /* ---------------------------------------------------------------- contacts */
 

@@ -25,6 +25,8 @@ const RobotParam robot_params[] = {
      "Coulomb drilling friction: torque limit / weight (default 9.4e-4 = (3 pi/16) mu a, mu 0.4, a 4 mm)"},
     {"mu_floor", "", 0.0, 10.0, OFF(mu_floor), 0,
      "floor friction coefficient: the analytic model warns when rolling needs more (default 0.4)"},
+    {"floor_k", "N/m", 0.0, 1e9, OFF(floor_k), 0, "model arm: compliant floor stiffness (default 0: a rigid floor)"},
+    {"floor_c", "N s/m", 0.0, 1e7, OFF(floor_c), 0, "model arm: compliant floor damping (default 0)"},
     {"clearance", "m", 0.0005, 0.01, OFF(clearance), 0, "tube model: gap between core and wall (default 2 mm)"},
     {"p_supply", "Pa", 0.0, 1e6, OFF(p_supply), 0, "tube model: injection gauge pressure (default 6 kPa)"},
     {"p_suction", "Pa", 0.0, 1e5, OFF(p_suction), 0, "tube model: suction below atmospheric (default 6 kPa)"},

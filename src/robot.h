@@ -26,6 +26,8 @@ typedef struct Robot {
     double mu_drill;
     /// floor Coulomb friction coefficient the analytic model checks its no-slip force against
     double mu_floor;
+    /// model arm: a compliant floor, stiffness (N/m, 0: rigid) and damping (N s/m) of its contact
+    double floor_k, floor_c;
     double clearance; ///< tube model: gap between the core and each tube wall, m
     double p_supply;  ///< tube model: supply (injection) gauge pressure, Pa
     double p_suction; ///< tube model: suction depth below atmospheric, Pa

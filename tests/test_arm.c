@@ -266,6 +266,56 @@ static void test_arm_substep_order(void **state)
     }
 }
 
+/* A compliant floor (floor_k, floor_c: a 1 kg floor on a vertical prismatic joint, sprung and
+ * damped, preloaded with the robot's weight) on the Adams run of Figs 4.12/4.13 (preset adams,
+ * -25 N m for 10 s): the shell rides the load, y - R = -(fn - W) / k within 10 % of the swing,
+ * about +-0.3 mm at 1e5 N/m, and never leaves the floor (fn >= 550 N): no bounce.  At rest it
+ * sits at the rigid floor's height; the rolling is the rigid floor's within 0.05 % of theta. */
+static void test_arm_compliant_floor(void **state)
+{
+    (void)state;
+    double theta[2], lo = 1e9, hi = -1e9, worst = 0.0, fn_min = 1e9, y_rest = 0.0;
+    for (int soft = 0; soft < 2; soft++) {
+        Sim sim;
+        char err[256];
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        Robot rb;
+        assert_int_equal(robot_preset("adams", &rb, err, sizeof err), 0);
+        if (soft)
+            rb.floor_k = 1e5, rb.floor_c = 1e3;
+        assert_int_equal(sim_set_robot(&sim, &rb, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, "arm", err, sizeof err), 0);
+        const double W = (rb.Ms + rb.mc) * rb.g;
+        assert_int_equal(sim_run(&sim, 0.5, err, sizeof err), SIM_OK);
+        TmSample s;
+        sim_sample(&sim, &s);
+        if (soft)
+            y_rest = s.v[TM_Y] - rb.R;
+        sim.drive = (Drive){.kind = DRIVE_PULSE, .value = -25.0, .t_on = sim.t, .t_off = sim.t + 10.0};
+        for (int i = 0; i < 1000; i++) {
+            assert_int_equal(sim_run(&sim, 0.01, err, sizeof err), SIM_OK);
+            sim_sample(&sim, &s);
+            if (soft) {
+                double y = s.v[TM_Y] - rb.R;
+                lo = fmin(lo, y), hi = fmax(hi, y);
+                worst = fmax(worst, fabs(y + (s.v[TM_FN] - W) / rb.floor_k));
+                fn_min = fmin(fn_min, s.v[TM_FN]);
+                assert_true(s.v[TM_CONTACT] == 1.0);
+            }
+        }
+        theta[soft] = sim.q[PL_THETA];
+        sim_free(&sim);
+    }
+    print_message("compliant floor, 1e5 N/m, 1e3 N s/m, Adams -25 N m for 10 s: at rest y - R = %.2e m; y - R from "
+                  "%.3f to %.3f mm, off the quasi-static -(fn - W)/k by <= %.3f mm; fn >= %.1f N; theta %.5f "
+                  "(rigid %.5f)\n", y_rest, 1e3 * lo, 1e3 * hi, 1e3 * worst, fn_min, theta[1], theta[0]);
+    assert_true(fabs(y_rest) < 1e-5);
+    assert_true(hi - lo > 3e-4 && hi - lo < 1e-3);
+    assert_true(worst < 0.1 * (hi - lo));
+    assert_true(fn_min > 550.0);
+    assert_true(fabs(theta[1] / theta[0] - 1.0) < 5e-4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -275,6 +325,7 @@ int main(void)
         cmocka_unit_test(test_arm_state_placement),
         cmocka_unit_test(test_arm_floor_force),
         cmocka_unit_test(test_arm_substep_order),
+        cmocka_unit_test(test_arm_compliant_floor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
