@@ -942,6 +942,89 @@ static CmdStatus do_torque(CmdCtx *ctx, int argc, char **argv)
     return CMD_OK;
 }
 
+/* ---- drive levels (issue 13 s5): dose the torque and the gait's speed in steps ----------- */
+
+#define DRIVE_TORQUE_STEP 0.25 /* N m a step of `drive torque up|down` */
+#define DRIVE_TORQUE_TOP 5.0   /* N m: the most the steps go to */
+#define DRIVE_SPEED_STEP 0.2   /* rad/s a step of `drive speed up|down` */
+
+void cmd_drive_describe(const Sim *sim, char *buf, size_t bufsz)
+{
+    const Drive *d = &sim->drive;
+    size_t n;
+    if (d->kind == DRIVE_PULSE && sim->t < d->t_off)
+        n = (size_t)snprintf(buf, bufsz, "drive: pulse %+.2f N m, %.2f s left", d->value,
+                             d->t_off - fmax(sim->t, d->t_on));
+    else if (d->kind == DRIVE_STEPS)
+        n = (size_t)snprintf(buf, bufsz, "drive: torque step sum, %+.2f N m now", sim->tau);
+    else if (d->kind == DRIVE_CONST && d->value != 0.0)
+        n = (size_t)snprintf(buf, bufsz, "drive: steady torque %+.2f N m", d->value);
+    else
+        n = (size_t)snprintf(buf, bufsz, "drive: no torque");
+    GaitStatus st;
+    gaits_status(sim, &st);
+    GaitTurnStatus ts;
+    gaits_turn_status(sim, &ts);
+    if (n < bufsz && ts.name)
+        n += (size_t)snprintf(buf + n, bufsz - n, "; gait %s", ts.name);
+    if (n < bufsz && st.def) {
+        if (st.speed > 0.0)
+            snprintf(buf + n, bufsz - n, "; gait %s, speed set point %.2f rad/s (push %.0f %%)", st.def->name, st.speed,
+                     100.0 * st.push);
+        else
+            snprintf(buf + n, bufsz - n, "; gait %s, full push (no speed set point)", st.def->name);
+    } else if (n < bufsz && !ts.name) {
+        snprintf(buf + n, bufsz - n, "; no gait");
+    }
+}
+
+/* drive | drive torque up|down | drive speed up|down: each prints the drive's state after it */
+static CmdStatus do_drive(CmdCtx *ctx, int argc, char **argv)
+{
+    Sim *sim = ctx->sim;
+    if (argc == 3 && strcmp(argv[1], "torque") == 0 && (strcmp(argv[2], "up") == 0 || strcmp(argv[2], "down") == 0)) {
+        Drive *d = &sim->drive;
+        if (d->kind == DRIVE_STEPS)
+            return cmd_fail(ctx, "drive torque: a torque step sum is running (torque V first)");
+        bool pulse = d->kind == DRIVE_PULSE && sim->t < d->t_off;
+        double v = pulse || d->kind == DRIVE_CONST ? d->value : 0.0;
+        double sign = v > 0.0 ? 1.0 : -1.0; /* none yet: forward (a negative torque rolls to +x) */
+        double mag = fabs(v) + (argv[2][0] == 'u' ? DRIVE_TORQUE_STEP : -DRIVE_TORQUE_STEP);
+        mag = fmin(DRIVE_TORQUE_TOP, fmax(0.0, DRIVE_TORQUE_STEP * round(mag / DRIVE_TORQUE_STEP)));
+        if (pulse)
+            d->value = sign * mag;
+        else
+            *d = (Drive){.kind = DRIVE_CONST, .value = sign * mag};
+    } else if (argc == 3 && strcmp(argv[1], "speed") == 0 &&
+               (strcmp(argv[2], "up") == 0 || strcmp(argv[2], "down") == 0)) {
+        GaitStatus st;
+        gaits_status(sim, &st);
+        double s = st.speed;
+        if (s <= 0.0) { /* full push: the first step down starts below the rate it rolls at */
+            if (argv[2][0] == 'u') {
+                char line[256];
+                cmd_drive_describe(sim, line, sizeof line);
+                cmd_printf(ctx, OUT_INFO, "%s (full push already: speed down sets a set point)", line);
+                return CMD_OK;
+            }
+            SensorView sv;
+            double rate = sim_sensor_view(sim, &sv) ? fabs(sv.rate) : 0.0; /* the IMU, as the gait reads it */
+            s = fmax(DRIVE_SPEED_STEP, DRIVE_SPEED_STEP * floor(rate / DRIVE_SPEED_STEP));
+        } else {
+            s += argv[2][0] == 'u' ? DRIVE_SPEED_STEP : -DRIVE_SPEED_STEP;
+            s = fmax(DRIVE_SPEED_STEP, DRIVE_SPEED_STEP * round(s / DRIVE_SPEED_STEP));
+        }
+        if (gaits_set_speed(sim, s, ctx->err, sizeof ctx->err) != 0)
+            return CMD_BAD_INPUT;
+    } else if (argc != 1) {
+        return cmd_fail(ctx, "usage: drive [torque up|down | speed up|down]");
+    }
+    char line[256];
+    cmd_drive_describe(sim, line, sizeof line);
+    cmd_printf(ctx, OUT_INFO, "%s", line);
+    return CMD_OK;
+}
+
 /* `gate` and `port`: the tube model's gates and air ports (src/tubes.c, docs/geometry.md). */
 static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
 {
@@ -1366,6 +1449,13 @@ const Command cmd_table[] = {
      "  gait explain NAME   the algorithm, its states (what each sets, when it ends) and Table 2.2.\n"
      "  See docs/gaits.md.",
      do_gait, CMD_F_STATE},
+    {"drive", "[torque up|down | speed up|down]", 0, 2, "dose the drive in steps; alone: the drive's state",
+     "  drive torque up|down  the torque applied, 0.25 N m a step (0 to 5), its direction kept (none yet:\n"
+     "                        forward); a pulse running keeps its time.  Keys: ] and [\n"
+     "  drive speed up|down   the running forward/reverse gait's speed set point, 0.2 rad/s a step (from\n"
+     "                        full push, the first step down starts below the rate now).  Keys: } and {\n"
+     "  each prints the drive's state: steady torque, pulse time left, gait and its speed set point",
+     do_drive, CMD_F_STATE},
     {"run", "SECONDS", 1, 1, "advance the simulation", NULL, do_run, 0},
     {"wait", "SECONDS | until EXPR [timeout S]", 1, -1, "advance, or advance until a condition holds",
      "  a wait that times out counts as a failed expect", do_wait, 0},

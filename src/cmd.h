@@ -134,6 +134,10 @@ int cmd_edit_distance(const char *a, const char *b);
 /// Parses a finite number; on error fills ctx->err naming WHAT.  Returns 0 or -1.
 int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out);
 
+/// The drive's state in one line: steady torque (N m) or the pulse and its time left, the gait and
+/// its speed set point (the dashboard's drive line, `drive`).
+void cmd_drive_describe(const Sim *sim, char *buf, size_t bufsz);
+
 /// `step gait [timeout S]` (argv[0] "step"): arms ctx->follow and asks for time to pass until the next
 /// gait state change (CMD_ADVANCE), or fails when no gait runs.  The dashboard's `step` calls it too.
 CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv);

@@ -771,6 +771,26 @@ void gait_cancel(GaitRun *r)
         r->def = NULL;
 }
 
+int gait_set_speed(GaitRun *r, double speed, char *err, size_t errsz)
+{
+    if (!r || !r->def || r->def->states != forward_states) {
+        snprintf(err, errsz, "drive speed: the forward or reverse gait must run (W or S starts it)");
+        return -1;
+    }
+    if (!(speed >= 0.0 && speed <= 100.0)) {
+        snprintf(err, errsz, "drive speed: %g is outside [0, 100] rad/s", speed);
+        return -1;
+    }
+    if (r->opt.speed <= 0.0 && speed > 0.0) { /* the trim starts from the duty now */
+        r->trim_i = fmin(r->duty, r->lead_cap);
+        r->rate_f = speed;
+    }
+    if (speed <= 0.0)
+        r->duty = r->opt.push > 0.0 ? r->opt.push : 1.0;
+    r->opt.speed = speed;
+    return 0;
+}
+
 void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st)
 {
     memset(st, 0, sizeof *st);
@@ -792,6 +812,7 @@ void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st)
     st->t_state = sim->t - r->t_enter;
     st->coasting = r->coasting;
     st->push = fmin(r->duty, r->lead_cap);
+    st->speed = r->opt.speed;
 }
 
 void gait_describe(const GaitRun *r, const Sim *sim, char *buf, size_t bufsz)

@@ -125,6 +125,7 @@ typedef struct GaitStatus {
     double t_state;     ///< s in the current state
     bool coasting;      ///< the push is below full (push < 1: the valves are pulsed)
     double push;        ///< the pushing states' duty now, 0..1 (the trim's output when `speed` is set)
+    double speed;       ///< rad/s, the `speed` set point (0: none, full push)
     /// jump: the highest the shell's lowest point rose above the floor (the IMU's dead reckoning),
     /// m; and the time it was off the floor, s
     double jump_h, jump_t;
@@ -132,6 +133,9 @@ typedef struct GaitStatus {
     const char *why;    ///< what ended the state before this one ("the ring at P2 read 1", a timeout), or ""
 } GaitStatus;
 
+/// Forward, reverse: a new `speed` set point now (0: full push), the gait going on where it is.
+/// Returns 0, or -1 with a message when neither runs.
+int gait_set_speed(GaitRun *r, double speed, char *err, size_t errsz);
 /// What r runs now (r may be NULL: none).
 void gait_status(const GaitRun *r, const Sim *sim, GaitStatus *st);
 /// A status line for `gait` alone.

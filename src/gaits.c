@@ -157,6 +157,12 @@ int gaits_explain(const char *name, char *buf, size_t bufsz, char *err, size_t e
     return gait_explain(name, buf, bufsz, err, errsz);
 }
 
+int gaits_set_speed(Sim *sim, double speed, char *err, size_t errsz)
+{
+    Gaits *g = gaits_of(sim);
+    return gait_set_speed(g ? g->fwd : NULL, speed, err, errsz);
+}
+
 void gaits_status(const Sim *sim, GaitStatus *st)
 {
     const Gaits *g = gaits_of(sim);

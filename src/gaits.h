@@ -30,6 +30,9 @@ void gaits_describe(const Sim *sim, char *buf, size_t bufsz);
 /// `gait explain NAME` for a gait of either engine.  Returns 0, or -1 with a message.
 int gaits_explain(const char *name, char *buf, size_t bufsz, char *err, size_t errsz);
 
+/// `speed S` of the running forward or reverse gait, now (0: full push).  Returns 0 or -1.
+int gaits_set_speed(Sim *sim, double speed, char *err, size_t errsz);
+
 /// What the engines run now (all "none" before the first gait).
 void gaits_status(const Sim *sim, GaitStatus *st);
 void gaits_turn_status(const Sim *sim, GaitTurnStatus *st);

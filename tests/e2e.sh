@@ -591,6 +591,18 @@ tm send-keys -t "$s" g
 if wait_for "$s" 'trace: t = [0-9.]+ s: forward [0-9] .* -> forward [0-9]' 10; then
     pass "gait trace on: each state change in the message area"
 else fail "gait trace on: each state change in the message area" "$(screen "$s")"; fi
+# drive levels (issue 13 s5): each step prints the drive; the bottom line keeps showing it
+tm send-keys -t "$s" p
+tm send-keys -t "$s" '{'
+if wait_for "$s" '^ drive: no torque; gait forward, speed set point [0-9.]+ rad/s' 5 &&
+   wait_for "$s" 'drive: no torque; gait forward, speed set point [0-9.]+ rad/s \(push' 2; then
+    pass "{: the gait's speed set point a step down, printed and on the drive line"
+else fail "{: the gait's speed set point a step down, printed and on the drive line" "$(screen "$s")"; fi
+tm send-keys -t "$s" ']'
+tm send-keys -t "$s" ']'
+if wait_for "$s" '^ drive: steady torque -0.50 N m; gait forward, speed set point' 5; then
+    pass "]: the torque 0.25 N m a step (-0.50 after two), on the drive line with the gait's set point"
+else fail "]: the torque 0.25 N m a step (-0.50 after two), on the drive line with the gait's set point" "$(screen "$s")"; fi
 tm send-keys -t "$s" q
 tm kill-session -t "$s" 2>/dev/null
 S=$S_main

@@ -248,10 +248,23 @@ static void draw_bottom(Ui *ui, int y)
     const char *hint = COLS >= 128 ? " drive: W/S gait forward/reverse  a/d turn  Backspace stop  Up/Down torque  "
                                      "Space off   : command line  ? keys  p pause  q quit"
                                    : " W/S gait  a/d turn  Bksp stop  Up/Down torque  Space off  : cmd  ? keys q quit";
+    /* once something drives: the drive's state instead (torque, pulse left, gait and speed set point) */
+    char drive[256];
+    const Sim *sim = &ui->sim;
+    GaitStatus gs;
+    gaits_status(sim, &gs);
+    GaitTurnStatus ts;
+    gaits_turn_status(sim, &ts);
+    bool driving = gs.def || ts.name || sim->drive.kind != DRIVE_CONST || sim->drive.value != 0.0;
+    if (driving) {
+        drive[0] = ' ';
+        cmd_drive_describe(sim, drive + 1, sizeof drive - 1);
+        size_t n = strlen(drive);
+        snprintf(drive + n, sizeof drive - n, "   [ ] torque  { } speed  ? keys  q quit");
+    }
     ink_on(C_DIM, 0);
-    put_clip(y, 0, COLS, hint);
+    put_clip(y, 0, COLS, driving ? drive : hint);
     ink_off(C_DIM, 0);
-    (void)ui;
 }
 
 /* ---- cross-section of the forwarder tube ---------------------------------------------- */

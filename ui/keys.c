@@ -15,6 +15,10 @@ const KeyDefault keys_defaults[] = {
     {"Up w", "torque -1", "drive forward (+x): steady 1 N m on the core, latched", NULL},
     {"Down s", "torque 1", "drive reverse (-x): steady 1 N m, latched", NULL},
     {"Space", "torque off", "stop driving (the ball coasts; friction stops it)", NULL},
+    {"]", "drive torque up", "torque 0.25 N m more, the direction kept (prints the drive)", NULL},
+    {"[", "drive torque down", "torque 0.25 N m less (prints the drive)", NULL},
+    {"}", "drive speed up", "the forward/reverse gait's speed set point 0.2 rad/s up", NULL},
+    {"{", "drive speed down", "... 0.2 rad/s down (from full push: below the rate now)", NULL},
     {"f", "torque -1 for 1", "forward pulse: 1 N m for 1 s (thesis Fig 4.4)", NULL},
     {"b", "torque 1 for 1", "reverse pulse: 1 N m for 1 s", NULL},
     /* Gaits: one row each; active once the `gait` command exists. */
