@@ -7,6 +7,7 @@
 
 #include <cmocka.h>
 
+#include <dirent.h>
 #include <malloc.h>
 #include <math.h>
 #include <stdio.h>
@@ -520,15 +521,33 @@ static void test_model_switch_refused(void **state)
 
 /* ---- bad input (issue 10): nothing cut, NUL bytes, BOM, file size, every expression checked -- */
 
-/* A scratch directory for files the tests write. */
+/* A scratch directory for files the tests write, removed at exit. */
+static char scratch[64];
+
+static void scratch_remove(void)
+{
+    DIR *d = opendir(scratch);
+    if (d) {
+        struct dirent *e;
+        char path[400];
+        while ((e = readdir(d)) != NULL) {
+            snprintf(path, sizeof path, "%s/%s", scratch, e->d_name);
+            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+                unlink(path);
+        }
+        closedir(d);
+    }
+    rmdir(scratch);
+}
+
 static const char *scratch_dir(void)
 {
-    static char dir[64];
-    if (!dir[0]) {
-        snprintf(dir, sizeof dir, "/tmp/rr_test_script_XXXXXX");
-        assert_non_null(mkdtemp(dir));
+    if (!scratch[0]) {
+        snprintf(scratch, sizeof scratch, "/tmp/rr_test_script_XXXXXX");
+        assert_non_null(mkdtemp(scratch));
+        atexit(scratch_remove);
     }
-    return dir;
+    return scratch;
 }
 
 static void write_file(const char *path, const char *data, size_t len)
