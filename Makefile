@@ -27,7 +27,7 @@ TESTS    := $(TEST_C:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/librr.a
 BIN      := $(BUILD)/rollroller
 
-.PHONY: all deps run test check unit macros e2e sanitize fuzz fuzz-short bench figures clean format help
+.PHONY: all deps run test check unit macros e2e sanitize fuzz fuzz-short bench figures clean help
 .DEFAULT_GOAL := all
 
 all: $(BIN)
@@ -132,9 +132,6 @@ bench: deps $(BIN) $(BENCH_BIN)
 
 figures: deps $(BIN)
 	scripts/figures.sh $(BIN) $(BUILD)/figures
-
-format:
-	clang-format -i src/*.[ch] ui/*.[ch] tests/*.c bench/*.c
 
 clean:
 	rm -rf build

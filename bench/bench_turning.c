@@ -54,8 +54,8 @@ static double coupled(const char *model, bool turning, long n, double *sink)
     if (sim_init(&sim, err, sizeof err) != 0)
         exit(1);
     if (sim_set_model(&sim, model, err, sizeof err) != 0) {
-        sim_free(&sim);
-        return 0.0;
+        fprintf(stderr, "bench: model %s: %s\n", model, err);
+        exit(1);
     }
     sim.cfg.turning = turning;
     sim_set(&sim, "zeta", "0", err, sizeof err); /* keeps rolling: no subnormal slow-down */
@@ -106,10 +106,6 @@ int main(int argc, char **argv)
         for (int rep = 0; rep < 3; rep++) {
             on = fmax(on, coupled(models[k], true, nk, &sink));
             off = fmax(off, coupled(models[k], false, nk, &sink));
-        }
-        if (on == 0.0) {
-            printf("turning model coupled to %s: model not available in this build\n", models[k]);
-            continue;
         }
         printf("turning model coupled to %s: %.3g steps/s, real-time factor %.0fx at dt 1e-3 "
                "(turning off: %.0fx; the 3D model costs %.2f us a step)\n",

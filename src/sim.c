@@ -518,10 +518,6 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
             snprintf(err + len, errsz - len, ")");
         return -1;
     }
-    if (!m->init) {
-        snprintf(err, errsz, "model '%s' is not available in this build yet", name);
-        return -1;
-    }
     if (m == sim->model)
         return 0;
     if (sim_robot_usable(sim, "model", err, errsz) != 0)

@@ -31,7 +31,7 @@ typedef struct SimControl {
     void *user;                                                  ///< the controller's state
 } SimControl;
 
-/// A physics model: the analytic planar model, and later the Box2D rigs.  Every model keeps the
+/// A physics model: the analytic planar model or a Box2D rig (arm, tubes).  Every model keeps the
 /// planar state sim->q = [theta, theta_dot, gamma, gamma_dot] current after each step.
 /// What a model's step returns when its state left what it can represent (the run stops, exit 1).
 #define SIM_MODEL_INVALID (-2)
@@ -60,7 +60,7 @@ typedef struct ModelOps {
     const Sensors *(*sensors)(const Sim *sim);
 } ModelOps;
 
-/// The models, ended by a row with name == NULL.  A model whose init is NULL is not built yet.
+/// The models, ended by a row with name == NULL.
 extern const ModelOps *const sim_models[];
 const ModelOps *sim_model_find(const char *name);
 

@@ -16,20 +16,11 @@
 #include "gaits.h"
 #include "sim.h"
 #include "tubes.h"
-
-static void must(int rc, const char *what, const char *err)
-{
-    if (rc != 0)
-        fail_msg("%s: %s", what, err);
-}
+#include "support.h"
 
 static void start(Sim *sim, const char *param, const char *value)
 {
-    char err[256];
-    must(sim_init(sim, err, sizeof err), "sim_init", err);
-    if (param)
-        must(sim_set(sim, param, value, err, sizeof err), "set", err);
-    must(sim_set_model(sim, "tubes", err, sizeof err), "model tubes", err);
+    start_model(sim, "tubes", (const char *const[]){param, value, NULL});
 }
 
 static void gait(Sim *sim, const char *name)
@@ -37,18 +28,6 @@ static void gait(Sim *sim, const char *name)
     char err[256];
     GaitOptions opt = {0};
     must(gaits_start(sim, name, &opt, err, sizeof err), "gait", err);
-}
-
-static void run(Sim *sim, double seconds)
-{
-    char err[256];
-    if (sim_run(sim, seconds, err, sizeof err) != SIM_OK)
-        fail_msg("run: %s", err);
-}
-
-static void sample(const Sim *sim, TmSample *s)
-{
-    sim_sample(sim, s);
 }
 
 /* Mean theta_dot over `seconds` after `spinup` seconds of gait NAME. */
@@ -91,7 +70,7 @@ static void test_every_gait_survives_interruption_at_every_state(void **state)
             bool reached = false;
             for (int i = 0; i < 800 && !reached; i++) { /* up to 8 s */
                 run(&sim, 0.01);
-                sample(&sim, &s);
+                s = sample(&sim);
                 reached = lround(s.v[TM_GAIT_STEP]) == k + 1 && lround(s.v[TM_GAIT]) == (int)(d - gait_defs) + 1;
             }
             if (!reached) { /* a state only a delayed step reaches (the repeat) */
@@ -102,7 +81,7 @@ static void test_every_gait_survives_interruption_at_every_state(void **state)
             const char *next = by[(g + k) % 4];
             gait(&sim, next);
             run(&sim, 2.0);
-            sample(&sim, &s);
+            s = sample(&sim);
             double gap = tubes_wall_gap(&sim);
             if (!(gap > -2.5e-3))
                 fail_msg("%s interrupted at state %d by %s: the core is %g m into a wall", gaits[g], k + 1, next, -gap);
@@ -266,7 +245,7 @@ static void test_jump_lifts_the_shell(void **state)
         if (sim_step(&sim, err, sizeof err) != SIM_OK)
             fail_msg("step: %s", err);
         TmSample smp;
-        sample(&sim, &smp);
+        smp = sample(&sim);
         hmax = fmax(hmax, smp.v[TM_Y] - sim.robot.R);
         gap = fmin(gap, tubes_wall_gap(&sim));
     }

@@ -19,27 +19,13 @@
 #include "gaits.h"
 #include "script.h"
 #include "sim.h"
+#include "support.h"
 
 #define DEG (180.0 / M_PI)
 
-static void must(int rc, const char *what, const char *err)
-{
-    if (rc != 0)
-        fail_msg("%s: %s", what, err);
-}
-
 static void start(Sim *sim)
 {
-    char err[256];
-    must(sim_init(sim, err, sizeof err), "sim_init", err);
-    must(sim_set_model(sim, "tubes", err, sizeof err), "model tubes", err);
-}
-
-static void run(Sim *sim, double seconds)
-{
-    char err[256];
-    if (sim_run(sim, seconds, err, sizeof err) != SIM_OK)
-        fail_msg("run: %s", err);
+    start_model(sim, "tubes", NULL);
 }
 
 static void tgait(Sim *sim, const char *a0, const char *a1, const char *a2)

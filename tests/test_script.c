@@ -509,7 +509,7 @@ static void test_model_switch_refused(void **state)
 {
     (void)state;
     Harness *h = harness_new();
-    /* a model that is not built (or fails to build) leaves the running one in place */
+    /* a model that does not exist (or fails to build) leaves the running one in place */
     const ModelOps *before = h->sim.model;
     int rc = run(h, "model analytic\nstate gamma 0.5\nmodel nosuch\n");
     assert_int_equal(rc, 2);

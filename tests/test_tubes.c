@@ -21,53 +21,14 @@
 #include "sim.h"
 #include "tubenet.h"
 #include "tubes.h"
+#include "support.h"
 
 enum { A1 = 0, A2, A3, A4, H1, H2, H3, H4 };
-
-static void must(int rc, const char *what, const char *err)
-{
-    if (rc != 0)
-        fail_msg("%s: %s", what, err);
-}
 
 /* A simulation running the tube model; zeta and g as given (g = 0 isolates the air's work). */
 static void start(Sim *sim, const char *zeta, const char *g)
 {
-    char err[256];
-    must(sim_init(sim, err, sizeof err), "sim_init", err);
-    must(sim_set(sim, "zeta", zeta, err, sizeof err), "set zeta", err);
-    must(sim_set(sim, "g", g, err, sizeof err), "set g", err);
-    must(sim_set_model(sim, "tubes", err, sizeof err), "model tubes", err);
-}
-
-static void run(Sim *sim, double seconds)
-{
-    char err[256];
-    if (sim_run(sim, seconds, err, sizeof err) != SIM_OK)
-        fail_msg("run: %s", err);
-}
-
-static void gate(Sim *sim, const char *g, const char *f)
-{
-    char err[256];
-    TnGate fn;
-    assert_int_equal(tn_gate_fn_parse(f, &fn), 0);
-    must(sim_set_gate(sim, tn_gate_parse(g), fn, err, sizeof err), "gate", err);
-}
-
-static void port(Sim *sim, const char *p, const char *md)
-{
-    char err[256];
-    TnPort mode;
-    assert_int_equal(tn_port_mode_parse(md, &mode), 0);
-    must(sim_set_port(sim, tn_port_parse(p), mode, err, sizeof err), "port", err);
-}
-
-static TmSample sample(const Sim *sim)
-{
-    TmSample s;
-    sim_sample(sim, &s);
-    return s;
+    start_model(sim, "tubes", (const char *const[]){"zeta", zeta, "g", g, NULL});
 }
 
 static int edge_of(const Sim *sim)

@@ -17,45 +17,7 @@
 #include "tubenet.h"
 #include "tubes.h"
 #include "watch.h"
-
-static void must(int rc, const char *what, const char *err)
-{
-    if (rc != 0)
-        fail_msg("%s: %s", what, err);
-}
-
-/* A simulation of `model` with the settings given as "name value" pairs, NULL-ended. */
-static void start(Sim *sim, const char *model, const char *const *sets)
-{
-    char err[512];
-    must(sim_init(sim, err, sizeof err), "sim_init", err);
-    for (int i = 0; sets && sets[i]; i += 2)
-        must(sim_set(sim, sets[i], sets[i + 1], err, sizeof err), sets[i], err);
-    must(sim_set_model(sim, model, err, sizeof err), "model", err);
-}
-
-static TmSample sample(const Sim *sim)
-{
-    TmSample s;
-    sim_sample(sim, &s);
-    return s;
-}
-
-static void port(Sim *sim, const char *p, const char *md)
-{
-    char err[256];
-    TnPort mode;
-    assert_int_equal(tn_port_mode_parse(md, &mode), 0);
-    must(sim_set_port(sim, tn_port_parse(p), mode, err, sizeof err), "port", err);
-}
-
-static void gate(Sim *sim, const char *g, const char *f)
-{
-    char err[256];
-    TnGate fn;
-    assert_int_equal(tn_gate_fn_parse(f, &fn), 0);
-    must(sim_set_gate(sim, tn_gate_parse(g), fn, err, sizeof err), "gate", err);
-}
+#include "support.h"
 
 /* Steps for `seconds`; returns the status of the first step that was not SIM_OK (err says why). */
 static SimStatus run_for(Sim *sim, double seconds, char *err, size_t errsz)
@@ -98,7 +60,7 @@ static void test_light_core_rests(void **state)
     static const char *const masses[] = {"0.003", "0.001", NULL};
     for (int k = 0; masses[k]; k++) {
         Sim sim;
-        start(&sim, "tubes", (const char *const[]){"mc", masses[k], NULL});
+        start_model(&sim, "tubes", (const char *const[]){"mc", masses[k], NULL});
         double e0 = sample(&sim).v[TM_ENERGY];
         int edges;
         double worst = worst_excursion(&sim, 1.0, &edges);
@@ -119,7 +81,7 @@ static void test_light_core_rests_in_the_arm_rig(void **state)
 {
     (void)state;
     Sim sim;
-    start(&sim, "arm", (const char *const[]){"mc", "0.001", "Ic", "1e-6", NULL});
+    start_model(&sim, "arm", (const char *const[]){"mc", "0.001", "Ic", "1e-6", NULL});
     char err[512];
     must(sim_set_state(&sim, "gamma", 0.3, err, sizeof err), "state", err);
     SimStatus st = run_for(&sim, 2.0, err, sizeof err);
@@ -144,7 +106,7 @@ static void test_fast_cores_are_contained(void **state)
     } cases[] = {{"0.01", "1000000", "0"}, {"0.1", "1000000", "0"}, {"0.001", "100000", "0.8"}, {"0.001", "100000", "0"}};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         Sim sim;
-        start(&sim, "tubes",
+        start_model(&sim, "tubes",
               (const char *const[]){"mc", cases[k].mc, "zeta", cases[k].zeta, "p_supply", cases[k].p, "p_suction",
                                     "100000", NULL});
         port(&sim, "P1", "I");
@@ -166,7 +128,7 @@ static void test_uncontainable_core_is_refused(void **state)
 {
     (void)state;
     Sim sim;
-    start(&sim, "tubes", (const char *const[]){"mc", "0.001", "zeta", "0", "p_supply", "1000000", NULL});
+    start_model(&sim, "tubes", (const char *const[]){"mc", "0.001", "zeta", "0", "p_supply", "1000000", NULL});
     port(&sim, "P1", "I");
     char err[512];
     SimStatus st = run_for(&sim, 0.2, err, sizeof err);
@@ -187,7 +149,7 @@ static void test_extreme_mass_ratios(void **state)
     static const char *const ratio[][2] = {{"1000", "3"}, {"100", "0.01"}, {"300", "1"}, {"0.001", "1000"}};
     for (size_t k = 0; k < sizeof ratio / sizeof ratio[0]; k++) {
         Sim sim;
-        start(&sim, "tubes", (const char *const[]){"mc", ratio[k][0], "Ms", ratio[k][1], NULL});
+        start_model(&sim, "tubes", (const char *const[]){"mc", ratio[k][0], "Ms", ratio[k][1], NULL});
         char err[512];
         double w = 0.0, sink = 0.0;
         for (int i = 0; i < 2500; i++) {
@@ -203,7 +165,7 @@ static void test_extreme_mass_ratios(void **state)
         sim_free(&sim);
     }
     Sim sim;
-    start(&sim, "tubes", (const char *const[]){"mc", "1000", "Ms", "0.01", NULL});
+    start_model(&sim, "tubes", (const char *const[]){"mc", "1000", "Ms", "0.01", NULL});
     char err[512];
     assert_int_equal(sim_step(&sim, err, sizeof err), SIM_INVALID);
     print_message("mc 1000 kg in Ms 0.01 kg: %s\n", err);
@@ -216,7 +178,7 @@ static void test_watchdog_core_off_its_tube(void **state)
 {
     (void)state;
     Sim sim;
-    start(&sim, "tubes", NULL);
+    start_model(&sim, "tubes", NULL);
     char err[512];
     /* 3 cm beyond the outer wall, between the shell and the liner's working range */
     must(tubes_place_core(&sim, 0.0, -(sim.robot.r + 0.035), 0.0, 0.0, err, sizeof err), "place", err);
@@ -231,7 +193,7 @@ static void test_watchdog_floor_and_finite(void **state)
 {
     (void)state;
     Sim sim;
-    start(&sim, "arm", NULL);
+    start_model(&sim, "arm", NULL);
     char err[512];
     TmSample s = sample(&sim);
     assert_int_equal(watch_judge(&sim, &s, err, sizeof err), 0);
@@ -247,7 +209,7 @@ static void test_watchdog_floor_and_finite(void **state)
     assert_non_null(strstr(err, "fn is no longer finite"));
     sim_free(&sim);
 
-    start(&sim, "analytic", NULL);
+    start_model(&sim, "analytic", NULL);
     sim.q[PL_THETA_DOT] = INFINITY;
     assert_int_equal(sim_step(&sim, err, sizeof err), SIM_INVALID);
     print_message("%s\n", err);
@@ -263,7 +225,7 @@ static void test_watchdog_energy_rising(void **state)
     static const char *const models[] = {"analytic", "arm", "tubes"};
     for (int k = 0; k < 3; k++) {
         Sim sim;
-        start(&sim, models[k], (const char *const[]){"zeta", "0", NULL});
+        start_model(&sim, models[k], (const char *const[]){"zeta", "0", NULL});
         char err[512];
         assert_int_equal(run_for(&sim, 0.1, err, sizeof err), SIM_OK);
         must(sim_set_state(&sim, "theta_dot", 2.0, err, sizeof err), "state", err);
@@ -312,7 +274,7 @@ static void test_budget_without_friction_shrinks_with_dt(void **state)
     double prev = INFINITY;
     for (int k = 0; k < 4; k++) {
         Sim sim;
-        start(&sim, "tubes",
+        start_model(&sim, "tubes",
               (const char *const[]){"zeta", "0", "mu_core", "0", "liner_damping", "0", "dt", dts[k], NULL});
         char err[512];
         must(sim_set_state(&sim, "gamma_dot", 3.0, err, sizeof err), "state", err);
@@ -337,7 +299,7 @@ static void test_budget_closes_in_every_model(void **state)
     static const char *const models[] = {"analytic", "arm", "tubes"};
     for (int k = 0; k < 3; k++) {
         Sim sim;
-        start(&sim, models[k], NULL);
+        start_model(&sim, models[k], NULL);
         sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
         double worst, res = residual(&sim, 10.0, &worst);
         TmSample s = sample(&sim);
@@ -348,7 +310,7 @@ static void test_budget_closes_in_every_model(void **state)
         sim_free(&sim);
     }
     Sim sim;
-    start(&sim, "tubes", (const char *const[]){"p_supply", "8000", "p_suction", "8000", NULL});
+    start_model(&sim, "tubes", (const char *const[]){"p_supply", "8000", "p_suction", "8000", NULL});
     CmdCtx ctx = {.sim = &sim};
     char *argv[2] = {"gait", "circulate"};
     assert_int_equal(cmd_dispatch(&ctx, 2, argv), CMD_OK);
@@ -374,7 +336,7 @@ static void test_liner_friction_is_counted(void **state)
     (void)state;
     for (int k = 0; k < 2; k++) {
         Sim sim;
-        start(&sim, "tubes",
+        start_model(&sim, "tubes",
               (const char *const[]){"zeta", "0", "mu_core", k ? "0" : "0.3", "liner_damping", k ? "0" : "0.3", NULL});
         char err[512];
         must(sim_set_state(&sim, "gamma_dot", 12.0, err, sizeof err), "state", err);
@@ -407,7 +369,7 @@ static void test_settings_in_any_order(void **state)
     for (int k = 0; k < 3; k++) {
         for (int order = 0; order < 2; order++) {
             Sim sim;
-            start(&sim, models[k], NULL);
+            start_model(&sim, models[k], NULL);
             char err[512];
             const char *first = order ? "r" : "R", *second = order ? "R" : "r";
             const char *v1 = order ? "0.26" : "0.3", *v2 = order ? "0.3" : "0.26";
@@ -435,7 +397,7 @@ static void test_settings_in_any_order(void **state)
     }
     /* a tube-model limit (r + rc + clearance + 0.5 mm < R) in the same way */
     Sim sim;
-    start(&sim, "tubes", (const char *const[]){"clearance", "0.004", NULL});
+    start_model(&sim, "tubes", (const char *const[]){"clearance", "0.004", NULL});
     char err[512];
     must(sim_set(&sim, "R", "0.342", err, sizeof err), "R", err);
     assert_true(sim.robot_pending);
