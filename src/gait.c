@@ -55,23 +55,39 @@ const GaitTableRow gait_table22[5] = {
  * the GB (the junction below it opens to its spoke, the core settles at the centre side of the
  * mouth), mode e lets it back to the equilibrium point, and Step 2 starts again. */
 static const GaitState forward_states[] = {
-    {"Step 1: initialize, X = alpha (mode e: core at the EP)", "gates II, ports off: the core hangs at J1", 1, 5,
-     {II, II, II, II}, {PO, PO, PO, PO}, GX_TIME, 0, 0.3, 1, 0, GAIT_NEXT, false, false, false},
-    {"Step 2: move the core to its place (P1)", "suction at P1 draws the core from the EP onto A1", 2, 0,
-     {II, II, II, II}, {PS, PO, PO, PO}, GX_PORT, 0, 0, 2, 4.0, GAIT_RETRY, false, false, true},
-    {"Step 3: MM alpha (mode a): P1 -> P2", "inject P1 behind, suck P2 ahead; J1, J4 closed", 3, 1,
-     {I, II, II, I}, {PI, PS, PO, PO}, GX_PORT, 1, 0, 3, 3.0, GAIT_RETRY, false, true, false},
-    {"Step 3: MM alpha (mode b): P2 -> P3", "inject P2, suck P3; J1, J2 closed", 3, 2,
-     {I, I, II, II}, {PO, PI, PS, PO}, GX_PORT, 2, 0, 4, 3.0, GAIT_RETRY, false, true, false},
-    {"Step 5: X = beta; Step 3: MM beta (mode c): P3 -> P4", "inject P3, suck P4 (the relay); J2, J3 closed",
-     3, 3, {II, I, I, II}, {PO, PO, PI, PS}, GX_PORT, 3, 0, 5, 3.0, GAIT_RETRY, false, true, false},
-    {"Step 3: MM beta (mode c): P4 -> P1", "inject P4, suck P1; J2, J3 closed", 3, 3, {II, I, I, II},
-     {PS, PO, PO, PI}, GX_PORT, 0, 0, 2, 3.0, GAIT_RETRY, true, true, false},
+    {.name = "Step 1: initialize, X = alpha (mode e: core at the EP)",
+     .does = "gates II, ports off: the core hangs at J1",
+     .step = 1, .mode = 5, .gate = {II, II, II, II}, .port = {PO, PO, PO, PO}, .exit = GX_TIME, .val = 0.3,
+     .next = 1, .on_timeout = GAIT_NEXT},
+    {.name = "Step 2: move the core to its place (P1)",
+     .does = "suction at P1 draws the core from the EP onto A1",
+     .step = 2, .gate = {II, II, II, II}, .port = {PS, PO, PO, PO}, .exit = GX_PORT, .arg = 0, .next = 2,
+     .timeout = 4.0, .on_timeout = GAIT_RETRY, .level = true},
+    {.name = "Step 3: MM alpha (mode a): P1 -> P2",
+     .does = "inject P1 behind, suck P2 ahead; J1, J4 closed",
+     .step = 3, .mode = 1, .gate = {I, II, II, I}, .port = {PI, PS, PO, PO}, .exit = GX_PORT, .arg = 1,
+     .next = 3, .timeout = 3.0, .on_timeout = GAIT_RETRY, .coast = true},
+    {.name = "Step 3: MM alpha (mode b): P2 -> P3",
+     .does = "inject P2, suck P3; J1, J2 closed",
+     .step = 3, .mode = 2, .gate = {I, I, II, II}, .port = {PO, PI, PS, PO}, .exit = GX_PORT, .arg = 2,
+     .next = 4, .timeout = 3.0, .on_timeout = GAIT_RETRY, .coast = true},
+    {.name = "Step 5: X = beta; Step 3: MM beta (mode c): P3 -> P4",
+     .does = "inject P3, suck P4 (the relay); J2, J3 closed",
+     .step = 3, .mode = 3, .gate = {II, I, I, II}, .port = {PO, PO, PI, PS}, .exit = GX_PORT, .arg = 3,
+     .next = 5, .timeout = 3.0, .on_timeout = GAIT_RETRY, .coast = true},
+    {.name = "Step 3: MM beta (mode c): P4 -> P1",
+     .does = "inject P4, suck P1; J2, J3 closed",
+     .step = 3, .mode = 3, .gate = {II, I, I, II}, .port = {PS, PO, PO, PI}, .exit = GX_PORT, .arg = 0,
+     .next = 2, .timeout = 3.0, .on_timeout = GAIT_RETRY, .cycle_end = true, .coast = true},
     /* the repeat (thesis 2.2.1, last paragraph): reached by GAIT_RETRY */
-    {"Step 4: GB (mode d): release the core towards the GB", "ports off, gates as mode d: the core falls back", 4,
-     4, {II, II, I, I}, {PO, PO, PO, PO}, GX_TIME, 0, 0.8, 7, 0, GAIT_NEXT, false, false, false},
-    {"Step 6: back to the EP (mode e), then Step 2", "gates II, ports off until the core is at J1", 6, 5,
-     {II, II, II, II}, {PO, PO, PO, PO}, GX_JUNCTION, 0, 0, 1, 3.0, GAIT_NEXT, false, false, true},
+    {.name = "Step 4: GB (mode d): release the core towards the GB",
+     .does = "ports off, gates as mode d: the core falls back",
+     .step = 4, .mode = 4, .gate = {II, II, I, I}, .port = {PO, PO, PO, PO}, .exit = GX_TIME, .val = 0.8,
+     .next = 7, .on_timeout = GAIT_NEXT},
+    {.name = "Step 6: back to the EP (mode e), then Step 2",
+     .does = "gates II, ports off until the core is at J1",
+     .step = 6, .mode = 5, .gate = {II, II, II, II}, .port = {PO, PO, PO, PO}, .exit = GX_JUNCTION, .arg = 0,
+     .next = 1, .timeout = 3.0, .on_timeout = GAIT_NEXT, .level = true},
 };
 
 /* circulate: the "normal method" (Fig 4.19): every gate II, the core pushed round the whole MM
@@ -79,16 +95,26 @@ static const GaitState forward_states[] = {
  * each port ring, so the push follows it all the way round.  From p_supply = p_suction = 8 kPa the
  * core circles the ring over the top in the world frame; below, it hangs ahead (docs/gaits.md). */
 static const GaitState circulate_states[] = {
-    {"Step 2: move the core to its place (P1)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
-     GX_PORT, 0, 0, 1, 4.0, GAIT_RETRY, false, false, true},
-    {"MM ring: P1 -> P2", "inject P1, P4, suck P2, P3; all gates II", 3, 0, {II, II, II, II}, {PI, PS, PS, PI}, GX_PORT,
-     1, 0, 2, 4.0, GAIT_RETRY, false, true, false},
-    {"MM ring: P2 -> P3", "inject P2, P1, suck P3, P4", 3, 0, {II, II, II, II}, {PI, PI, PS, PS}, GX_PORT, 2, 0, 3, 4.0,
-     GAIT_RETRY, false, true, false},
-    {"MM ring: P3 -> P4", "inject P3, P2, suck P4, P1", 3, 0, {II, II, II, II}, {PS, PI, PI, PS}, GX_PORT, 3, 0, 4, 4.0,
-     GAIT_RETRY, false, true, false},
-    {"MM ring: P4 -> P1", "inject P4, P3, suck P1, P2", 3, 0, {II, II, II, II}, {PS, PS, PI, PI}, GX_PORT, 0, 0, 1, 4.0,
-     GAIT_RETRY, true, true, false},
+    {.name = "Step 2: move the core to its place (P1)",
+     .does = "suction at P1",
+     .step = 2, .gate = {II, II, II, II}, .port = {PS, PO, PO, PO}, .exit = GX_PORT, .arg = 0, .next = 1,
+     .timeout = 4.0, .on_timeout = GAIT_RETRY, .level = true},
+    {.name = "MM ring: P1 -> P2",
+     .does = "inject P1, P4, suck P2, P3; all gates II",
+     .step = 3, .gate = {II, II, II, II}, .port = {PI, PS, PS, PI}, .exit = GX_PORT, .arg = 1, .next = 2,
+     .timeout = 4.0, .on_timeout = GAIT_RETRY, .coast = true},
+    {.name = "MM ring: P2 -> P3",
+     .does = "inject P2, P1, suck P3, P4",
+     .step = 3, .gate = {II, II, II, II}, .port = {PI, PI, PS, PS}, .exit = GX_PORT, .arg = 2, .next = 3,
+     .timeout = 4.0, .on_timeout = GAIT_RETRY, .coast = true},
+    {.name = "MM ring: P3 -> P4",
+     .does = "inject P3, P2, suck P4, P1",
+     .step = 3, .gate = {II, II, II, II}, .port = {PS, PI, PI, PS}, .exit = GX_PORT, .arg = 3, .next = 4,
+     .timeout = 4.0, .on_timeout = GAIT_RETRY, .coast = true},
+    {.name = "MM ring: P4 -> P1",
+     .does = "inject P4, P3, suck P1, P2",
+     .step = 3, .gate = {II, II, II, II}, .port = {PS, PS, PI, PI}, .exit = GX_PORT, .arg = 0, .next = 1,
+     .timeout = 4.0, .on_timeout = GAIT_RETRY, .cycle_end = true, .coast = true},
 };
 
 /* forward-timed: the Adams run (ch. 4.2.2): the same gate and port settings as the closed loop's
@@ -105,34 +131,56 @@ static const GaitState circulate_states[] = {
 #define TT_C1 0.618
 #define TT_C2 0.615
 static const GaitState timed_states[] = {
-    {"Step 1: initialize (mode e)", "gates II, ports off", 1, 5, {II, II, II, II}, {PO, PO, PO, PO}, GX_TIME, 0,
-     0.3, 1, 0, GAIT_NEXT, false, false, false},
-    {"Step 2: move the core to its place (timed)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
-     GX_TIME, 0, TT_PLACE, 2, 0, GAIT_NEXT, false, false, false},
-    {"Step 3: mode a, first cycle (timed)", "as mode a", 3, 1, {I, II, II, I}, {PI, PS, PO, PO}, GX_TIME, 0,
-     TT_A0, 3, 0, GAIT_NEXT, false, false, false},
-    {"Step 3: mode b, first cycle (timed)", "as mode b", 3, 2, {I, I, II, II}, {PO, PI, PS, PO}, GX_TIME, 0,
-     TT_B0, 4, 0, GAIT_NEXT, false, false, false},
-    {"Step 3: mode c P3 -> P4, first cycle (timed)", "as mode c", 3, 3, {II, I, I, II}, {PO, PO, PI, PS}, GX_TIME,
-     0, TT_C10, 5, 0, GAIT_NEXT, false, false, false},
-    {"Step 3: mode c P4 -> P1, first cycle (timed)", "as mode c", 3, 3, {II, I, I, II}, {PS, PO, PO, PI}, GX_TIME,
-     0, TT_C20, 6, 0, GAIT_NEXT, true, false, false},
-    {"Step 3: mode a (timed)", "as mode a", 3, 1, {I, II, II, I}, {PI, PS, PO, PO}, GX_TIME, 0, TT_A, 7, 0,
-     GAIT_NEXT, false, false, false},
-    {"Step 3: mode b (timed)", "as mode b", 3, 2, {I, I, II, II}, {PO, PI, PS, PO}, GX_TIME, 0, TT_B, 8, 0,
-     GAIT_NEXT, false, false, false},
-    {"Step 3: mode c P3 -> P4 (timed)", "as mode c", 3, 3, {II, I, I, II}, {PO, PO, PI, PS}, GX_TIME, 0, TT_C1, 9,
-     0, GAIT_NEXT, false, false, false},
-    {"Step 3: mode c P4 -> P1 (timed)", "as mode c", 3, 3, {II, I, I, II}, {PS, PO, PO, PI}, GX_TIME, 0, TT_C2, 6,
-     0, GAIT_NEXT, true, false, false},
+    {.name = "Step 1: initialize (mode e)",
+     .does = "gates II, ports off",
+     .step = 1, .mode = 5, .gate = {II, II, II, II}, .port = {PO, PO, PO, PO}, .exit = GX_TIME, .val = 0.3,
+     .next = 1, .on_timeout = GAIT_NEXT},
+    {.name = "Step 2: move the core to its place (timed)",
+     .does = "suction at P1",
+     .step = 2, .gate = {II, II, II, II}, .port = {PS, PO, PO, PO}, .exit = GX_TIME, .val = TT_PLACE,
+     .next = 2, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode a, first cycle (timed)",
+     .does = "as mode a",
+     .step = 3, .mode = 1, .gate = {I, II, II, I}, .port = {PI, PS, PO, PO}, .exit = GX_TIME, .val = TT_A0,
+     .next = 3, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode b, first cycle (timed)",
+     .does = "as mode b",
+     .step = 3, .mode = 2, .gate = {I, I, II, II}, .port = {PO, PI, PS, PO}, .exit = GX_TIME, .val = TT_B0,
+     .next = 4, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode c P3 -> P4, first cycle (timed)",
+     .does = "as mode c",
+     .step = 3, .mode = 3, .gate = {II, I, I, II}, .port = {PO, PO, PI, PS}, .exit = GX_TIME, .val = TT_C10,
+     .next = 5, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode c P4 -> P1, first cycle (timed)",
+     .does = "as mode c",
+     .step = 3, .mode = 3, .gate = {II, I, I, II}, .port = {PS, PO, PO, PI}, .exit = GX_TIME, .val = TT_C20,
+     .next = 6, .on_timeout = GAIT_NEXT, .cycle_end = true},
+    {.name = "Step 3: mode a (timed)",
+     .does = "as mode a",
+     .step = 3, .mode = 1, .gate = {I, II, II, I}, .port = {PI, PS, PO, PO}, .exit = GX_TIME, .val = TT_A,
+     .next = 7, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode b (timed)",
+     .does = "as mode b",
+     .step = 3, .mode = 2, .gate = {I, I, II, II}, .port = {PO, PI, PS, PO}, .exit = GX_TIME, .val = TT_B,
+     .next = 8, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode c P3 -> P4 (timed)",
+     .does = "as mode c",
+     .step = 3, .mode = 3, .gate = {II, I, I, II}, .port = {PO, PO, PI, PS}, .exit = GX_TIME, .val = TT_C1,
+     .next = 9, .on_timeout = GAIT_NEXT},
+    {.name = "Step 3: mode c P4 -> P1 (timed)",
+     .does = "as mode c",
+     .step = 3, .mode = 3, .gate = {II, I, I, II}, .port = {PS, PO, PO, PI}, .exit = GX_TIME, .val = TT_C2,
+     .next = 6, .on_timeout = GAIT_NEXT, .cycle_end = true},
 };
 
 /* stop: ports off, gates II: the core swings back to its equilibrium point and the viscous
  * friction (zeta) and rolling resistance bring the ball to rest; the pressures fall with t_rise,
  * so nothing is switched hard. */
 static const GaitState stop_states[] = {
-    {"stop: release (ports off, gates II)", "the pressures fall with t_rise; the core swings to the EP", 0, 5,
-     {II, II, II, II}, {PO, PO, PO, PO}, GX_REST, 0, 0.02, GAIT_DONE, 30.0, GAIT_DONE, false, false, false},
+    {.name = "stop: release (ports off, gates II)",
+     .does = "the pressures fall with t_rise; the core swings to the EP",
+     .mode = 5, .gate = {II, II, II, II}, .port = {PO, PO, PO, PO}, .exit = GX_REST, .val = 0.02,
+     .next = GAIT_DONE, .timeout = 30.0, .on_timeout = GAIT_DONE},
 };
 
 /* jump (ch. 2.2.5): "moving cores in momentum maker paths for increasing the speed of them and then
@@ -149,30 +197,54 @@ static const GaitState stop_states[] = {
                            /* steps, this one threw highest (docs/gaits.md) */
 #define JUMP_THROW 6       /* index of the first throw state (one per junction) */
 static const GaitState jump_states[] = {
-    {"Step 1: initialize (mode e: core at the EP)", "gates II, ports off", 1, 5, {II, II, II, II},
-     {PO, PO, PO, PO}, GX_TIME, 0, 0.3, 1, 0, GAIT_NEXT, false, false, false},
-    {"Step 2: move the core to its place (P1)", "suction at P1", 2, 0, {II, II, II, II}, {PS, PO, PO, PO},
-     GX_PORT, 0, 0, 2, 4.0, GAIT_DONE, false, false, true},
-    {"spin-up in the MM: P1 -> P2", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
-     {II, II, II, II}, {PI, PS, PS, PI}, GX_PORT, 1, 0, 3, 4.0, GAIT_DONE, false, true, false},
-    {"spin-up in the MM: P2 -> P3", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
-     {II, II, II, II}, {PI, PI, PS, PS}, GX_PORT, 2, 0, 4, 4.0, GAIT_DONE, false, true, false},
-    {"spin-up in the MM: P3 -> P4", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
-     {II, II, II, II}, {PS, PI, PI, PS}, GX_PORT, 3, 0, 5, 4.0, GAIT_DONE, false, true, false},
-    {"spin-up in the MM: P4 -> P1", "all gates II, the two ports behind the core inject, the two ahead suck", 3, 0,
-     {II, II, II, II}, {PS, PS, PI, PI}, GX_PORT, 0, 0, 2, 4.0, GAIT_DONE, true, true, false},
-    {"throw: G1 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
-     {I, II, II, II}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
-    {"throw: G2 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
-     {II, I, II, II}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
-    {"throw: G3 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
-     {II, II, I, II}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
-    {"throw: G4 closed (I)", "the core runs into the closed gate's splitter moving upwards", 0, 0,
-     {II, II, II, I}, {KP, KP, KP, KP}, GX_AIRBORNE, 0, 0, 10, 0.6, 11, false, false, false},
-    {"flight", "ports off, gates kept; the IMU's dead reckoning follows the rise", 0, 0, {K, K, K, K}, {PO, PO, PO, PO}, GX_LANDED, 0, 0, 11, 2.0,
-     11, false, false, false},
-    {"landing: release (ports off, gates II)", "then stop", 0, 5, {II, II, II, II}, {PO, PO, PO, PO}, GX_REST, 0,
-     0.02, GAIT_DONE, 20.0, GAIT_DONE, false, false, false},
+    {.name = "Step 1: initialize (mode e: core at the EP)",
+     .does = "gates II, ports off",
+     .step = 1, .mode = 5, .gate = {II, II, II, II}, .port = {PO, PO, PO, PO}, .exit = GX_TIME, .val = 0.3,
+     .next = 1, .on_timeout = GAIT_NEXT},
+    {.name = "Step 2: move the core to its place (P1)",
+     .does = "suction at P1",
+     .step = 2, .gate = {II, II, II, II}, .port = {PS, PO, PO, PO}, .exit = GX_PORT, .arg = 0, .next = 2,
+     .timeout = 4.0, .on_timeout = GAIT_DONE, .level = true},
+    {.name = "spin-up in the MM: P1 -> P2",
+     .does = "all gates II, the two ports behind the core inject, the two ahead suck",
+     .step = 3, .gate = {II, II, II, II}, .port = {PI, PS, PS, PI}, .exit = GX_PORT, .arg = 1, .next = 3,
+     .timeout = 4.0, .on_timeout = GAIT_DONE, .coast = true},
+    {.name = "spin-up in the MM: P2 -> P3",
+     .does = "all gates II, the two ports behind the core inject, the two ahead suck",
+     .step = 3, .gate = {II, II, II, II}, .port = {PI, PI, PS, PS}, .exit = GX_PORT, .arg = 2, .next = 4,
+     .timeout = 4.0, .on_timeout = GAIT_DONE, .coast = true},
+    {.name = "spin-up in the MM: P3 -> P4",
+     .does = "all gates II, the two ports behind the core inject, the two ahead suck",
+     .step = 3, .gate = {II, II, II, II}, .port = {PS, PI, PI, PS}, .exit = GX_PORT, .arg = 3, .next = 5,
+     .timeout = 4.0, .on_timeout = GAIT_DONE, .coast = true},
+    {.name = "spin-up in the MM: P4 -> P1",
+     .does = "all gates II, the two ports behind the core inject, the two ahead suck",
+     .step = 3, .gate = {II, II, II, II}, .port = {PS, PS, PI, PI}, .exit = GX_PORT, .arg = 0, .next = 2,
+     .timeout = 4.0, .on_timeout = GAIT_DONE, .cycle_end = true, .coast = true},
+    {.name = "throw: G1 closed (I)",
+     .does = "the core runs into the closed gate's splitter moving upwards",
+     .gate = {I, II, II, II}, .port = {KP, KP, KP, KP}, .exit = GX_AIRBORNE, .next = 10, .timeout = 0.6,
+     .on_timeout = 11},
+    {.name = "throw: G2 closed (I)",
+     .does = "the core runs into the closed gate's splitter moving upwards",
+     .gate = {II, I, II, II}, .port = {KP, KP, KP, KP}, .exit = GX_AIRBORNE, .next = 10, .timeout = 0.6,
+     .on_timeout = 11},
+    {.name = "throw: G3 closed (I)",
+     .does = "the core runs into the closed gate's splitter moving upwards",
+     .gate = {II, II, I, II}, .port = {KP, KP, KP, KP}, .exit = GX_AIRBORNE, .next = 10, .timeout = 0.6,
+     .on_timeout = 11},
+    {.name = "throw: G4 closed (I)",
+     .does = "the core runs into the closed gate's splitter moving upwards",
+     .gate = {II, II, II, I}, .port = {KP, KP, KP, KP}, .exit = GX_AIRBORNE, .next = 10, .timeout = 0.6,
+     .on_timeout = 11},
+    {.name = "flight",
+     .does = "ports off, gates kept; the IMU's dead reckoning follows the rise",
+     .gate = {K, K, K, K}, .port = {PO, PO, PO, PO}, .exit = GX_LANDED, .next = 11, .timeout = 2.0,
+     .on_timeout = 11},
+    {.name = "landing: release (ports off, gates II)",
+     .does = "then stop",
+     .mode = 5, .gate = {II, II, II, II}, .port = {PO, PO, PO, PO}, .exit = GX_REST, .val = 0.02,
+     .next = GAIT_DONE, .timeout = 20.0, .on_timeout = GAIT_DONE},
 };
 
 #define NS(a) ((int)(sizeof(a) / sizeof((a)[0])))
@@ -196,40 +268,44 @@ static const char forward_algo[] =
     "sending the core through J4 - C - J1 costs more than it gives (docs/gaits.md).";
 
 const GaitDef gait_defs[] = {
-    {"forward", "forward, closed loop on the circular sensors (Table 2.2)", forward_algo, forward_states,
-     NS(forward_states), 6, 3, false, true, true},
-    {"reverse", "reverse, closed loop: forward mirrored (G2<->G4, P1<->P4, P2<->P3)", forward_algo,
-     forward_states, NS(forward_states), 6, 3, true, true, true},
-    {"forward-timed", "forward, open loop: the modes at fixed times (the Adams run, eqs 4.3/4.4)",
-     "The Adams run of ch. 4.2.2: no sensing; the gate functions are timed Adams STEP sums.\n"
-     "Here each mode of the closed-loop cycle lasts a fixed time, measured on the default robot\n"
-     "(the first cycle longer: spin-up).  Gate Gi's function is the STEP sum over the switch times,\n"
-     "  G(t) = f0 + sum_k STEP(t, t_k, 0, t_k + 1 ms, f_k - f_(k-1)).",
-     timed_states, NS(timed_states), 0, 0, false, false, true},
-    {"circulate", "the normal method: all gates II, the core pushed round the whole MM ring",
-     "The thesis's normal method (Fig 4.19), as air on this network: every gate II (the MM ring runs\n"
-     "through every junction, the GB spokes are closed), the two ports behind the core inject and the\n"
-     "two ahead suck, switched as the core passes each port's ring, so the push follows the core all\n"
-     "the way round and it circles the ring, over the top in the world frame, as the Adams run's\n"
-     "pendulum drove it.  That needs p_supply = p_suction >= 8 kPa; below, the core hangs at a\n"
-     "steady place ahead of the contact point.  `push P` sets the level (docs/gaits.md).",
-     circulate_states, NS(circulate_states), 0, 3, false, true, false},
-    {"jump", "jump (ch. 2.2.5): the core sped up in the MM, then thrown against a closed gate",
-     "Thesis ch. 2.2.5: the cores go through the MM to gain speed, then meet closed gates; the\n"
-     "momentum they give the shell throws it into the air.  Here: Step 1, Step 2, then the spin-up:\n"
-     "gates II and all four ports pushing (two behind inject, two ahead suck) so the core circles the\n"
-     "ring for 4 s; then, when the junction ahead of the core stands 0 to 0.5 rad below the\n"
-     "horizontal on the side the core climbs (gravity sensor), its gate closes (I) and the core runs\n"
-     "into the splitter moving upwards.  The height is the IMU's dead reckoning (the vertical specific\n"
-     "force less g, integrated twice).  It lifts the shell from p_supply = p_suction = 7 kPa (4.8 mm\n"
-     "at 10 kPa; docs/gaits.md).",
-     jump_states, NS(jump_states), 0, 0, false, true, false},
-    {"stop", "bring the ball to rest and the core to its equilibrium point",
-     "Ports off and every gate II: the pressures fall with their time constant t_rise (no jolt), the\n"
-     "core swings back to the equilibrium point J1 and friction brings the ball to rest; the gait ends\n"
-     "when the IMU reads |rate| < 0.02 rad/s for 0.3 s.",
-     stop_states, NS(stop_states), 0, 0, false, true, false},
-    {NULL, NULL, NULL, NULL, 0, 0, 0, false, false, false},
+    {.name = "forward", .help = "forward, closed loop on the circular sensors (Table 2.2)",
+     .algorithm = forward_algo, .states = forward_states, .nstates = NS(forward_states), .retry_state = 6,
+     .max_retries = 3, .closed_loop = true, .shows_table = true},
+    {.name = "reverse", .help = "reverse, closed loop: forward mirrored (G2<->G4, P1<->P4, P2<->P3)",
+     .algorithm = forward_algo, .states = forward_states, .nstates = NS(forward_states), .retry_state = 6,
+     .max_retries = 3, .mirror = true, .closed_loop = true, .shows_table = true},
+    {.name = "forward-timed",
+     .help = "forward, open loop: the modes at fixed times (the Adams run, eqs 4.3/4.4)",
+     .algorithm = "The Adams run of ch. 4.2.2: no sensing; the gate functions are timed Adams STEP sums.\n"
+         "Here each mode of the closed-loop cycle lasts a fixed time, measured on the default robot\n"
+         "(the first cycle longer: spin-up).  Gate Gi's function is the STEP sum over the switch times,\n"
+         "  G(t) = f0 + sum_k STEP(t, t_k, 0, t_k + 1 ms, f_k - f_(k-1)).",
+     .states = timed_states, .nstates = NS(timed_states), .shows_table = true},
+    {.name = "circulate", .help = "the normal method: all gates II, the core pushed round the whole MM ring",
+     .algorithm = "The thesis's normal method (Fig 4.19), as air on this network: every gate II (the MM ring runs\n"
+         "through every junction, the GB spokes are closed), the two ports behind the core inject and the\n"
+         "two ahead suck, switched as the core passes each port's ring, so the push follows the core all\n"
+         "the way round and it circles the ring, over the top in the world frame, as the Adams run's\n"
+         "pendulum drove it.  That needs p_supply = p_suction >= 8 kPa; below, the core hangs at a\n"
+         "steady place ahead of the contact point.  `push P` sets the level (docs/gaits.md).",
+     .states = circulate_states, .nstates = NS(circulate_states), .max_retries = 3, .closed_loop = true},
+    {.name = "jump",
+     .help = "jump (ch. 2.2.5): the core sped up in the MM, then thrown against a closed gate",
+     .algorithm = "Thesis ch. 2.2.5: the cores go through the MM to gain speed, then meet closed gates; the\n"
+         "momentum they give the shell throws it into the air.  Here: Step 1, Step 2, then the spin-up:\n"
+         "gates II and all four ports pushing (two behind inject, two ahead suck) so the core circles the\n"
+         "ring for 4 s; then, when the junction ahead of the core stands 0 to 0.5 rad below the\n"
+         "horizontal on the side the core climbs (gravity sensor), its gate closes (I) and the core runs\n"
+         "into the splitter moving upwards.  The height is the IMU's dead reckoning (the vertical specific\n"
+         "force less g, integrated twice).  It lifts the shell from p_supply = p_suction = 7 kPa (4.8 mm\n"
+         "at 10 kPa; docs/gaits.md).",
+     .states = jump_states, .nstates = NS(jump_states), .closed_loop = true},
+    {.name = "stop", .help = "bring the ball to rest and the core to its equilibrium point",
+     .algorithm = "Ports off and every gate II: the pressures fall with their time constant t_rise (no jolt), the\n"
+         "core swings back to the equilibrium point J1 and friction brings the ball to rest; the gait ends\n"
+         "when the IMU reads |rate| < 0.02 rad/s for 0.3 s.",
+     .states = stop_states, .nstates = NS(stop_states), .closed_loop = true},
+    {.name = NULL}, /* the end */
 };
 
 int gait_count(void)
