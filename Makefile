@@ -72,6 +72,7 @@ check: $(BIN) $(TESTS)
 	@tests/run_unit.sh $(BUILD) $(TESTS)
 	@tests/run_macros.sh $(BIN)
 	@tests/sweep_check.sh $(BIN)
+	@tests/reset_check.sh $(BIN)
 	@tests/files.sh $(BIN)
 	@if [ -x tests/e2e.sh ]; then tests/e2e.sh $(BIN); fi
 

@@ -84,7 +84,7 @@ static double sim_loop(long n, OdeMethod integ, bool turning, double *sink)
 {
     Sim sim;
     char err[256];
-    if (sim_init(&sim, err, sizeof err) != 0)
+    if (sim_init(&sim, err, sizeof err) != 0 || sim_set_model(&sim, "analytic", err, sizeof err) != 0)
         exit(1);
     sim.cfg.integrator = integ;
     sim.cfg.turning = turning;

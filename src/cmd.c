@@ -1219,13 +1219,17 @@ static CmdStatus do_reset(CmdCtx *ctx, int argc, char **argv)
     if (argc == 2) {
         if (strcmp(argv[1], "all") != 0)
             return cmd_fail(ctx, "usage: reset [all]");
+        /* the state first: the model switch below carries it over (a diverged NaN state would
+         * not place the tube model's bodies) */
+        if (sim_reset(sim, ctx->err, sizeof ctx->err) != 0)
+            return CMD_BAD_INPUT;
         /* the session's start: the defaults, then --config and --set */
         Robot robot = ctx->has_base ? ctx->base_robot : robot_default();
         if (sim_set_robot(sim, &robot, ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
         SimConfig cfg = ctx->has_base ? ctx->base_cfg : sim_config_default();
         sim_apply_config(sim, &cfg);
-        if (sim_set_model(sim, "analytic", ctx->err, sizeof ctx->err) != 0)
+        if (sim_set_model(sim, SIM_DEFAULT_MODEL, ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
         shadow_set(sim, SHADOW_OFF, SHADOW_FEED_AUTO, ctx->err, sizeof ctx->err);
     }
@@ -1477,7 +1481,12 @@ const Command cmd_table[] = {
     {"stats", "[start|stop|COLUMN...]", 0, -1, "statistics window for mean()/std()...; print it", NULL,
      do_stats, 0},
     {"columns", "", 0, 0, "list the telemetry columns and their units", NULL, do_columns, 0},
-    {"reset", "[all]", 0, 1, "zero the state and time (all: also robot, settings, model)", NULL, do_reset, CMD_F_STATE},
+    {"reset", "[all]", 0, 1, "back to the start: state, time, scene, turner core, gaits, drive (all: also robot, settings, model)",
+     "  reset       the planar state, t = 0, the model's scene rebuilt, the turner core parked, no gait,\n"
+     "              no drive, the statistics window closed; parameters, settings and model stay\n"
+     "  reset all   also the robot and settings of the session's start (--config, --set) and the\n"
+     "              default model, " SIM_DEFAULT_MODEL " with the 3D turning model on",
+     do_reset, CMD_F_STATE},
     {"turner", "[hold [mm|gb] [POS] | free [mm|gb] [catch POS] | push F [mm|gb] [catch POS]]", 0, 5,
      "hold, free or push the turner core (3D turning model); no argument: show it",
      "  paths: gb, the gravity breaker along the axle (coordinate y, m, + left); mm, the ellipse\n"

@@ -33,6 +33,14 @@ static void gaits_fill(const Sim *sim, const void *user, TmSample *s)
     s->v[TM_TGAIT_STEP] = ts.name ? ts.step_index + 1 : 0;
 }
 
+static void gaits_reset(Sim *sim, void *user)
+{
+    (void)sim;
+    Gaits *g = user;
+    gait_reset(g->fwd);
+    gait_turn_reset(g->turn);
+}
+
 static void gaits_free(void *user)
 {
     Gaits *g = user;
@@ -60,7 +68,8 @@ static Gaits *gaits_attach(Sim *sim)
         gaits_free(g);
         return NULL;
     }
-    SimControl c = {.before_step = gaits_before_step, .fill = gaits_fill, .free = gaits_free, .user = g};
+    SimControl c = {
+        .before_step = gaits_before_step, .fill = gaits_fill, .reset = gaits_reset, .free = gaits_free, .user = g};
     sim_set_control(sim, &c);
     return g;
 }

@@ -456,7 +456,7 @@ int sim_init(Sim *sim, char *err, size_t errsz)
     memset(sim, 0, sizeof *sim);
     sim->robot = sim->robot_scene = robot_default();
     sim->cfg = sim_config_default();
-    sim->model = &model_analytic;
+    sim->model = sim_model_find(SIM_DEFAULT_MODEL);
     turn_init(&sim->turn, &sim->robot);
     sim->turn_in = turn_inputs_default();
     if (tm_ring_init(&sim->ring, RING_CAPACITY) != 0) {
@@ -492,8 +492,11 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     tm_ring_clear(&sim->ring);
     tm_stats_reset(&sim->stats);
     sim->stats_on = false;
+    sim->turn_in = turn_inputs_default(); /* the turner core parked at the centre, as at the start */
     turning_reset(sim);
     warn_reset(&sim->warn);
+    if (sim->control.reset) /* the gaits: none runs, their IMU heading 0 */
+        sim->control.reset(sim, sim->control.user);
     if (sim->model->destroy) {
         /* built from the last consistent robot while a `set` waits for its partner */
         Robot keep = sim->robot;

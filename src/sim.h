@@ -136,11 +136,18 @@ struct Sim {
 /// SIM_INVALID: the model's state left what it can represent (watch.h); the message says what.
 typedef enum { SIM_OK = 0, SIM_ERROR = -1, SIM_INTERRUPTED = -2, SIM_INVALID = -3 } SimStatus;
 
-/// Initializes with the default robot and the analytic model.  Returns 0 or -1.
+/// The model a session starts in (the dashboard and headless alike) and `reset all` returns to:
+/// the Box2D tube network, with the 3D turning model on (SimConfig.turning).
+#define SIM_DEFAULT_MODEL "tubes"
+
+/// Initializes with the default robot, settings and model (SIM_DEFAULT_MODEL).  Returns 0 or -1.
 int sim_init(Sim *sim, char *err, size_t errsz);
 void sim_free(Sim *sim);
 
-/// Zero state, t = 0, no drive; keeps robot, settings and model.  Closes nothing.
+/// Every part of the simulated state back to the start: planar state, t = 0, the model's scene
+/// rebuilt (Box2D bodies, gates, ports, sensors), the turner core parked and its model at rest,
+/// no drive, the controller reset (no gait runs), statistics window closed, warnings re-armed.
+/// Keeps robot, settings and model.  Closes nothing (a log stays open).
 int sim_reset(Sim *sim, char *err, size_t errsz);
 
 /// Switches model, carrying the planar state over.  On error nothing changes.

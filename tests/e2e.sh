@@ -254,6 +254,24 @@ dashboard: $got"; fi
 done
 typeline 'pause off'
 
+# play as shipped, whatever ran before (issue 13): the arm model and a heavier core, then
+# fig4_4.rr (once it ran in that model), then fig4_18.rr right after it (once it kept zeta 0):
+# each file starts with `reset all` and names its model, so each ends as --headless FILE
+tm send-keys -t "$S" 2
+typeline 'set mc 1.5'
+for name in fig4_4 fig4_18; do
+    [ -r "scripts/$name.rr" ] || continue
+    play="$T/asis_$name.rr"
+    { echo "speed 64"; cat "scripts/$name.rr"; echo
+      echo "echo FINAL asis_$name {theta} {theta_dot} {gamma} {gamma_dot} {t} {zeta} {mc}"; echo "pause on"; echo "speed 1"; } > "$play"
+    typeline "messages clear"
+    typeline "play $play"
+    if wait_for "$S" "play .*asis_$name.rr: done" 40; then
+        replay_check "asis_$name" "$play" "play scripts/$name.rr after other work: the same final state as --headless"
+    else fail "play scripts/$name.rr after other work: did not finish" "$(screen "$S")"; fi
+    typeline 'pause off'
+done
+
 # record: typed and keyed commands replay headless to the same state
 rec="$T/rec.rr"
 typeline "record $rec"

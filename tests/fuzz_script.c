@@ -23,7 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_sandbox_reset();
     Sim sim;
     char err[256];
-    if (sim_init(&sim, err, sizeof err) == 0) {
+    if (sim_init(&sim, err, sizeof err) == 0 && sim_set_model(&sim, "analytic", err, sizeof err) == 0) {
         CmdCtx ctx = {.sim = &sim, .print = discard, .sandbox = true, .max_run_s = 2.0};
         Interp in;
         interp_init(&in, &ctx);

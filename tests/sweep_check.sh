@@ -1,6 +1,7 @@
 #!/bin/sh
 # scripts/sweep.sh: the grid in order, --set reaching the macro through its `reset all`, one row
-# per point whatever the job count, failed runs counted, bad axes refused.
+# per point whatever the job count, failed runs counted, bad axes refused.  (R from 0.36 m: the
+# default model, tubes, needs the tube to fit in the shell at the session's start.)
 #   tests/sweep_check.sh BIN
 set -u
 bin=$1
@@ -22,12 +23,12 @@ EOT
 # the analytic model's own answer at each point, one run at a time, in grid order
 want="$scratch/want.csv"
 echo "mc,R,theta,peak,mc_seen,Ms_seen,status" > "$want"
-for mc in 0.5 1 1.5; do for R in 0.34 0.36; do
+for mc in 0.5 1 1.5; do for R in 0.36 0.38; do
     out=$("$bin" --set mc=$mc --set R=$R --headless "$scratch/m.rr" 2>/dev/null); rc=$?
     echo "$mc,$R,$(printf '%s\n' "$out" | sed -n 's/^result //p' | sed 's/[A-Za-z_]*=//g; s/ /,/g'),$rc" >> "$want"
 done; done
 for j in 1 2 3; do
-    scripts/sweep.sh -j $j -b "$bin" -o "$scratch/t$j.csv" "$scratch/m.rr" mc=0.5:1.5:0.5 R=0.34,0.36 2>"$scratch/err$j"
+    scripts/sweep.sh -j $j -b "$bin" -o "$scratch/t$j.csv" "$scratch/m.rr" mc=0.5:1.5:0.5 R=0.36,0.38 2>"$scratch/err$j"
     rc=$?
     [ $rc = 1 ] || bad "-j $j: exit $rc, wanted 1 (the mc 1.5 runs fail their expect)"
     cmp -s "$want" "$scratch/t$j.csv" || { bad "-j $j: the table differs from the runs one by one"; diff "$want" "$scratch/t$j.csv"; }

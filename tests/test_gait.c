@@ -266,6 +266,7 @@ static void test_bad_gait_commands_change_nothing(void **state)
     Sim sim;
     char err[256];
     must(sim_init(&sim, err, sizeof err), "sim_init", err);
+    must(sim_set_model(&sim, "analytic", err, sizeof err), "model analytic", err);
     GaitOptions opt = {0};
     assert_int_equal(gaits_start(&sim, "forward", &opt, err, sizeof err), -1); /* analytic model */
     assert_non_null(strstr(err, "model tubes"));

@@ -347,6 +347,7 @@ static void test_sim_determinism_and_pulse(void **state)
     for (int k = 0; k < 2; k++) {
         Sim sim;
         assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
         sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
         assert_int_equal(sim_run(&sim, 20.0, err, sizeof err), SIM_OK);
         assert_true(fabs(sim.t - 20.0) < 1e-12);

@@ -42,6 +42,7 @@ static Harness *harness_new(void)
     Harness *h = calloc(1, sizeof *h);
     char err[256];
     assert_int_equal(sim_init(&h->sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&h->sim, "analytic", err, sizeof err), 0); /* the macros below assume it */
     h->ctx = (CmdCtx){.sim = &h->sim, .print = capture, .print_user = h, .max_run_s = 1e5};
     interp_init(&h->in, &h->ctx);
     return h;
@@ -505,6 +506,23 @@ static void test_log_columns_command(void **state)
     harness_free(h);
 }
 
+/* `reset all` from a diverged state (NaN): the default model's scene must build, so the state is
+ * zeroed before the model switch carries it over (the dashboard showed "tube model: cannot place
+ * the bodies" and stayed in the analytic model). */
+static void test_reset_all_from_a_diverged_state(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    h->sim.q[PL_THETA] = NAN;
+    h->sim.q[PL_THETA_DOT] = INFINITY;
+    assert_int_equal(run(h, "reset all\n"), 0);
+    assert_string_equal(h->sim.model->name, SIM_DEFAULT_MODEL);
+    for (int i = 0; i < PL_N; i++)
+        assert_true(h->sim.q[i] == 0.0);
+    assert_true(h->sim.t == 0.0);
+    harness_free(h);
+}
+
 static void test_model_switch_refused(void **state)
 {
     (void)state;
@@ -840,6 +858,7 @@ int main(void)
         cmocka_unit_test(test_log_csv),
         cmocka_unit_test(test_log_columns_command),
         cmocka_unit_test(test_model_switch_refused),
+        cmocka_unit_test(test_reset_all_from_a_diverged_state),
         cmocka_unit_test(test_long_expressions_whole),
         cmocka_unit_test(test_echo_checked_before_run),
         cmocka_unit_test(test_nul_and_bom),

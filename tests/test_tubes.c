@@ -588,8 +588,7 @@ static void test_torque_drive_matches_analytic(void **state)
         char err[256];
         must(sim_init(&sim, err, sizeof err), "sim_init", err);
         must(sim_set(&sim, "zeta", "0", err, sizeof err), "set zeta", err);
-        if (k == 1)
-            must(sim_set_model(&sim, "tubes", err, sizeof err), "model tubes", err);
+        must(sim_set_model(&sim, k == 1 ? "tubes" : "analytic", err, sizeof err), "model", err);
         sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
         run(&sim, 1.0);
         double sum = 0;

@@ -746,6 +746,7 @@ static void test_sim_hook(void **state)
     Sim sim;
     char err[256];
     assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
     static const char *const cols[] = {"X", "Y", "heading", "lean", "yaw_rate", "ht_s", "ht_x", "ht_y", "ht_z", "omega_3d"};
     for (size_t i = 0; i < sizeof cols / sizeof cols[0]; i++)
         assert_true(telemetry_find(cols[i]) >= 0);
@@ -788,10 +789,12 @@ static void test_sim_hook(void **state)
     char line[128];
     assert_int_equal(sim_turner_command(&sim, line, sizeof line), 1);
     assert_string_equal(line, "turner hold gb -0.317");
-    /* reset keeps the turner core's mode */
+    /* reset parks the turner core again (issue 13: it stayed at the axle end and the ball rolled
+     * sideways with no gait asked for) */
     assert_int_equal(sim_reset(&sim, err, sizeof err), 0);
     sim_sample(&sim, &s);
-    assert_true(fabs(s.v[TM_HT_Y] + sim.robot.ht_a) < 1e-12 && s.v[TM_XF] == 0.0);
+    assert_true(s.v[TM_HT_Y] == 0.0 && s.v[TM_HT_S] == 0.0 && s.v[TM_XF] == 0.0);
+    assert_int_equal(sim_turner_command(&sim, line, sizeof line), 0);
     /* off: the floor path is the planar straight line */
     assert_int_equal(sim_set(&sim, "turning", "off", err, sizeof err), 0);
     assert_int_equal(sim_set_state(&sim, "theta_dot", 2.0, err, sizeof err), 0);
@@ -874,6 +877,7 @@ static void test_driven_turn_radius(void **state)
     for (int coulomb = 1; coulomb >= 0; coulomb--) {
         Sim sim;
         assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
         if (!coulomb)
             assert_int_equal(sim_set(&sim, "mu_drill", "0", err, sizeof err), 0);
         sim.drive = (Drive){.kind = DRIVE_CONST, .value = tau};

@@ -59,7 +59,7 @@ static void write_setup(const Sim *sim, FILE *fp)
         sim_setting_format(&sim->cfg, s, now_v, sizeof now_v);
         fprintf(fp, "set %s %s\n", s->name, now_v);
     }
-    if (strcmp(sim->model->name, "analytic") != 0)
+    if (strcmp(sim->model->name, SIM_DEFAULT_MODEL) != 0)
         fprintf(fp, "model %s\n", sim->model->name);
 }
 
