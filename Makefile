@@ -27,7 +27,7 @@ TESTS    := $(TEST_C:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/librr.a
 BIN      := $(BUILD)/rollroller
 
-.PHONY: all deps run test check unit macros e2e sanitize fuzz fuzz-short bench figures clean help
+.PHONY: cycles all deps run test check unit macros e2e sanitize fuzz fuzz-short bench figures clean help
 .DEFAULT_GOAL := all
 
 all: $(BIN)
@@ -115,6 +115,11 @@ fuzz: deps $(FUZZ_BINS)
 	    $(FUZZ_CORPUS_INI) $(abspath $(wildcard tests/fuzz/ini/seeds tests/fuzz/ini/regress))
 
 # In `make test`: 10 s each from the seeds alone (a grown corpus would take its own time to replay).
+# The module include graph of src/ and ui/ (issue 14); not in `check` until src/'s last cycles
+# are gone (docs/architecture.md, "Include cycles").
+cycles:
+	@tests/include_cycles.sh src ui
+
 fuzz-short:
 	@rm -rf $(FUZZ_ABS)/short
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10 FUZZ_CORPUS=$(FUZZ_ABS)/short/corpus \
