@@ -12,7 +12,7 @@ CXXFLAGS += -std=c++17 $(OPT) -g -Wall -Wextra -Wpedantic -fno-exceptions -MMD -
             $(shell pkg-config --cflags box2d fmt 2>/dev/null)
 CPPFLAGS += -Isrc
 LDLIBS_CORE := $(shell pkg-config --libs box2d 2>/dev/null || echo -lbox2d) \
-               $(shell pkg-config --libs fmt 2>/dev/null || echo -lfmt) -linih -lstdc++ -lm
+               $(shell pkg-config --libs fmt 2>/dev/null || echo -lfmt) -lstdc++ -lm
 LDLIBS_UI   := $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw) -lreadline
 LDLIBS_TEST := -lcmocka
 

@@ -2,7 +2,7 @@
 # Installs the Debian packages rollroller needs, and only those that are missing.
 # Prints nothing when everything is present.  Run as root, or with sudo available.
 set -e
-PKGS="build-essential pkg-config libbox2d-dev libncurses-dev libreadline-dev libinih-dev
+PKGS="build-essential pkg-config libbox2d-dev libncurses-dev libreadline-dev
       libcmocka-dev libfmt-dev gnuplot-nox tmux clang libclang-rt-14-dev"
 missing=""
 for p in $PKGS; do

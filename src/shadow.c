@@ -64,7 +64,7 @@ static int ref_build(Shadow *sh, const Sim *sim, ShadowKind kind, ShadowFeed fee
         return -1;
     }
     const ModelOps *m = sim_model_find(kind == SHADOW_ARM ? "arm" : "analytic");
-    if (!m || !m->init) {
+    if (!m) {
         snprintf(err, errsz, "shadow: the %s model is not in this build", shadow_kind_name(kind));
         return -1;
     }
