@@ -22,3 +22,17 @@ if wait_for "$S" 'numbers' 10; then
 else fail "shadow: the dashboard did not open" "$(screen "$S")"; fi
 tm kill-session -t "$S" 2>/dev/null
 S=$S_main
+
+# A play whose statement budget (64 between looks at the clock) runs out right after `pause on`
+# still ends: the yield needs no clock (it stalled until p before: e2e plays of fig4_19 and fig4_20
+# hung when their count fell there)
+S_main=$S; S=yieldpause
+start "$S" 100 30
+if wait_for "$S" 'numbers' 10; then
+    { for i in $(seq 1 62); do echo "set zeta 0.8"; done; echo "pause on"; echo "echo AFTER PAUSE"; } > "$T/yield62.rr"
+    typeline "play $T/yield62.rr"
+    if wait_for "$S" 'AFTER PAUSE' 3 && wait_for "$S" 'yield62.rr: done' 2; then pass "play: a statement yield right after pause on goes on"
+    else fail "play: a statement yield right after pause on goes on" "$(screen "$S")"; fi
+else fail "play yield: the dashboard did not open" "$(screen "$S")"; fi
+tm kill-session -t "$S" 2>/dev/null
+S=$S_main

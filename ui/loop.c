@@ -261,7 +261,10 @@ static void physics(Ui *ui, PhysClock *pc)
     while (guard++ < 10000) {
         bool forced = ui->step_req > 0;
         double budget = forced ? dt : ui->owed_s;
-        if (!forced && budget < dt * (1.0 - 1e-9))
+        /* a playing macro's yield (UI_YIELD_STATEMENTS) is an advance of no whole step: it needs
+         * no clock, so it goes on while paused too (else a play could stall after `pause on`) */
+        bool yield = interp_busy(&ui->in) && ui->in.adv_pending && ui->in.adv_left < dt * (1.0 - 1e-6);
+        if (!forced && !yield && budget < dt * (1.0 - 1e-9))
             break;
         if (mono_s() - t0 > PHYSICS_BUDGET_S)
             break;
