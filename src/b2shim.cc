@@ -1160,6 +1160,53 @@ b2sRevoluteDef b2s_revolute_default_def(void)
     return d;
 }
 
+/* The checks every joint's two bodies pass: live handles, one world, two bodies. */
+static bool joint_bodies(b2sBody ha, b2sBody hb, BodyCtx *a, BodyCtx *b, char *err, size_t errsz)
+{
+    if (!get_body(ha, a) || !get_body(hb, b)) {
+        set_err(err, errsz, "stale or null body handle");
+        return false;
+    }
+    if (a->world_index != b->world_index) {
+        set_err(err, errsz, "the two bodies are in different worlds");
+        return false;
+    }
+    if (a->body == b->body) {
+        set_err(err, errsz, "a joint needs two different bodies");
+        return false;
+    }
+    return true;
+}
+
+/* Creates the joint JD (filled but for its user data) in A's world and gives it a handle. */
+static b2sJoint joint_add(const BodyCtx &a, b2JointDef *jd, char *err, size_t errsz)
+{
+    b2sJoint none;
+    none.id = 0;
+    if (locked(a.body)) {
+        set_err(err, errsz, "world is locked (inside a step)");
+        return none;
+    }
+    uint32_t idx;
+    int rc = table_alloc(g_joints, &idx);
+    if (rc != B2S_OK) {
+        set_err(err, errsz, "%s", status_text(rc));
+        return none;
+    }
+    b2sJoint h;
+    h.id = make_id(g_joints, idx);
+    jd->userData.pointer = h.id;
+    b2Joint *j = a.world->world->CreateJoint(jd);
+    if (!j) {
+        table_release(g_joints, idx);
+        set_err(err, errsz, "Box2D refused the joint");
+        return none;
+    }
+    g_joints.slots[idx].rec.joint = j;
+    g_joints.slots[idx].rec.world = a.world_index;
+    return h;
+}
+
 b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
 {
     b2sJoint none;
@@ -1169,18 +1216,8 @@ b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
         return none;
     }
     BodyCtx a, b;
-    if (!get_body(def->body_a, &a) || !get_body(def->body_b, &b)) {
-        set_err(err, errsz, "stale or null body handle");
+    if (!joint_bodies(def->body_a, def->body_b, &a, &b, err, errsz))
         return none;
-    }
-    if (a.world_index != b.world_index) {
-        set_err(err, errsz, "the two bodies are in different worlds");
-        return none;
-    }
-    if (a.body == b.body) {
-        set_err(err, errsz, "a joint needs two different bodies");
-        return none;
-    }
     const double s = a.s;
     if (!vec_ok(def->anchor, s)) {
         set_err(err, errsz, "anchor must be finite");
@@ -1197,18 +1234,6 @@ b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
         set_err(err, errsz, "motor speed must be finite and max torque finite and >= 0");
         return none;
     }
-    if (locked(a.body)) {
-        set_err(err, errsz, "world is locked (inside a step)");
-        return none;
-    }
-    uint32_t idx;
-    int rc = table_alloc(g_joints, &idx);
-    if (rc != B2S_OK) {
-        set_err(err, errsz, "%s", status_text(rc));
-        return none;
-    }
-    b2sJoint h;
-    h.id = make_id(g_joints, idx);
     b2RevoluteJointDef jd;
     jd.Initialize(a.body, b.body, to_b2(def->anchor, s));
     jd.collideConnected = def->collide_connected;
@@ -1218,16 +1243,7 @@ b2sJoint b2s_revolute_create(const b2sRevoluteDef *def, char *err, size_t errsz)
     jd.enableMotor = def->enable_motor;
     jd.motorSpeed = static_cast<float>(def->motor_speed);
     jd.maxMotorTorque = static_cast<float>(def->max_motor_torque * s * s);
-    jd.userData.pointer = h.id;
-    b2Joint *j = a.world->world->CreateJoint(&jd);
-    if (!j) {
-        table_release(g_joints, idx);
-        set_err(err, errsz, "Box2D refused the joint");
-        return none;
-    }
-    g_joints.slots[idx].rec.joint = j;
-    g_joints.slots[idx].rec.world = a.world_index;
-    return h;
+    return joint_add(a, &jd, err, errsz);
 }
 
 /* ------------------------------------------------------------------ prismatic joints */
@@ -1254,50 +1270,19 @@ b2sJoint b2s_prismatic_create(const b2sPrismaticDef *def, char *err, size_t errs
         return none;
     }
     BodyCtx a, b;
-    if (!get_body(def->body_a, &a) || !get_body(def->body_b, &b)) {
-        set_err(err, errsz, "stale or null body handle");
+    if (!joint_bodies(def->body_a, def->body_b, &a, &b, err, errsz))
         return none;
-    }
-    if (a.world_index != b.world_index) {
-        set_err(err, errsz, "the two bodies are in different worlds");
-        return none;
-    }
-    if (a.body == b.body) {
-        set_err(err, errsz, "a joint needs two different bodies");
-        return none;
-    }
     const double s = a.s;
     double n = std::hypot(def->axis.x, def->axis.y);
     if (!vec_ok(def->anchor, s) || !num_ok(n) || !(n > 0.0)) {
         set_err(err, errsz, "anchor must be finite and the axis finite and non-zero");
         return none;
     }
-    if (locked(a.body)) {
-        set_err(err, errsz, "world is locked (inside a step)");
-        return none;
-    }
-    uint32_t idx;
-    int rc = table_alloc(g_joints, &idx);
-    if (rc != B2S_OK) {
-        set_err(err, errsz, "%s", status_text(rc));
-        return none;
-    }
-    b2sJoint h;
-    h.id = make_id(g_joints, idx);
     b2PrismaticJointDef jd;
     jd.Initialize(a.body, b.body, to_b2(def->anchor, s),
                   b2Vec2(static_cast<float>(def->axis.x / n), static_cast<float>(def->axis.y / n)));
     jd.collideConnected = def->collide_connected;
-    jd.userData.pointer = h.id;
-    b2Joint *j = a.world->world->CreateJoint(&jd);
-    if (!j) {
-        table_release(g_joints, idx);
-        set_err(err, errsz, "Box2D refused the joint");
-        return none;
-    }
-    g_joints.slots[idx].rec.joint = j;
-    g_joints.slots[idx].rec.world = a.world_index;
-    return h;
+    return joint_add(a, &jd, err, errsz);
 }
 
 /* ------------------------------------------------------------------ contacts */
