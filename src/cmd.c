@@ -1363,18 +1363,31 @@ CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv)
     return CMD_ADVANCE;
 }
 
+int cmd_step_count(CmdCtx *ctx, int argc, char **argv, long *n)
+{
+    if (argc > 2) {
+        cmd_fail(ctx, "usage: step [N | gait [timeout S]]");
+        return -1;
+    }
+    double v = 1.0;
+    if (argc == 2 && cmd_number(ctx, "step", argv[1], &v) != 0)
+        return -1;
+    if (v < 1.0 || v > 1e6 || v != floor(v)) {
+        cmd_fail(ctx, "step %g: a whole number of steps from 1 to 1000000", v);
+        return -1;
+    }
+    *n = (long)v;
+    return 0;
+}
+
 static CmdStatus do_step(CmdCtx *ctx, int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "gait") == 0)
         return cmd_step_gait(ctx, argc, argv);
-    if (argc > 2)
-        return cmd_fail(ctx, "usage: step [N | gait [timeout S]]");
-    double n = 1.0;
-    if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
+    long n;
+    if (cmd_step_count(ctx, argc, argv, &n) != 0)
         return CMD_BAD_INPUT;
-    if (n < 1.0 || n > 1e6 || n != floor(n))
-        return cmd_fail(ctx, "step %g: a whole number of steps from 1 to 1000000", n);
-    ctx->advance = (CmdAdvance){.seconds = n * ctx->sim->cfg.dt};
+    ctx->advance = (CmdAdvance){.seconds = (double)n * ctx->sim->cfg.dt};
     return CMD_ADVANCE;
 }
 

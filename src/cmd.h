@@ -143,6 +143,9 @@ void cmd_drive_describe(const Sim *sim, char *buf, size_t bufsz);
 CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv);
 
 /// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
+/// `step [N]`'s count: 1 by default, else a whole number from 1 to 1e6 (headless and dashboard
+/// alike).  Returns 0, or -1 with the message in ctx->err.
+int cmd_step_count(CmdCtx *ctx, int argc, char **argv, long *n);
 /// The start of a session: loads CONFIG (or NULL), then applies each "NAME=VALUE" of SETS as
 /// `set NAME VALUE` would, in order; then records the result as what `reset all` returns to.
 /// On error returns -1 with "--set NAME=VALUE: ..." or the config file's message.

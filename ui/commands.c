@@ -108,16 +108,12 @@ static CmdStatus ui_cmd_step(CmdCtx *ctx, int argc, char **argv)
         }
         return st;
     }
-    if (argc > 2)
-        return cmd_fail(ctx, "usage: step [N | gait [timeout S]]");
-    double n = 1;
-    if (argc == 2 && cmd_number(ctx, "step", argv[1], &n) != 0)
+    long n;
+    if (cmd_step_count(ctx, argc, argv, &n) != 0)
         return CMD_BAD_INPUT;
-    if (n < 1 || n > 1e6 || n != floor(n))
-        return cmd_fail(ctx, "step %g: a whole number of steps from 1 to 1000000", n);
     ui->paused = true;
     ui->owed_s = 0.0;
-    ui->step_req += (long)n;
+    ui->step_req += n;
     return CMD_OK;
 }
 
