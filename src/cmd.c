@@ -10,7 +10,6 @@
 #include "gaits.h"
 #include "infile.h"
 #include "outfile.h"
-#include "script.h"
 #include "shadow.h"
 #include "tubes.h"
 #include "follow.h"
@@ -33,6 +32,11 @@ void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...)
         ctx->print(ctx->print_user, kind, text ? text : buf);
     if (text != buf)
         free(text);
+}
+
+void cmd_print_info(void *ctx, const char *line)
+{
+    cmd_printf(ctx, OUT_INFO, "%s", line);
 }
 
 CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...)
@@ -389,7 +393,7 @@ CmdStatus cmd_dispatch(CmdCtx *ctx, int argc, char **argv)
         return CMD_OK;
     const Command *c = cmd_find(argv[0], ctx->err, sizeof ctx->err);
     if (!c) {
-        if (ctx->interp && interp_find_macro(ctx->interp, argv[0]))
+        if (ctx->interp_ops && ctx->interp_ops->macro_describe(ctx->interp, argv[0], NULL, 0))
             return cmd_fail(ctx, "'%s' is a macro: it runs from a macro file or the command line", argv[0]);
         return CMD_BAD_INPUT;
     }
@@ -433,10 +437,9 @@ static CmdStatus do_help(CmdCtx *ctx, int argc, char **argv)
     char why[512];
     const Command *c = cmd_find(argv[1], why, sizeof why);
     if (!c) {
-        const Macro *m = ctx->interp ? interp_find_macro(ctx->interp, argv[1]) : NULL;
-        if (m) {
-            cmd_printf(ctx, OUT_INFO, "%s: a macro defined at %s:%d (%d commands)", m->name, m->file, m->line,
-                       m->body.n);
+        char macro[600];
+        if (ctx->interp_ops && ctx->interp_ops->macro_describe(ctx->interp, argv[1], macro, sizeof macro)) {
+            cmd_printf(ctx, OUT_INFO, "%s: %s", argv[1], macro);
             return CMD_OK;
         }
         return cmd_fail(ctx, "help: %s", why);
@@ -1059,6 +1062,52 @@ static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_BAD_INPUT;
 }
 
+/* pause when EXPR | pause when off | pause when */
+CmdStatus cmd_pause_when(CmdCtx *ctx, int argc, char **argv)
+{
+    Follow *w = ctx->follow;
+    if (!w)
+        return cmd_fail(ctx, "pause when: no breakpoints here");
+    if (argc == 2) {
+        if (w->n == 0)
+            cmd_printf(ctx, OUT_INFO, "pause when: no breakpoints");
+        for (int i = 0; i < w->n; i++)
+            cmd_printf(ctx, OUT_INFO, "pause when %s%s", w->expr[i], w->was[i] ? "  (true now: fires when it next becomes true)" : "");
+        return CMD_OK;
+    }
+    if (argc == 3 && strcmp(argv[2], "off") == 0) {
+        cmd_printf(ctx, OUT_INFO, "pause when: %d breakpoint%s cleared", w->n, w->n == 1 ? "" : "s");
+        w->n = 0;
+        return CMD_OK;
+    }
+    char text[FOLLOW_EXPR_LEN * 2];
+    cmd_join(text, sizeof text, argv + 2, argc - 2);
+    if (follow_add(w, ctx->sim, text, ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
+    cmd_printf(ctx, OUT_INFO, "pause when %s: set (%s)", text,
+               w->was[w->n - 1] ? "true now: it fires when it next becomes true" : "fires when it becomes true");
+    return CMD_OK;
+}
+
+/* gait trace [on|off] */
+static CmdStatus gait_trace(CmdCtx *ctx, int argc, char **argv)
+{
+    Follow *w = ctx->follow;
+    if (!w)
+        return cmd_fail(ctx, "gait trace: not available here");
+    if (argc == 2) {
+        cmd_printf(ctx, OUT_INFO, "gait trace %s", w->trace ? "on" : "off");
+        return CMD_OK;
+    }
+    if (argc != 3 || (strcmp(argv[2], "on") != 0 && strcmp(argv[2], "off") != 0))
+        return cmd_fail(ctx, "usage: gait trace on|off");
+    bool on = strcmp(argv[2], "on") == 0;
+    follow_set_trace(w, ctx->sim, on);
+    cmd_printf(ctx, OUT_INFO, "gait trace %s%s", on ? "on" : "off",
+               on ? ": each gait state change is printed (time, states left and entered, what ended it)" : "");
+    return CMD_OK;
+}
+
 /* gait [NAME [cycles N] [speed S] [push P] | stop | explain NAME]: the gaits layer (src/gaits.h, docs/gaits.md). */
 static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
 {
@@ -1070,7 +1119,7 @@ static CmdStatus do_gait(CmdCtx *ctx, int argc, char **argv)
         return CMD_OK;
     }
     if (strcmp(argv[1], "trace") == 0)
-        return follow_trace_command(ctx, argc, argv);
+        return gait_trace(ctx, argc, argv);
     if (strcmp(argv[1], "explain") == 0) {
         if (argc != 3)
             return cmd_fail(ctx, "usage: gait explain NAME");
@@ -1337,11 +1386,11 @@ static CmdStatus do_play(CmdCtx *ctx, int argc, char **argv)
     (void)argc;
     if (strcmp(argv[1], "stop") == 0)
         return CMD_OK;
-    if (!ctx->interp)
+    if (!ctx->interp_ops)
         return cmd_fail(ctx, "play: no interpreter to run '%s'", argv[1]);
     /* a nested macro: pushed on the interpreter's stack, it runs before the next line */
-    if (interp_load_file(ctx->interp, argv[1]) != 0)
-        return cmd_fail(ctx, "%s", ctx->interp->err);
+    if (ctx->interp_ops->play(ctx->interp, argv[1], ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
     return CMD_OK;
 }
 
@@ -1357,7 +1406,7 @@ CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv)
         return cmd_fail(ctx, "step gait: timeout must be in (0, %g] s", ctx->max_run_s);
     if (!ctx->follow)
         return cmd_fail(ctx, "step gait: not available here");
-    if (follow_arm_gait(ctx->follow, ctx, ctx->err, sizeof ctx->err) != 0)
+    if (follow_arm_gait(ctx->follow, ctx->sim, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
     ctx->advance = (CmdAdvance){.seconds = timeout, .gait = true};
     return CMD_ADVANCE;
@@ -1403,7 +1452,7 @@ static CmdStatus do_record(CmdCtx *ctx, int argc, char **argv)
 static CmdStatus do_pause(CmdCtx *ctx, int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "when") == 0)
-        return follow_pause_when(ctx, argc, argv);
+        return cmd_pause_when(ctx, argc, argv);
     if (argc > 2 || (argc == 2 && strcmp(argv[1], "on") != 0 && strcmp(argv[1], "off") != 0))
         return cmd_fail(ctx, "usage: pause [on|off] | pause when EXPR | pause when off");
     return CMD_OK;

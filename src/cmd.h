@@ -27,6 +27,17 @@ typedef struct Interp Interp;
 typedef struct CmdCtx CmdCtx;
 typedef struct Follow Follow;
 
+/// The macro interpreter as the commands reach it.  The table sits below the interpreter
+/// (script.c dispatches each statement through it) and calls up only through these, which
+/// interp_init fills (as sim reaches its controllers through SimControl): no include cycle.
+typedef struct CmdInterpOps {
+    /// The macro NAME, described ("a macro defined at FILE:LINE (N commands)") into buf when bufsz
+    /// > 0; false when there is no such macro.
+    bool (*macro_describe)(const Interp *in, const char *name, char *buf, size_t bufsz);
+    /// `play FILE`: loads FILE to run before the next statement.  0, or -1 with the message in err.
+    int (*play)(Interp *in, const char *path, char *err, size_t errsz);
+} CmdInterpOps;
+
 /// A request for simulated time to pass, filled by `run` and `wait`.
 typedef struct CmdAdvance {
     double seconds;     ///< how long, s (with `until`: the timeout)
@@ -37,11 +48,14 @@ typedef struct CmdAdvance {
 
 struct CmdCtx {
     Sim *sim;
-    Interp *interp;
+    Interp *interp;                  ///< the interpreter running these commands (interp_init), or NULL
+    const CmdInterpOps *interp_ops;  ///< how the commands reach it; NULL: no interpreter
+
     /// Where output goes: stdout/stderr headless, the message area in the dashboard.
     void (*print)(void *user, OutKind kind, const char *text);
     void *print_user;
     /// Breakpoints, `step gait` and the gait trace (follow.h), checked after every step; NULL: none.
+    /// Its trace prints through this context when set up as follow_init(w, cmd_print_info, ctx).
     Follow *follow;
     /// Handed to the handlers a front end registered (cmd_register): the dashboard's Ui.
     void *ui_user;
@@ -114,6 +128,9 @@ void cmd_suggest(const char *name, const char *const *extra, char *buf, size_t b
 /// Prints through ctx->print (printf style).
 void cmd_printf(CmdCtx *ctx, OutKind kind, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
+/// Prints LINE as OUT_INFO through CTX (a CmdCtx *): the print hook follow_init takes.
+void cmd_print_info(void *ctx, const char *line);
+
 /// Sets ctx->err (printf style) and returns CMD_BAD_INPUT.
 CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
@@ -141,6 +158,10 @@ void cmd_drive_describe(const Sim *sim, char *buf, size_t bufsz);
 /// `step gait [timeout S]` (argv[0] "step"): arms ctx->follow and asks for time to pass until the next
 /// gait state change (CMD_ADVANCE), or fails when no gait runs.  The dashboard's `step` calls it too.
 CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv);
+
+/// `pause when [EXPR | off]` (argv[0] "pause", argv[1] "when"): lists, clears or adds a breakpoint of
+/// ctx->follow.  The dashboard's `pause` hands `when` here too.
+CmdStatus cmd_pause_when(CmdCtx *ctx, int argc, char **argv);
 
 /// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
 /// `step [N]`'s count: 1 by default, else a whole number from 1 to 1e6 (headless and dashboard

@@ -6,9 +6,20 @@
 #include "expr.h"
 #include "gaits.h"
 
-void follow_init(Follow *w)
+void follow_init(Follow *w, FollowPrint print, void *user)
 {
     memset(w, 0, sizeof *w);
+    w->print = print;
+    w->print_user = user;
+}
+
+static void trace_line(const Follow *w, const char *line)
+{
+    if (!w->print)
+        return;
+    char text[600];
+    snprintf(text, sizeof text, "trace: %s", line);
+    w->print(w->print_user, text);
 }
 
 int follow_add(Follow *w, const Sim *sim, const char *expr, char *err, size_t errsz)
@@ -109,19 +120,19 @@ bool follow_active(const Follow *w)
 
 /* Brings w->seen up to now; a change made by a command since the last step (a gait started) is
  * traced here.  Returns the point now. */
-static void follow_sync(Follow *w, CmdCtx *ctx, GaitPoint *now)
+static void follow_sync(Follow *w, const Sim *sim, GaitPoint *now)
 {
-    gait_point(ctx->sim, now);
+    gait_point(sim, now);
     char line[512];
-    if (w->trace && gait_changed(ctx->sim, &w->seen, now, line, sizeof line, NULL))
-        cmd_printf(ctx, OUT_INFO, "trace: %s", line);
+    if (w->trace && gait_changed(sim, &w->seen, now, line, sizeof line, NULL))
+        trace_line(w, line);
     w->seen = *now;
 }
 
-int follow_arm_gait(Follow *w, CmdCtx *ctx, char *err, size_t errsz)
+int follow_arm_gait(Follow *w, const Sim *sim, char *err, size_t errsz)
 {
     GaitPoint p;
-    follow_sync(w, ctx, &p);
+    follow_sync(w, sim, &p);
     if (!p.def && !p.tname) {
         snprintf(err, errsz, "step gait: no gait runs (start one: gait forward, W)");
         return -1;
@@ -131,19 +142,19 @@ int follow_arm_gait(Follow *w, CmdCtx *ctx, char *err, size_t errsz)
     return 0;
 }
 
-FollowHit follow_after_step(Follow *w, CmdCtx *ctx)
+FollowHit follow_after_step(Follow *w, const Sim *sim)
 {
     if (!follow_active(w))
         return FOLLOW_NONE;
     FollowHit hit = FOLLOW_NONE;
     if (w->trace || w->gait_armed) {
         GaitPoint p;
-        gait_point(ctx->sim, &p);
+        gait_point(sim, &p);
         char line[512];
         bool turn = false;
-        if (gait_changed(ctx->sim, &w->seen, &p, line, sizeof line, &turn)) {
+        if (gait_changed(sim, &w->seen, &p, line, sizeof line, &turn)) {
             if (w->trace)
-                cmd_printf(ctx, OUT_INFO, "trace: %s", line);
+                trace_line(w, line);
             /* a turning gait is the one that runs: the forward gait under it only serves it */
             if (w->gait_armed && (!w->armed_turn || turn)) { /* (the trace has printed it already) */
                 w->gait_armed = false;
@@ -156,11 +167,11 @@ FollowHit follow_after_step(Follow *w, CmdCtx *ctx)
     for (int i = 0; i < w->n; i++) {
         ExprResult r;
         char why[256];
-        if (expr_eval(w->expr[i], ctx->sim, &r, why, sizeof why) != 0)
+        if (expr_eval(w->expr[i], sim, &r, why, sizeof why) != 0)
             continue; /* checked when it was set; a name that vanished reads as not true */
         bool now = r.value != 0.0;
         if (now && !w->was[i] && hit != FOLLOW_BREAK) {
-            snprintf(w->msg, sizeof w->msg, "pause when %s: true at t = %.6g s  [%s]", w->expr[i], ctx->sim->t,
+            snprintf(w->msg, sizeof w->msg, "pause when %s: true at t = %.6g s  [%s]", w->expr[i], sim->t,
                      r.trace);
             hit = FOLLOW_BREAK;
         }
@@ -171,55 +182,13 @@ FollowHit follow_after_step(Follow *w, CmdCtx *ctx)
     return hit;
 }
 
-/* pause when EXPR | pause when off | pause when */
-CmdStatus follow_pause_when(CmdCtx *ctx, int argc, char **argv)
+void follow_set_trace(Follow *w, const Sim *sim, bool on)
 {
-    Follow *w = ctx->follow;
-    if (!w)
-        return cmd_fail(ctx, "pause when: no breakpoints here");
-    if (argc == 2) {
-        if (w->n == 0)
-            cmd_printf(ctx, OUT_INFO, "pause when: no breakpoints");
-        for (int i = 0; i < w->n; i++)
-            cmd_printf(ctx, OUT_INFO, "pause when %s%s", w->expr[i], w->was[i] ? "  (true now: fires when it next becomes true)" : "");
-        return CMD_OK;
-    }
-    if (argc == 3 && strcmp(argv[2], "off") == 0) {
-        cmd_printf(ctx, OUT_INFO, "pause when: %d breakpoint%s cleared", w->n, w->n == 1 ? "" : "s");
-        w->n = 0;
-        return CMD_OK;
-    }
-    char text[FOLLOW_EXPR_LEN * 2];
-    cmd_join(text, sizeof text, argv + 2, argc - 2);
-    if (follow_add(w, ctx->sim, text, ctx->err, sizeof ctx->err) != 0)
-        return CMD_BAD_INPUT;
-    cmd_printf(ctx, OUT_INFO, "pause when %s: set (%s)%s", text,
-               w->was[w->n - 1] ? "true now: it fires when it next becomes true" : "fires when it becomes true",
-               "");
-    return CMD_OK;
-}
-
-/* gait trace [on|off] */
-CmdStatus follow_trace_command(CmdCtx *ctx, int argc, char **argv)
-{
-    Follow *w = ctx->follow;
-    if (!w)
-        return cmd_fail(ctx, "gait trace: not available here");
-    if (argc == 2) {
-        cmd_printf(ctx, OUT_INFO, "gait trace %s", w->trace ? "on" : "off");
-        return CMD_OK;
-    }
-    if (argc != 3 || (strcmp(argv[2], "on") != 0 && strcmp(argv[2], "off") != 0))
-        return cmd_fail(ctx, "usage: gait trace on|off");
-    bool on = strcmp(argv[2], "on") == 0;
     if (on && !w->trace && !w->gait_armed)
-        gait_point(ctx->sim, &w->seen);
+        gait_point(sim, &w->seen);
     else if (!on && w->trace) {
         GaitPoint p;
-        follow_sync(w, ctx, &p);
+        follow_sync(w, sim, &p);
     }
     w->trace = on;
-    cmd_printf(ctx, OUT_INFO, "gait trace %s%s", on ? "on" : "off",
-               on ? ": each gait state change is printed (time, states left and entered, what ended it)" : "");
-    return CMD_OK;
 }

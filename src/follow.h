@@ -1,14 +1,16 @@
 /* Watching a run for the teacher (issue 13 section 4): breakpoints (`pause when EXPR`), stepping to
  * the next gait state change (`step gait`) and the gait trace (`gait trace on|off`).  Whoever steps
  * the physics (the interpreter's run/wait, the dashboard's free run) calls follow_after_step after
- * each step; the front end decides what a hit does (the dashboard pauses, a headless run stops). */
+ * each step; the front end decides what a hit does (the dashboard pauses, a headless run stops).
+ * It watches a Sim and knows no commands: the commands that set it up are rows of cmd.c's table,
+ * and its trace lines go out through the print hook it was given (follow_init). */
 #ifndef RR_FOLLOW_H
 #define RR_FOLLOW_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "cmd.h"
+#include "sim.h"
 
 #define FOLLOW_MAX 8        ///< breakpoints at once
 #define FOLLOW_EXPR_LEN 256 ///< bytes of a breakpoint's expression
@@ -32,6 +34,9 @@ typedef struct FollowGaitPoint {
     double t;               ///< s, the simulated time it was taken (going back: a reset)
 } FollowGaitPoint;
 
+/// Where the trace lines go: one line, no newline (cmd_print_info prints through a CmdCtx).
+typedef void (*FollowPrint)(void *user, const char *line);
+
 typedef struct Follow {
     int n;                              ///< breakpoints set
     char expr[FOLLOW_MAX][FOLLOW_EXPR_LEN];
@@ -42,10 +47,12 @@ typedef struct Follow {
     FollowGaitPoint seen;                ///< the gaits at the last look (trace and step gait)
     FollowHit last;                      ///< the last hit, for the front end (it clears it)
     char msg[600];                      ///< what the last hit was
+    FollowPrint print;                  ///< the trace lines' way out (NULL: dropped)
+    void *print_user;
 } Follow;
 
-/// Nothing set, trace off.
-void follow_init(Follow *w);
+/// Nothing set, trace off; the trace prints through PRINT(USER, line).
+void follow_init(Follow *w, FollowPrint print, void *user);
 
 /// `pause when EXPR`: adds a breakpoint (its value now is its start: it fires when it becomes true).
 /// Returns 0, or -1 with a message (syntax, too many).
@@ -57,14 +64,13 @@ bool follow_active(const Follow *w);
 /// Arms `step gait` (the next state change of the planar or turning gait; one a command made since
 /// the last step, such as starting the gait, is traced first and does not count).  Returns 0, or -1 with
 /// a message when no gait runs.
-int follow_arm_gait(Follow *w, CmdCtx *ctx, char *err, size_t errsz);
+int follow_arm_gait(Follow *w, const Sim *sim, char *err, size_t errsz);
 
-/// After a physics step: prints the trace lines of new gait state changes (ctx->print) and checks
+/// After a physics step: prints the trace lines of new gait state changes (w->print) and checks
 /// the breakpoints and an armed `step gait`.  A hit is also left in w->last.
-FollowHit follow_after_step(Follow *w, CmdCtx *ctx);
+FollowHit follow_after_step(Follow *w, const Sim *sim);
 
-/// `pause when ...` and `gait trace ...`: the commands' shared part (cmd.c and the dashboard).
-CmdStatus follow_pause_when(CmdCtx *ctx, int argc, char **argv);
-CmdStatus follow_trace_command(CmdCtx *ctx, int argc, char **argv);
+/// `gait trace on|off`: turning it off first prints a change made since the last step.
+void follow_set_trace(Follow *w, const Sim *sim, bool on);
 
 #endif

@@ -305,12 +305,33 @@ static int parse_program(Parser *ps)
 
 /* ---- interpreter ------------------------------------------------------------------------ */
 
+/* What the commands reach of the interpreter (cmd.h, CmdInterpOps): `help NAME` and the
+ * dispatcher's hint name a macro, `play FILE` nests a file. */
+static bool ops_macro_describe(const Interp *in, const char *name, char *buf, size_t bufsz)
+{
+    const Macro *m = interp_find_macro(in, name);
+    if (m && bufsz > 0)
+        snprintf(buf, bufsz, "a macro defined at %s:%d (%d commands)", m->file, m->line, m->body.n);
+    return m != NULL;
+}
+
+static int ops_play(Interp *in, const char *path, char *err, size_t errsz)
+{
+    if (interp_load_file(in, path) == 0)
+        return 0;
+    snprintf(err, errsz, "%s", in->err);
+    return -1;
+}
+
+static const CmdInterpOps interp_ops = {.macro_describe = ops_macro_describe, .play = ops_play};
+
 void interp_init(Interp *in, CmdCtx *ctx)
 {
     memset(in, 0, sizeof *in);
     in->ctx = ctx;
     in->max_executed = 100000000L;
     ctx->interp = in;
+    ctx->interp_ops = &interp_ops;
 }
 
 void interp_free(Interp *in)
@@ -652,7 +673,7 @@ AdvanceStatus interp_advance(Interp *in, double budget_s)
         }
         in->adv_left -= dt;
         if (ctx->follow && follow_active(ctx->follow)) {
-            FollowHit h = follow_after_step(ctx->follow, ctx);
+            FollowHit h = follow_after_step(ctx->follow, sim);
             if (h == FOLLOW_GAIT && ctx->advance.gait) { /* the front end says what changed */
                 in->adv_pending = false;
                 return ADV_DONE;

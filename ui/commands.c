@@ -72,7 +72,7 @@ static CmdStatus ui_cmd_pause(CmdCtx *ctx, int argc, char **argv)
 {
     Ui *ui = ctx->ui_user;
     if (argc >= 2 && strcmp(argv[1], "when") == 0)
-        return follow_pause_when(ctx, argc, argv);
+        return cmd_pause_when(ctx, argc, argv);
     if (argc > 2)
         return cmd_fail(ctx, "usage: pause [on|off] | pause when EXPR | pause when off");
     if (argc == 1)
@@ -98,7 +98,7 @@ static CmdStatus ui_cmd_step(CmdCtx *ctx, int argc, char **argv)
         if (ctx->interp == &ui->in) {
             st = cmd_step_gait(ctx, argc, argv);
         } else {
-            st = follow_arm_gait(&ui->follow, ctx, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
+            st = follow_arm_gait(&ui->follow, ctx->sim, ctx->err, sizeof ctx->err) == 0 ? CMD_OK : CMD_BAD_INPUT;
         }
         /* a lesson playing waits while paused: the student reads, then p (or g) goes on */
         bool lesson_waits = ctx->interp == &ui->in && ui->playing && ui->paused;

@@ -62,8 +62,8 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     sim.interrupt = &stop_signal;
 
     Follow follow;
-    follow_init(&follow);
     CmdCtx ctx = {.sim = &sim, .print = print_line, .max_run_s = 1e5, .follow = &follow};
+    follow_init(&follow, cmd_print_info, &ctx);
     Interp in;
     interp_init(&in, &ctx);
     int status = 0;

@@ -307,7 +307,7 @@ static void physics(Ui *ui, PhysClock *pc)
                     physics_error(ui, err);
                     break;
                 }
-                if (follow_active(&ui->follow) && follow_after_step(&ui->follow, &ui->ctx) != FOLLOW_NONE) {
+                if (follow_active(&ui->follow) && follow_after_step(&ui->follow, &ui->sim) != FOLLOW_NONE) {
                     follow_pause(ui);
                     break;
                 }
@@ -470,9 +470,9 @@ static int ui_setup(Ui *ui, const char *config, const char *const *sets, int nse
         return -1;
     if (sim_init(&ui->sim, err, errsz) != 0)
         return -1;
-    follow_init(&ui->follow);
     ui->ctx = (CmdCtx){.sim = &ui->sim, .print = ui_print, .print_user = ui, .ui_user = ui, .max_run_s = 1e5,
                        .follow = &ui->follow};
+    follow_init(&ui->follow, cmd_print_info, &ui->ctx);
     if (cmd_session_start(&ui->ctx, config, sets, nsets, err, errsz) != 0) {
         sim_free(&ui->sim);
         return -1;
