@@ -30,6 +30,34 @@ void planar_accel(const PlanarCoef *c, const double *x, double tau, double *thet
                  c->zeta * (td * B - gd * A)) * inv_E;
 }
 
+void planar_accel_q(const PlanarCoef *c, const double *x, double tau, double q_theta, double q_gamma,
+                    double *theta_dd, double *gamma_dd)
+{
+    /* M a = f + q: q_gamma adds to the drive; q_theta's share by Cramer's rule, (D, -B) / E */
+    planar_accel(c, x, tau + q_gamma, theta_dd, gamma_dd);
+    double co = cos(x[PL_THETA] + x[PL_GAMMA]);
+    double A = c->a + 2.0 * c->b * co;
+    double B = c->D + c->b * co;
+    double inv_E = 1.0 / (A * c->D - B * B);
+    *theta_dd += c->D * q_theta * inv_E;
+    *gamma_dd -= B * q_theta * inv_E;
+}
+
+void planar_residual(const PlanarCoef *c, const double *x, double tau, double theta_dd, double gamma_dd,
+                     double *q_theta, double *q_gamma)
+{
+    double phi = x[PL_THETA] + x[PL_GAMMA];
+    double s = sin(phi), co = cos(phi);
+    double td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
+    double A = c->a + 2.0 * c->b * co;
+    double B = c->D + c->b * co;
+    double C = (td + gd) * (td + gd);
+    double f1 = c->b * s * C - c->h * s - c->zeta * td;
+    double f2 = tau - c->h * s - c->zeta * gd;
+    *q_theta = A * theta_dd + B * gamma_dd - f1;
+    *q_gamma = B * theta_dd + c->D * gamma_dd - f2;
+}
+
 double planar_energy(const PlanarCoef *c, const double *x)
 {
     double phi = x[PL_THETA] + x[PL_GAMMA];

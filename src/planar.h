@@ -24,6 +24,17 @@ PlanarCoef planar_coef(const Robot *robot, PlanarVariant variant);
 /// theta'' and gamma'' for state x and drive torque tau (N m).
 void planar_accel(const PlanarCoef *c, const double *x, double tau, double *theta_dd, double *gamma_dd);
 
+/// theta'' and gamma'' with extra generalized forces q_theta, q_gamma (N m, conjugate to theta and
+/// gamma) beside the model's own: the two-way coupling's (docs/turning.md section 5.1).
+void planar_accel_q(const PlanarCoef *c, const double *x, double tau, double q_theta, double q_gamma,
+                    double *theta_dd, double *gamma_dd);
+
+/// The extra generalized forces (N m) the state x needs, beyond the drive tau, friction and gravity,
+/// to move with the accelerations theta_dd, gamma_dd: M a - f, the residual of eqs. (1), (2) of
+/// docs/models.md.  planar_accel_q with them gives back theta_dd, gamma_dd.
+void planar_residual(const PlanarCoef *c, const double *x, double tau, double theta_dd, double gamma_dd,
+                     double *q_theta, double *q_gamma);
+
 /// Energy H = T + V, J, with V = -mc g r cos(phi) (zero-friction, zero-drive invariant).
 double planar_energy(const PlanarCoef *c, const double *x);
 

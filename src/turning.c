@@ -971,6 +971,57 @@ void turn_sync_planar(TurnModel *m, double dtheta, double theta_dot, double gamm
     update_heading(m);
 }
 
+/* The derivative at the state as turn_step starts a step: the drilling friction stuck while the
+ * torque it must hold is within its limit (omega_z = 0), else slipping against the spin (or the
+ * torque it could not hold).  Prescribed or not as c says. */
+static void deriv_at_start(const Robot *rb, TurnCtx *c, const double *x, double *dx)
+{
+    double limit = drill_limit(rb);
+    c->stuck = false;
+    c->drill_tau = 0.0;
+    if (limit > 0.0 && x[TS_WZ] == 0.0) {
+        c->stuck = true;
+        c->evals = 0;
+        turn_deriv(0.0, x, dx, c);
+        if (fabs(c->stuck_tau0) <= limit)
+            return;
+        c->stuck = false;
+        c->drill_tau = copysign(limit, c->stuck_tau0);
+    } else if (limit > 0.0) {
+        c->drill_tau = -copysign(limit, x[TS_WZ]);
+    }
+    turn_deriv(0.0, x, dx, c);
+}
+
+void turn_coupled_accel(const TurnModel *m, const Robot *rb, const TurnInputs *in, double gamma, double gamma_dot,
+                        double tau, double lead, double *theta_dd, double *gamma_dd)
+{
+    TurnInputs own = *in;
+    own.fwd = TURN_FWD_TORQUE;
+    own.tau = tau;
+    TurnCtx c;
+    ctx_make(&c, m, rb, &own);
+    double x[TS_N], dx[TS_N];
+    memcpy(x, m->x, sizeof x);
+    x[TS_GAMMA] = gamma;
+    x[TS_GAMMA_DOT] = gamma_dot;
+    if (c.turner_fixed)
+        x[TS_U_DOT] = 0.0;
+    deriv_at_start(rb, &c, x, dx);
+    if (lead != 0.0) {
+        /* an explicit Euler step ahead (the matrix of a quaternion off unit length is still exact) */
+        for (int i = 0; i < TS_N; i++)
+            x[i] += lead * dx[i];
+        c.g_val = NAN;
+        deriv_at_start(rb, &c, x, dx);
+    }
+    double Q[9];
+    quat_matrix(x + TS_QW, Q);
+    /* d/dt (omega . e) = omega' . e + omega . (omega x e) = omega' . e */
+    *theta_dd = dx[TS_WX] * Q[1] + dx[TS_WY] * Q[4] + dx[TS_WZ] * Q[7];
+    *gamma_dd = dx[TS_GAMMA_DOT];
+}
+
 /* ---- outputs ----------------------------------------------------------------------------- */
 
 static void ctx_for_state(TurnCtx *c, const TurnModel *m, const Robot *rb, const TurnInputs *in)

@@ -117,6 +117,17 @@ void turn_sync_planar(TurnModel *m, double dtheta, double theta_dot, double gamm
 /// its momentum into the rest (plastic impact).  hold: clamp it there.
 void turn_place_turner(TurnModel *m, const Robot *rb, TurnPath path, double s, bool hold, TurnFwdMode fwd);
 
+/// Two-way coupling with a planar model that moves the forwarder core itself (the Box2D models,
+/// docs/turning.md section 5.1): the accelerations the 3D model gives, at its current state with the
+/// forwarder core at gamma, gamma_dot, when the core is driven by tau under its tube friction (the
+/// forces of TURN_FWD_TORQUE) and the turner core does as `in` says: *theta_dd, the rate of change
+/// of the rolling rate about the axle (omega' . e, the planar theta''), and *gamma_dd.  The Coulomb
+/// drilling friction is stuck or slips as turn_step would start the step.  lead > 0: at the state
+/// an explicit Euler step of lead seconds ahead instead (half a step: the step's midpoint, to second
+/// order).  Changes nothing.
+void turn_coupled_accel(const TurnModel *m, const Robot *rb, const TurnInputs *in, double gamma, double gamma_dot,
+                        double tau, double lead, double *theta_dd, double *gamma_dd);
+
 /// What the dashboard and telemetry show.
 typedef struct TurnOutputs {
     double X, Y;       ///< shell centre on the floor, m

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "coupling.h"
 #include "ode.h"
 #include "planar.h"
 #include "sim.h"
@@ -1015,6 +1016,174 @@ static void test_two_way_planar_limit(void **state)
     assert_true(th[1][1] / th[1][0] < 0.9);
 }
 
+/* ---- two-way coupling by generalized forces (the Box2D models' form) ---------------------- */
+
+/* d(omega . e)/dt and gamma'' of a standalone torque-model step of length h, by difference. */
+static void torque_step_accel(const TurnModel *m, const Robot *rb, const TurnInputs *in, double h, double *tdd,
+                              double *gdd)
+{
+    TurnModel a = *m;
+    TurnOutputs o0, o1;
+    turn_outputs(&a, rb, &o0);
+    step_ok(&a, rb, h, in);
+    turn_outputs(&a, rb, &o1);
+    *tdd = (o1.omega_roll - o0.omega_roll) / h;
+    *gdd = (a.x[TS_GAMMA_DOT] - m->x[TS_GAMMA_DOT]) / h;
+}
+
+/* turn_coupled_accel is the torque model's own acceleration: held turner core at the GB's centre,
+ * at d = 0.1 m and at the axle end, free on the MM; leaning and turning; the Coulomb drilling
+ * friction stuck and slipping; with drive and friction. */
+static void test_coupled_accel_is_torque_model(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    double worst = 0.0;
+    for (int k = 0; k < 5; k++) {
+        TurnModel m;
+        turn_init(&m, &rb);
+        turn_sync_planar(&m, 0.0, 3.0, 0.4, -2.0);
+        TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, k == 1 ? 0.1 : k == 2 ? rb.ht_a : 0.0);
+        in.tau = k == 3 ? 0.0 : 1.5;
+        turn_place_turner(&m, &rb, TURN_PATH_GB, in.hold_s, true, TURN_FWD_TORQUE);
+        if (k == 3) {
+            in.turner = TURNER_FREE, in.path = TURN_PATH_MM;
+            free_turner(&m, TURN_PATH_MM, 0.6, 1.2);
+        }
+        for (int i = 0; i < 400; i++) /* into the turn: leaning, heading, the contact stuck or not */
+            step_ok(&m, &rb, 1e-3, &in);
+        if (k == 4)
+            m.x[TS_WZ] += 0.3; /* slipping */
+        double tdd, gdd, td_ref, gd_ref;
+        turn_coupled_accel(&m, &rb, &in, m.x[TS_GAMMA], m.x[TS_GAMMA_DOT], in.tau, 0.0, &tdd, &gdd);
+        torque_step_accel(&m, &rb, &in, 1e-7, &td_ref, &gd_ref);
+        double e = fmax(fabs(tdd - td_ref), fabs(gdd - gd_ref)) / fmax(1.0, fabs(gd_ref));
+        TurnOutputs o;
+        turn_outputs(&m, &rb, &o);
+        print_message("case %d (lean %.2f deg, spin %.3g rad/s): theta'' %.6f / %.6f, gamma'' %.6f / %.6f\n", k,
+                      o.lean * DEG, m.x[TS_WZ], tdd, td_ref, gdd, gd_ref);
+        worst = fmax(worst, e);
+    }
+    print_message("turn_coupled_accel against the torque model's step: worst %.1e (relative)\n", worst);
+    assert_true(worst < 1e-5);
+}
+
+/* In the planar limit (no turner mass, upright, rolling straight) the 3D model is the planar
+ * one: the coupling forces vanish, whatever the state. */
+static void test_coupling_forces_vanish_in_planar_limit(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    rb.mt = 0.0;
+    TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.0);
+    double worst[2] = {0.0, 0.0};
+    for (int i = 0; i < 12; i++) {
+        TurnModel m;
+        turn_init(&m, &rb);
+        double q[PL_N] = {0.5 * i, 3.0 * sin(i), 0.9 * i - 4.0, 5.0 * cos(1.7 * i)};
+        turn_sync_planar(&m, q[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
+        for (int lead = 0; lead < 2; lead++) {
+            double qt, qg;
+            coupling_forces(&m, &rb, &in, q, 0.7 * (i - 6), lead * 5e-4, &qt, &qg);
+            worst[lead] = fmax(worst[lead], fmax(fabs(qt), fabs(qg)));
+        }
+    }
+    /* half a step ahead, the Euler-predicted quaternion turns by 2 atan(w h / 2), not w h: the
+     * two predictions part by (w h)^3 / 12 */
+    print_message("coupling forces in the planar limit: worst %.1e N m now, %.1e N m half a step of 1 ms ahead\n",
+                  worst[0], worst[1]);
+    assert_true(worst[0] < 1e-12 && worst[1] < 1e-8);
+}
+
+/* The planar model with extra generalized forces held over the step. */
+typedef struct PlanarQRun {
+    PlanarCoef c;
+    double qt, qg; ///< N m
+} PlanarQRun;
+
+static void planar_q_deriv(double t, const double *x, double *dx, void *vctx)
+{
+    (void)t;
+    const PlanarQRun *p = vctx;
+    dx[PL_THETA] = x[PL_THETA_DOT];
+    dx[PL_GAMMA] = x[PL_GAMMA_DOT];
+    planar_accel_q(&p->c, x, 0.0, p->qt, p->qg, &dx[PL_THETA_DOT], &dx[PL_GAMMA_DOT]);
+}
+
+typedef struct CoupledRun {
+    double rho, rho_ref; ///< radius over 8-40 s: planar + coupling forces, and the 3D model alone
+    double dX;           ///< the largest distance between their paths, m
+    double dw;           ///< the largest |theta_dot - omega_3d|, rad/s
+} CoupledRun;
+
+/* The cross-model check of the Box2D models' coupling, without Box2D: the analytic planar model
+ * (RK4) with the coupling forces held over each step, and the 3D model following its gamma(t),
+ * against the 3D model that moves the forwarder core itself (the analytic two-way run).  The
+ * MuJoCo turn of issue 11: from upright at 3 rad/s, turner core held at d, zeta 0, mu_drill 0. */
+static CoupledRun coupled_turn(double d, double dt, double lead)
+{
+    Robot rb = robot_default();
+    rb.zeta = 0.0, rb.mu_drill = 0.0;
+    TurnModel a, b;
+    turn_init(&a, &rb);
+    turn_sync_planar(&a, 0.0, 3.0, 0.0, -3.0);
+    turn_place_turner(&a, &rb, TURN_PATH_GB, d, true, TURN_FWD_PRESCRIBED);
+    b = a;
+    TurnInputs in = turn_inputs_default(), ib = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
+    in.hold_s = d;
+    PlanarQRun pq = {.c = planar_coef(&rb, PLANAR_CONSISTENT)};
+    double q[PL_N] = {0.0, 3.0, 0.0, -3.0}, h0a = 0.0, h0b = 0.0, la = 0.0, lb = 0.0, pa[2] = {0}, pb[2] = {0};
+    CoupledRun r = {0};
+    long n = lround(40.0 / dt), n8 = lround(8.0 / dt);
+    for (long i = 1; i <= n; i++) {
+        double q0[PL_N];
+        memcpy(q0, q, sizeof q0);
+        coupling_forces(&a, &rb, &in, q, 0.0, lead * dt, &pq.qt, &pq.qg);
+        ode_rk4_step(planar_q_deriv, &pq, PL_N, 0.0, q, dt);
+        in.gamma0 = q0[PL_GAMMA], in.gamma_dot0 = q0[PL_GAMMA_DOT];
+        in.gamma1 = q[PL_GAMMA], in.gamma_dot1 = q[PL_GAMMA_DOT];
+        step_ok(&a, &rb, dt, &in);
+        step_ok(&b, &rb, dt, &ib);
+        TurnOutputs oa, ob;
+        turn_outputs(&a, &rb, &oa);
+        turn_outputs(&b, &rb, &ob);
+        r.dX = fmax(r.dX, hypot(oa.X - ob.X, oa.Y - ob.Y));
+        r.dw = fmax(r.dw, fabs(q[PL_THETA_DOT] - oa.omega_roll));
+        if (i == n8)
+            h0a = oa.heading, h0b = ob.heading;
+        else if (i > n8)
+            la += hypot(oa.X - pa[0], oa.Y - pa[1]), lb += hypot(ob.X - pb[0], ob.Y - pb[1]);
+        pa[0] = oa.X, pa[1] = oa.Y, pb[0] = ob.X, pb[1] = ob.Y;
+        if (i == n) {
+            r.rho = la / fabs(oa.heading - h0a);
+            r.rho_ref = lb / fabs(ob.heading - h0b);
+        }
+    }
+    return r;
+}
+
+/* The analytic planar model plus the coupling forces is the analytic two-way run: evaluated at
+ * the step's midpoint (the default) to 1e-6 of the radius, second order in dt; at the step's
+ * start (a one-step hold) first order, 5e-4 at d = 0.1 m and 2.6e-3 at the axle end at 1 ms. */
+static void test_coupling_forces_reproduce_two_way(void **state)
+{
+    (void)state;
+    const double ds[2] = {0.1, 0.317};
+    for (int i = 0; i < 2; i++) {
+        CoupledRun mid = coupled_turn(ds[i], 1e-3, 0.5), mid2 = coupled_turn(ds[i], 5e-4, 0.5);
+        CoupledRun start = coupled_turn(ds[i], 1e-3, 0.0), start2 = coupled_turn(ds[i], 5e-4, 0.0);
+        double em = fabs(mid.rho / mid.rho_ref - 1.0), em2 = fabs(mid2.rho / mid2.rho_ref - 1.0);
+        double es = fabs(start.rho / start.rho_ref - 1.0), es2 = fabs(start2.rho / start2.rho_ref - 1.0);
+        print_message("d = %.3f m: 3D alone %.5f m; planar + forces at the midpoint %.5f m (%.1e; dt/2 %.1e; path %.1e m, "
+                      "|theta_dot - omega_3d| %.1e rad/s), at the start %.5f m (%.1e; dt/2 %.1e; path %.1e m)\n", ds[i],
+                      mid.rho_ref, mid.rho, em, em2, mid.dX, mid.dw, start.rho, es, es2, start.dX);
+        assert_true(em < 2e-6 && mid.dX < 1e-4 && mid.dw < 1e-5);
+        assert_true(es < 5e-3 && es > 10.0 * em);
+        assert_true(es2 / es > 0.4 && es2 / es < 0.6);   /* first order */
+        assert_true(mid2.dX / mid.dX < 0.35);            /* second order */
+    }
+}
+
 /* The adaptive integrator and RK4 agree on a turning run. */
 static void test_dopri5_matches_rk4(void **state)
 {
@@ -1059,6 +1228,9 @@ int main(void)
         cmocka_unit_test(test_dopri5_matches_rk4),
         cmocka_unit_test(test_two_way_against_mujoco),
         cmocka_unit_test(test_two_way_planar_limit),
+        cmocka_unit_test(test_coupled_accel_is_torque_model),
+        cmocka_unit_test(test_coupling_forces_vanish_in_planar_limit),
+        cmocka_unit_test(test_coupling_forces_reproduce_two_way),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
