@@ -84,12 +84,12 @@ static Result run(const char *model, double dt, int air, int turning, double sec
         }
     }
     res.wall = now_s() - t0;
-    double b2 = strcmp(model, "arm") == 0 ? arm_box2d_seconds(&sim) : tubes_box2d_seconds(&sim);
+    double b2 = strcmp(model, "arm") == 0 ? arm_box2d_seconds(&sim.mc) : tubes_box2d_seconds(&sim.mc);
     res.rtf = seconds / res.wall;
     res.box2d_share = b2 / res.wall;
-    if (strcmp(model, "tubes") == 0 && !(tubes_wall_gap(&sim) > -2e-3)) {
+    if (strcmp(model, "tubes") == 0 && !(tubes_wall_gap(&sim.mc) > -2e-3)) {
         fprintf(stderr, "bench_tubes: the core left the tubes (gap %g m): the scene is broken\n",
-                tubes_wall_gap(&sim));
+                tubes_wall_gap(&sim.mc));
         exit(1);
     }
     sim_free(&sim);
@@ -163,7 +163,7 @@ static void accuracy(double dt)
         }
     }
     const Robot *rb = &sim.robot;
-    const TnGeom *g = tubes_geom(&sim);
+    const TnGeom *g = tubes_geom(&sim.mc);
     double J = rb->Ms * rb->R * rb->R + rb->Is + rb->mc * rb->R * rb->R +
                0.4 * rb->mc * (g->r + g->w) * (g->r + g->w);
     double mean = sum / n, want = -1.0 / J;

@@ -64,23 +64,23 @@ static double wrap_pi(double a)
     return a - 2.0 * M_PI * floor((a + M_PI) / (2.0 * M_PI));
 }
 
-static void arm_destroy(Sim *sim)
+static void arm_destroy(ModelCtx *mc)
 {
-    Arm *m = sim->model_data;
+    Arm *m = mc->data;
     if (!m)
         return;
     b2s_world_destroy(m->world);
     free(m);
-    sim->model_data = NULL;
+    mc->data = NULL;
 }
 
-/* Puts the bodies where sim->q says, shell centre at x = R theta (the floor frame). */
-static int arm_place(Sim *sim, char *err, size_t errsz)
+/* Puts the bodies where mc->q says, shell centre at x = R theta (the floor frame). */
+static int arm_place(ModelCtx *mc, char *err, size_t errsz)
 {
-    Arm *m = sim->model_data;
-    const Robot *rb = &sim->robot;
-    double theta = sim->q[PL_THETA], td = sim->q[PL_THETA_DOT];
-    double phi = theta + sim->q[PL_GAMMA], pd = td + sim->q[PL_GAMMA_DOT];
+    Arm *m = mc->data;
+    const Robot *rb = mc->robot;
+    double theta = mc->q[PL_THETA], td = mc->q[PL_THETA_DOT];
+    double phi = theta + mc->q[PL_GAMMA], pd = td + mc->q[PL_GAMMA_DOT];
     double x = rb->R * theta;
     m->x_offset = x - fmod(x, ARM_RECENTRE_M);
     b2sVec2 c = {x - m->x_offset, rb->R};
@@ -104,15 +104,15 @@ static int arm_place(Sim *sim, char *err, size_t errsz)
     return 0;
 }
 
-static int arm_init(Sim *sim, char *err, size_t errsz)
+static int arm_init(ModelCtx *mc, char *err, size_t errsz)
 {
-    const Robot *rb = &sim->robot;
+    const Robot *rb = mc->robot;
     Arm *m = calloc(1, sizeof *m);
     if (!m) {
         snprintf(err, errsz, "out of memory");
         return -1;
     }
-    sim->model_data = m;
+    mc->data = m;
     m->fdef = (B2FloorDef){.length_scale = ARM_SCALE, .friction = ARM_FRICTION, .floor_half_m = ARM_FLOOR_HALF,
                            .continuous = true, .floor_category = 1, .floor_mask = 0xFFFF, .shell_category = 1,
                            .shell_mask = 0xFFFF, .stiffness = rb->floor_k, .damping = rb->floor_c,
@@ -139,24 +139,24 @@ static int arm_init(Sim *sim, char *err, size_t errsz)
     m->pin = b2s_revolute_create(&jd, err, errsz);
     if (!m->pin.id)
         goto fail;
-    if (arm_place(sim, err, errsz) != 0)
+    if (arm_place(mc, err, errsz) != 0)
         goto fail;
     return 0;
 fail:
-    arm_destroy(sim);
+    arm_destroy(mc);
     return -1;
 }
 
-static int arm_sync(Sim *sim, char *err, size_t errsz)
+static int arm_sync(ModelCtx *mc, char *err, size_t errsz)
 {
     /* the pin's reference angle is fixed at creation: rebuild so the joint stays consistent */
-    arm_destroy(sim);
-    return arm_init(sim, err, errsz);
+    arm_destroy(mc);
+    return arm_init(mc, err, errsz);
 }
 
-static void arm_read(Sim *sim)
+static void arm_read(ModelCtx *mc)
 {
-    Arm *m = sim->model_data;
+    Arm *m = mc->data;
     double sa, aa, ws, wa;
     b2s_body_get_transform(m->shell, NULL, &sa);
     b2s_body_get_transform(m->arm, NULL, &aa);
@@ -166,10 +166,10 @@ static void arm_read(Sim *sim)
     m->phi -= wrap_pi(aa - m->last_arm_angle);
     m->last_shell_angle = sa;
     m->last_arm_angle = aa;
-    sim->q[PL_THETA] = m->theta;
-    sim->q[PL_THETA_DOT] = -ws;
-    sim->q[PL_GAMMA] = m->phi - m->theta;
-    sim->q[PL_GAMMA_DOT] = -wa + ws;
+    mc->q[PL_THETA] = m->theta;
+    mc->q[PL_THETA_DOT] = -ws;
+    mc->q[PL_GAMMA] = m->phi - m->theta;
+    mc->q[PL_GAMMA_DOT] = -wa + ws;
 }
 
 static int arm_recentre(Arm *m)
@@ -196,14 +196,16 @@ static int arm_recentre(Arm *m)
     return rc;
 }
 
-static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
+/* in->q_theta, in->q_gamma are not taken (yet) */
+static int arm_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, size_t errsz)
 {
-    Arm *m = sim->model_data;
-    const Robot *rb = &sim->robot;
+    double tau = in->tau;
+    Arm *m = mc->data;
+    const Robot *rb = mc->robot;
     /* Box2D's semi-implicit Euler and the friction torques from each sub-step's starting rates are
      * first order in the step: a step is cut into sub-steps no longer than arm_substep
      * (docs/models.md section 7). */
-    long n = (long)ceil(dt / sim->cfg.arm_substep - 1e-9);
+    long n = (long)ceil(dt / mc->cfg->arm_substep - 1e-9);
     if (n < 1)
         n = 1;
     double h = dt / (double)n, fn = 0.0, ft = 0.0;
@@ -220,7 +222,7 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
     int rc = 0;
     for (long i = 0; i < n; i++) {
         double q0[PL_N];
-        memcpy(q0, sim->q, sizeof q0);
+        memcpy(q0, mc->q, sizeof q0);
         double tc = tau - zg * q0[PL_GAMMA_DOT];
         double ts = -tc - zt * q0[PL_THETA_DOT];
         rc |= b2s_body_apply_torque(m->arm, -tc, true);
@@ -233,14 +235,14 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
             snprintf(err, errsz, "arm rig: Box2D step failed");
             return -1;
         }
-        arm_read(sim);
+        arm_read(mc);
         b2sContactInfo ci; /* seen from the floor: it pushes the shell along +normal (up) and +x */
         if (b2s_body_get_contacts(m->floor, &ci, 1) > 0 && ci.point_count > 0)
             fn += ci.normal_impulse, ft += ci.tangent_impulse, m->contact = true;
         /* the energy budget: each torque times the mean of the rates it acts on */
-        double gm = 0.5 * (q0[PL_GAMMA_DOT] + sim->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + sim->q[PL_THETA_DOT]);
-        sim->work += tau * gm * h;
-        sim->dissipated += (zg * q0[PL_GAMMA_DOT] * gm + zt * q0[PL_THETA_DOT] * tm) * h;
+        double gm = 0.5 * (q0[PL_GAMMA_DOT] + mc->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + mc->q[PL_THETA_DOT]);
+        *mc->work += tau * gm * h;
+        *mc->dissipated += (zg * q0[PL_GAMMA_DOT] * gm + zt * q0[PL_THETA_DOT] * tm) * h;
     }
     m->fn = fn / dt;
     m->ft = ft / dt;
@@ -251,10 +253,10 @@ static int arm_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
     return 0;
 }
 
-static void arm_fill(const Sim *sim, TmSample *s)
+static void arm_fill(const ModelCtx *mc, TmSample *s)
 {
-    const Arm *m = sim->model_data;
-    const Robot *rb = &sim->robot;
+    const Arm *m = mc->data;
+    const Robot *rb = mc->robot;
     b2sVec2 c, v, cc, vc;
     double ws, wa;
     b2s_body_get_transform(m->shell, &c, NULL);
@@ -289,7 +291,7 @@ const ModelOps arm_model_ops = {
     .fill = arm_fill,
 };
 
-double arm_box2d_seconds(const Sim *sim)
+double arm_box2d_seconds(const ModelCtx *mc)
 {
-    return sim->model == &arm_model_ops && sim->model_data ? ((const Arm *)sim->model_data)->box2d_s : 0.0;
+    return mc->model == &arm_model_ops && mc->data ? ((const Arm *)mc->data)->box2d_s : 0.0;
 }

@@ -5,11 +5,11 @@
 #ifndef RR_ARM_H
 #define RR_ARM_H
 
-#include "sim.h"
+#include "model.h"
 
 extern const ModelOps arm_model_ops;
 
 /// Wall-clock seconds spent inside Box2D's step by the running Box2D model, or 0.
-double arm_box2d_seconds(const Sim *sim);
+double arm_box2d_seconds(const ModelCtx *mc);
 
 #endif

@@ -11,7 +11,6 @@
 #include "infile.h"
 #include "outfile.h"
 #include "shadow.h"
-#include "tubes.h"
 #include "follow.h"
 
 /* ---- helpers ---------------------------------------------------------------------------- */
@@ -1033,7 +1032,7 @@ static CmdStatus do_gate(CmdCtx *ctx, int argc, char **argv)
 {
     if (argc == 1) {
         char buf[512];
-        if (tubes_describe(ctx->sim, argv[0], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
+        if (sim_describe_gates(ctx->sim, argv[0], buf, sizeof buf, ctx->err, sizeof ctx->err) != 0)
             return CMD_BAD_INPUT;
         cmd_printf(ctx, OUT_INFO, "%s", buf);
         return CMD_OK;

@@ -7,16 +7,30 @@
 
 #include "ode.h"
 #include "planar.h"
+#include "models.h"
 #include "sim.h"
 
-/* The shadow runs its model on a bare Sim of its own: robot, settings, planar state, time, drive and
- * the model's data, nothing else (no ring, no log, no gaits, no 3D model).  The models touch no
- * more than that (sim.h, ModelOps), so the shadow steps the very code the model runs alone. */
+/* The shadow runs its model in a context of its own (model.h): robot, settings, planar state,
+ * time, energy accumulators, warnings and the model's data, nothing else (no ring, no log, no
+ * gaits, no 3D model).  A model touches no more than its context, so the shadow steps the very code
+ * the model runs alone.  The context points into the ShadowRef, which stays where it is on the heap. */
+typedef struct ShadowRef {
+    ModelCtx mc;
+    Robot robot;
+    SimConfig cfg;
+    PlanarCoef coef;
+    double q[PL_N];
+    double t;                ///< s
+    double work, dissipated; ///< J, its own budget (not shown)
+    WarnQueue warn;          ///< its warnings (not shown: the driving model's are)
+    WatchState watch;
+} ShadowRef;
+
 typedef struct Shadow {
     ShadowKind kind;
     ShadowFeed feed; ///< as asked
     bool prescribed; ///< fed the driving model's core angle (the feed, resolved)
-    Sim ref;
+    ShadowRef *ref;
     double tau;      ///< torque the shadow's core got over the last step, N m
 } Shadow;
 
@@ -41,63 +55,82 @@ int shadow_kind_parse(const char *name, ShadowKind *out)
     return -1;
 }
 
+static int hook_sync(Sim *sim, void *user, char *err, size_t errsz);
+static int hook_step(Sim *sim, void *user, const double *q0, double dt, char *err, size_t errsz);
+static void hook_fill(const Sim *sim, const void *user, TmSample *s);
+static void hook_free(void *user);
+
+/* The shadow installed in sim (sim.h's SimShadow hook), or NULL. */
+static const Shadow *shadow_of(const Sim *sim)
+{
+    return sim->shadow.step == hook_step ? sim->shadow.user : NULL;
+}
+
 ShadowKind shadow_kind(const Sim *sim)
 {
-    return sim->shadow ? sim->shadow->kind : SHADOW_OFF;
+    const Shadow *sh = shadow_of(sim);
+    return sh ? sh->kind : SHADOW_OFF;
 }
 
-static void ref_destroy(Shadow *sh)
+static void ref_free(ShadowRef *r)
 {
-    if (sh->ref.model && sh->ref.model->destroy)
-        sh->ref.model->destroy(&sh->ref);
-    sh->ref.model = NULL;
-    sh->ref.model_data = NULL;
+    if (!r)
+        return;
+    if (r->mc.model && r->mc.model->destroy)
+        r->mc.model->destroy(&r->mc);
+    free(r);
 }
 
-/* Builds SH's model from SIM's present state into a fresh bare Sim. */
+/* Builds SH's model from SIM's present state into a fresh context of its own. */
 static int ref_build(Shadow *sh, const Sim *sim, ShadowKind kind, ShadowFeed feed, char *err, size_t errsz)
 {
-    bool tubes = sim->model && strcmp(sim->model->name, "tubes") == 0;
-    if (tubes && feed == SHADOW_FEED_TORQUE) {
+    bool air = sim->model && (sim_model_flags(sim) & MODEL_HAS_TUBES); /* no drive torque: air moves the core */
+    if (air && feed == SHADOW_FEED_TORQUE) {
         snprintf(err, errsz, "shadow: the tube model has no drive torque to feed it (air pushes the core): "
                              "feed it the core's angle (shadow %s angle)", shadow_kind_name(kind));
         return -1;
     }
-    const ModelOps *m = sim_model_find(kind == SHADOW_ARM ? "arm" : "analytic");
+    const ModelOps *m = sim_model_find(shadow_kind_name(kind));
     if (!m) {
         snprintf(err, errsz, "shadow: the %s model is not in this build", shadow_kind_name(kind));
         return -1;
     }
-    memset(&sh->ref, 0, sizeof sh->ref);
-    Sim *r = &sh->ref;
+    ShadowRef *r = calloc(1, sizeof *r);
+    if (!r) {
+        snprintf(err, errsz, "shadow: out of memory");
+        return -1;
+    }
     r->robot = sim->robot;
     r->cfg = sim->cfg;
     r->cfg.turning = false;
     r->coef = planar_coef(&r->robot, r->cfg.variant);
     memcpy(r->q, sim->q, sizeof r->q);
-    r->t = r->t_base = sim->t;
-    r->drive = sim->drive;
-    r->model = m;
-    if (m->init(r, err, errsz) != 0) {
-        r->model = NULL;
+    r->t = sim->t;
+    r->mc = (ModelCtx){.model = m, .robot = &r->robot, .cfg = &r->cfg, .adaptive = &r->cfg.adaptive,
+                       .coef = &r->coef, .q = r->q, .t = &r->t, .work = &r->work, .dissipated = &r->dissipated,
+                       .warn = &r->warn, .watch = &r->watch};
+    if (m->init(&r->mc, err, errsz) != 0) {
+        free(r);
         return -1;
     }
     sh->kind = kind;
     sh->feed = feed;
-    sh->prescribed = feed == SHADOW_FEED_ANGLE || (feed == SHADOW_FEED_AUTO && tubes);
+    sh->prescribed = feed == SHADOW_FEED_ANGLE || (feed == SHADOW_FEED_AUTO && air);
+    sh->ref = r;
     sh->tau = 0.0;
     return 0;
 }
 
 bool shadow_fed_angle(const Sim *sim)
 {
-    return sim->shadow && sim->shadow->prescribed;
+    const Shadow *sh = shadow_of(sim);
+    return sh && sh->prescribed;
 }
 
 int shadow_set(Sim *sim, ShadowKind kind, ShadowFeed feed, char *err, size_t errsz)
 {
     if (kind == SHADOW_OFF) {
-        shadow_free(sim);
+        sim_set_shadow(sim, NULL);
         return 0;
     }
     Shadow *sh = calloc(1, sizeof *sh);
@@ -109,36 +142,31 @@ int shadow_set(Sim *sim, ShadowKind kind, ShadowFeed feed, char *err, size_t err
         free(sh);
         return -1;
     }
-    shadow_free(sim);
-    sim->shadow = sh;
+    sim_set_shadow(sim, &(SimShadow){.sync = hook_sync, .step = hook_step, .fill = hook_fill, .free = hook_free,
+                                     .user = sh});
     return 0;
 }
 
-int shadow_sync(Sim *sim, char *err, size_t errsz)
+/* Restarts the running shadow from SIM's present state (robot, settings, model, state). */
+static int hook_sync(Sim *sim, void *user, char *err, size_t errsz)
 {
-    if (!sim->shadow)
-        return 0;
-    Shadow next = {0};
-    ShadowKind kind = sim->shadow->kind;
-    if (ref_build(&next, sim, kind, sim->shadow->feed, err, errsz) != 0) {
+    Shadow *sh = user, next = {0};
+    if (ref_build(&next, sim, sh->kind, sh->feed, err, errsz) != 0) {
         char why[512];
         snprintf(why, sizeof why, "%s", err);
-        shadow_free(sim);
-        snprintf(err, errsz, "the %s shadow stopped: %s", shadow_kind_name(kind), why);
-        return -1;
+        snprintf(err, errsz, "the %s shadow stopped: %s", shadow_kind_name(sh->kind), why);
+        return -1; /* sim removes it */
     }
-    ref_destroy(sim->shadow);
-    *sim->shadow = next;
+    ref_free(sh->ref);
+    *sh = next;
     return 0;
 }
 
-void shadow_free(Sim *sim)
+static void hook_free(void *user)
 {
-    if (!sim->shadow)
-        return;
-    ref_destroy(sim->shadow);
-    free(sim->shadow);
-    sim->shadow = NULL;
+    Shadow *sh = user;
+    ref_free(sh->ref);
+    free(sh);
 }
 
 /* ---- the prescribed core angle (beside the tube model) ------------------------------------ */
@@ -192,7 +220,7 @@ static void prescribed_deriv(double t, const double *y, double *dy, void *vctx)
 
 static int step_prescribed(Shadow *sh, const Sim *sim, const double *q0, double dt, char *err, size_t errsz)
 {
-    Sim *r = &sh->ref;
+    ShadowRef *r = sh->ref;
     Hermite hc = {q0[PL_GAMMA], q0[PL_GAMMA_DOT], sim->q[PL_GAMMA], sim->q[PL_GAMMA_DOT], dt};
     if (sh->kind == SHADOW_ANALYTIC) {
         PrescribedCtx c = {.coef = &r->coef, .gamma = hc, .t0 = r->t};
@@ -216,28 +244,27 @@ static int step_prescribed(Shadow *sh, const Sim *sim, const double *q0, double 
     double D = r->coef.D, w = SHADOW_SERVO_W;
     double servo = D * (w * w * (g - x[PL_GAMMA]) + 2.0 * w * (gd - x[PL_GAMMA_DOT]));
     sh->tau = planar_inverse(&r->coef, x, gdd, &thdd) + servo;
-    return r->model->step(r, dt, sh->tau, err, errsz);
+    ModelInput in = {.tau = sh->tau};
+    return r->mc.model->step(&r->mc, dt, &in, err, errsz);
 }
 
-int shadow_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz)
+/* Advances the shadow over the step SIM has just taken from planar state q0, dt seconds long. */
+static int hook_step(Sim *sim, void *user, const double *q0, double dt, char *err, size_t errsz)
 {
-    Shadow *sh = sim->shadow;
-    if (!sh)
-        return 0;
-    Sim *r = &sh->ref;
+    Shadow *sh = user;
+    ShadowRef *r = sh->ref;
     r->t = sim->t; /* the step's start: the driving model has not advanced its clock yet */
     int rc;
     if (sh->prescribed) {
         rc = step_prescribed(sh, sim, q0, dt, err, errsz);
     } else {
         /* the same drive as the driving model, at the same times */
-        r->drive = sim->drive;
+        ModelInput in = {.tau = sim->tau, .drive = &sim->drive};
         sh->tau = sim->tau;
-        rc = r->model->step(r, dt, sim->tau, err, errsz);
+        rc = r->mc.model->step(&r->mc, dt, &in, err, errsz);
     }
     if (rc != 0)
         return -1;
-    r->steps++;
     r->t = sim->t + dt;
     for (int i = 0; i < PL_N; i++)
         if (!isfinite(r->q[i])) {
@@ -249,34 +276,36 @@ int shadow_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz)
 
 int shadow_state(const Sim *sim, double *q, double *x, double *y)
 {
-    const Shadow *sh = sim->shadow;
+    const Shadow *sh = shadow_of(sim);
     if (!sh)
         return -1;
-    const Sim *r = &sh->ref;
+    const ShadowRef *r = sh->ref;
     memcpy(q, r->q, sizeof r->q);
     TmSample s;
     memset(&s, 0, sizeof s);
     s.v[TM_X] = r->robot.R * r->q[PL_THETA];
     s.v[TM_Y] = r->robot.R;
-    if (r->model->fill)
-        r->model->fill(r, &s); /* the arm rig's own shell position: it can lift off */
+    if (r->mc.model->fill)
+        r->mc.model->fill(&r->mc, &s); /* the arm rig's own shell position: it can lift off */
     *x = s.v[TM_X];
     *y = s.v[TM_Y];
     return 0;
 }
 
-void shadow_fill(const Sim *sim, TmSample *s)
+/* The shadow's columns (0 while off). */
+static void hook_fill(const Sim *sim, const void *user, TmSample *s)
 {
+    const Shadow *sh = user;
     double q[PL_N], x, y;
     if (shadow_state(sim, q, &x, &y) != 0)
-        return; /* off: the columns read 0 */
-    s->v[TM_SHADOW] = (double)sim->shadow->kind;
+        return;
+    s->v[TM_SHADOW] = (double)sh->kind;
     s->v[TM_THETA_REF] = q[PL_THETA];
     s->v[TM_THETA_DOT_REF] = q[PL_THETA_DOT];
     s->v[TM_GAMMA_REF] = q[PL_GAMMA];
     s->v[TM_X_REF] = x;
     s->v[TM_Y_REF] = y;
-    s->v[TM_TAU_REF] = sim->shadow->tau;
+    s->v[TM_TAU_REF] = sh->tau;
     s->v[TM_THETA_GAP] = s->v[TM_THETA] - q[PL_THETA];
     s->v[TM_THETA_DOT_GAP] = s->v[TM_THETA_DOT] - q[PL_THETA_DOT];
     s->v[TM_X_GAP] = s->v[TM_X] - x;

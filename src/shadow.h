@@ -22,7 +22,6 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "telemetry.h"
 
 typedef struct Sim Sim;
 
@@ -37,23 +36,17 @@ const char *shadow_kind_name(ShadowKind k);
 /// Parses a kind name.  Returns 0 or -1.
 int shadow_kind_parse(const char *name, ShadowKind *out);
 
-/// Starts (or switches, or with SHADOW_OFF stops) the shadow of SIM from SIM's present state.
+/// Starts (or switches, or with SHADOW_OFF stops) the shadow of SIM from SIM's present state: it
+/// installs itself as SIM's shadow hook (sim.h, SimShadow), which steps it, fills its columns and
+/// starts it again after `reset`, `state`, `set` and a model switch.
 /// Returns 0 or -1 with a message; on error the shadow is as it was.
 int shadow_set(Sim *sim, ShadowKind kind, ShadowFeed feed, char *err, size_t errsz);
 /// Whether the running shadow is fed the core's angle (false: the torque, or off).
 bool shadow_fed_angle(const Sim *sim);
 /// The running kind (SHADOW_OFF: none).
 ShadowKind shadow_kind(const Sim *sim);
-/// Restarts the running shadow from SIM's present state (robot, settings, model, state).
-int shadow_sync(Sim *sim, char *err, size_t errsz);
-/// Advances the shadow over the step SIM has just taken from planar state q0, dt seconds long.
-int shadow_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz);
-/// Fills the shadow's columns (0 while off).
-void shadow_fill(const Sim *sim, TmSample *s);
 /// The shadow's planar state [theta, theta_dot, gamma, gamma_dot] and its shell centre (x, y), m.
 /// Returns 0, or -1 while off.
 int shadow_state(const Sim *sim, double *q, double *x, double *y);
-/// Frees the shadow (sim_free).
-void shadow_free(Sim *sim);
 
 #endif

@@ -1,9 +1,6 @@
 #include "sim.h"
 
-#include "arm.h"
 #include "numfmt.h"
-#include "shadow.h"
-#include "tubes.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -15,172 +12,31 @@
 static void turning_reset(Sim *sim);
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz);
 static void turning_fill(const Sim *sim, TmSample *s);
-static const ModelOps model_analytic;
+static int sync_shadow(Sim *sim, char *err, size_t errsz);
 
-/* ---- the analytic planar model --------------------------------------------------------- */
+/* ---- the model ----------------------------------------------------------------------------- */
 
-typedef struct AnalyticCtx {
-    const PlanarCoef *coef;
-    const Drive *drive; ///< evaluated at each stage when smooth (STEP sums)
-    double tau;         ///< held over the step otherwise
-} AnalyticCtx;
-
-static void analytic_deriv(double t, const double *x, double *dx, void *vctx)
+/* The model's context points into the Sim (model.h): set once, at sim_init. */
+static void bind_model_ctx(Sim *sim)
 {
-    const AnalyticCtx *ctx = vctx;
-    double tau = ctx->drive ? drive_eval(ctx->drive, t) : ctx->tau;
-    dx[PL_THETA] = x[PL_THETA_DOT];
-    dx[PL_GAMMA] = x[PL_GAMMA_DOT];
-    planar_accel(ctx->coef, x, tau, &dx[PL_THETA_DOT], &dx[PL_GAMMA_DOT]);
+    ModelCtx *mc = &sim->mc;
+    mc->robot = &sim->robot;
+    mc->cfg = &sim->cfg;
+    mc->adaptive = &sim->cfg.adaptive;
+    mc->coef = &sim->coef;
+    mc->q = sim->q;
+    mc->t = &sim->t;
+    mc->work = &sim->work;
+    mc->dissipated = &sim->dissipated;
+    mc->warn = &sim->warn;
+    mc->watch = &sim->watch;
+    mc->turn = &sim->turn;
+    mc->turn_in = &sim->turn_in;
 }
 
-void planar_budget(Sim *sim, const double *q0, double tau, double dt)
+unsigned sim_model_flags(const Sim *sim)
 {
-    /* the power of the drive and of the viscous friction, by the trapezoid rule over the step */
-    const double *q1 = sim->q;
-    double z = sim->robot.zeta;
-    sim->work += tau * 0.5 * (q0[PL_GAMMA_DOT] + q1[PL_GAMMA_DOT]) * dt;
-    sim->dissipated += z * 0.5 *
-                       (q0[PL_THETA_DOT] * q0[PL_THETA_DOT] + q0[PL_GAMMA_DOT] * q0[PL_GAMMA_DOT] +
-                        q1[PL_THETA_DOT] * q1[PL_THETA_DOT] + q1[PL_GAMMA_DOT] * q1[PL_GAMMA_DOT]) *
-                       dt;
-}
-
-static int analytic_init(Sim *sim, char *err, size_t errsz)
-{
-    (void)sim, (void)err, (void)errsz;
-    return 0;
-}
-
-/* The model holds the ball on the floor and rolling without slip, whatever force that takes: it
- * says so (once per run) when the floor would have to pull the ball down or grip harder than
- * mu_floor allows (docs/models.md section 5). */
-static void analytic_check_floor(Sim *sim, double t, double tau)
-{
-    const unsigned both = WARN_FLOOR_PULL | WARN_FLOOR_SLIP;
-    if ((sim->warn.raised & both) == both)
-        return;
-    double fn, ft;
-    planar_floor_force(&sim->coef, &sim->robot, sim->q, tau, &fn, &ft);
-    if (fn < 0.0)
-        warn_once(&sim->warn, WARN_FLOOR_PULL,
-                  "t = %.6g s: the analytic model needs the floor to pull the ball down (fn = %.4g N): the ball "
-                  "would leave the floor; the model no longer holds (docs/models.md section 5)", t, fn);
-    else if (fabs(ft) > sim->robot.mu_floor * fn)
-        warn_once(&sim->warn, WARN_FLOOR_SLIP,
-                  "t = %.6g s: the analytic model needs a floor friction |ft| = %.4g N above mu_floor fn = %.4g N: "
-                  "the ball would slip; the model no longer holds (docs/models.md section 5)", t, fabs(ft),
-                  sim->robot.mu_floor * fn);
-}
-
-/* Two-way coupling (docs/turning.md section 5): the 3D turning model integrates the forwarder core
- * itself under the drive, so the core feels the lean and the turn, and the planar state is read
- * back from it, so the rolling feels what the turn does to the shell.  The 3D equations are the
- * consistent variant's: with `thesis` the coupling stays one-way. */
-static bool analytic_two_way(const Sim *sim)
-{
-    return sim->cfg.turning && sim->cfg.coupling == SIM_COUPLE_TWO_WAY && sim->cfg.variant == PLANAR_CONSISTENT;
-}
-
-static void turning_settings(Sim *sim)
-{
-    sim->turn.integrator = sim->cfg.integrator;
-    sim->turn.adaptive.rtol = sim->cfg.adaptive.rtol;
-    sim->turn.adaptive.atol = sim->cfg.adaptive.atol;
-    sim->turn.adaptive.h_min = sim->cfg.adaptive.h_min;
-}
-
-/* Who moves the forwarder core in the 3D model (for its plastic impacts too). */
-static TurnFwdMode turning_fwd_mode(const Sim *sim)
-{
-    return sim->model == &model_analytic && analytic_two_way(sim) ? TURN_FWD_TORQUE : TURN_FWD_PRESCRIBED;
-}
-
-static int analytic_step_3d(Sim *sim, double dt, double tau, char *err, size_t errsz)
-{
-    TurnInputs *in = &sim->turn_in;
-    in->fwd = TURN_FWD_TORQUE;
-    in->tau = tau;
-    turning_settings(sim);
-    const Robot *rb = &sim->robot;
-    TurnOutputs o;
-    turn_outputs(&sim->turn, rb, &o);
-    double w0 = o.omega_roll, gd0 = sim->turn.x[TS_GAMMA_DOT], p0 = turn_power(&sim->turn, rb, in);
-    if (turn_step(&sim->turn, rb, dt, in, err, errsz) != 0)
-        return -1;
-    turn_outputs(&sim->turn, rb, &o);
-    double gd1 = sim->turn.x[TS_GAMMA_DOT], p1 = turn_power(&sim->turn, rb, in);
-    sim->q[PL_THETA] += 0.5 * (w0 + o.omega_roll) * dt; /* the rolling about the axle */
-    sim->q[PL_THETA_DOT] = o.omega_roll;
-    sim->q[PL_GAMMA] = sim->turn.x[TS_GAMMA];
-    sim->q[PL_GAMMA_DOT] = gd1;
-    /* the energy budget of the 3D model (its energy is the `energy` column then) */
-    double work = tau * 0.5 * (gd0 + gd1) * dt;
-    sim->work += work;
-    sim->dissipated += work - 0.5 * (p0 + p1) * dt;
-    return 0;
-}
-
-static int analytic_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
-{
-    if (analytic_two_way(sim)) {
-        if (analytic_step_3d(sim, dt, tau, err, errsz) != 0)
-            return -1;
-        if (watch_check_state(sim, err, errsz) != 0)
-            return SIM_MODEL_INVALID;
-        analytic_check_floor(sim, sim->t + dt, tau);
-        return 0;
-    }
-    AnalyticCtx ctx = {
-        .coef = &sim->coef, .drive = sim->drive.kind == DRIVE_STEPS ? &sim->drive : NULL, .tau = tau};
-    double q0[PL_N];
-    memcpy(q0, sim->q, sizeof q0);
-    if (sim->cfg.integrator == ODE_RK4) {
-        ode_rk4_step(analytic_deriv, &ctx, PL_N, sim->t, sim->q, dt);
-    } else if (ode_dopri5(analytic_deriv, &ctx, PL_N, sim->t, sim->t + dt, sim->q, &sim->cfg.adaptive) != 0) {
-        snprintf(err, errsz, "adaptive integrator: step size fell below %g s at t = %g s",
-                 sim->cfg.adaptive.h_min, sim->t);
-        return -1;
-    }
-    if (watch_check_state(sim, err, errsz) != 0)
-        return SIM_MODEL_INVALID;
-    planar_budget(sim, q0, tau, dt);
-    analytic_check_floor(sim, sim->t + dt, tau);
-    return 0;
-}
-
-/* The columns the analytic model owns: where the bodies are, the energy and the floor's force,
- * from the planar state (a Box2D model fills these from its bodies). */
-static void analytic_fill(const Sim *sim, TmSample *s)
-{
-    const Robot *rb = &sim->robot;
-    const double *q = sim->q;
-    double phi = q[PL_THETA] + q[PL_GAMMA];
-    double side = sim->coef.b < 0.0 ? -1.0 : 1.0; /* the thesis variant puts the core ahead */
-    s->v[TM_X] = rb->R * q[PL_THETA];
-    s->v[TM_Y] = rb->R;
-    s->v[TM_V] = rb->R * q[PL_THETA_DOT];
-    s->v[TM_XC] = rb->R * q[PL_THETA] + side * rb->r * sin(phi);
-    s->v[TM_YC] = rb->R - rb->r * cos(phi);
-    s->v[TM_ENERGY] = analytic_two_way(sim) ? turn_energy(&sim->turn, rb) : planar_energy(&sim->coef, q);
-    planar_floor_force(&sim->coef, rb, q, sim->tau, &s->v[TM_FN], &s->v[TM_FT]);
-}
-
-static const ModelOps model_analytic = {
-    .name = "analytic",
-    .help = "the thesis's Simulink model (eqs 3.22-3.34), variant consistent or thesis",
-    .init = analytic_init,
-    .step = analytic_step,
-    .fill = analytic_fill,
-};
-const ModelOps *const sim_models[] = {&model_analytic, &arm_model_ops, &tubes_model_ops, NULL};
-
-const ModelOps *sim_model_find(const char *name)
-{
-    for (int i = 0; sim_models[i]; i++)
-        if (strcmp(sim_models[i]->name, name) == 0)
-            return sim_models[i];
-    return NULL;
+    return model_flags(&sim->mc);
 }
 
 /* Every (re)build of a model's scene goes through here: a new generation, even when it fails
@@ -188,7 +44,14 @@ const ModelOps *sim_model_find(const char *name)
 static int build_model(Sim *sim, const ModelOps *m, char *err, size_t errsz)
 {
     sim->model_gen++;
-    return m->init(sim, err, errsz);
+    sim->mc.model = m;
+    return m->init(&sim->mc, err, errsz);
+}
+
+static void destroy_model(Sim *sim)
+{
+    if (sim->model->destroy)
+        sim->model->destroy(&sim->mc);
 }
 
 /* ---- settings -------------------------------------------------------------------------- */
@@ -371,7 +234,7 @@ void sim_apply_config(Sim *sim, const SimConfig *cfg)
     sim->cfg = *cfg;
     sim_refresh(sim);
     char ignore[256]; /* the shadow's model stood with these settings' robot: a rebuild holds */
-    shadow_sync(sim, ignore, sizeof ignore);
+    sync_shadow(sim, ignore, sizeof ignore);
 }
 
 int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz)
@@ -432,7 +295,7 @@ int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
     sim->robot = *robot;
     /* A Box2D model rebuilds its scene from the robot; the analytic one just re-reads it. */
     if (sim->model->destroy) {
-        sim->model->destroy(sim);
+        destroy_model(sim);
         if (build_model(sim, sim->model, err, errsz) != 0) {
             Robot keep = sim->robot_pending ? sim->robot : old;
             sim->robot = old;
@@ -446,7 +309,7 @@ int sim_set_robot(Sim *sim, const Robot *robot, char *err, size_t errsz)
     sim->robot_pending = false;
     sim_refresh(sim);
     watch_rebase(&sim->watch);
-    return shadow_sync(sim, err, errsz);
+    return sync_shadow(sim, err, errsz);
 }
 
 /* ---- lifecycle ------------------------------------------------------------------------- */
@@ -456,6 +319,7 @@ int sim_init(Sim *sim, char *err, size_t errsz)
     memset(sim, 0, sizeof *sim);
     sim->robot = sim->robot_scene = robot_default();
     sim->cfg = sim_config_default();
+    bind_model_ctx(sim);
     sim->model = sim_model_find(SIM_DEFAULT_MODEL);
     turn_init(&sim->turn, &sim->robot);
     sim->turn_in = turn_inputs_default();
@@ -471,9 +335,9 @@ void sim_free(Sim *sim)
 {
     sim_log_stop(sim);
     sim_set_control(sim, NULL);
-    shadow_free(sim);
-    if (sim->model && sim->model->destroy)
-        sim->model->destroy(sim);
+    sim_set_shadow(sim, NULL);
+    if (sim->model)
+        destroy_model(sim);
     tm_ring_free(&sim->ring);
 }
 
@@ -501,13 +365,13 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
         /* built from the last consistent robot while a `set` waits for its partner */
         Robot keep = sim->robot;
         sim->robot = sim->robot_scene;
-        sim->model->destroy(sim);
+        destroy_model(sim);
         int rc = build_model(sim, sim->model, err, errsz);
         sim->robot = keep;
         if (rc != 0)
             return -1;
     }
-    return shadow_sync(sim, err, errsz);
+    return sync_shadow(sim, err, errsz);
 }
 
 int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
@@ -526,22 +390,23 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
     if (sim_robot_usable(sim, "model", err, errsz) != 0)
         return -1;
     const ModelOps *old = sim->model;
-    void *old_data = sim->model_data;
+    void *old_data = sim->mc.data;
     sim->model = m;
-    sim->model_data = NULL;
+    sim->mc.data = NULL;
     if (build_model(sim, m, err, errsz) != 0) {
-        sim->model = old;
-        sim->model_data = old_data;
+        sim->model = sim->mc.model = old;
+        sim->mc.data = old_data;
         return -1;
     }
     /* Tear down the old model only after the new one stands. */
-    void *new_data = sim->model_data;
-    sim->model_data = old_data;
-    if (old->destroy)
-        old->destroy(sim);
-    sim->model_data = new_data;
+    void *new_data = sim->mc.data;
+    sim->model = sim->mc.model = old;
+    sim->mc.data = old_data;
+    destroy_model(sim);
+    sim->model = sim->mc.model = m;
+    sim->mc.data = new_data;
     watch_rebase(&sim->watch);
-    return shadow_sync(sim, err, errsz); /* beside the tube model it is fed the core's angle */
+    return sync_shadow(sim, err, errsz); /* beside the tube model it is fed the core's angle */
 }
 
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
@@ -571,16 +436,22 @@ int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t er
     double old[PL_N];
     memcpy(old, sim->q, sizeof old);
     memcpy(sim->q, q, sizeof q);
-    if (sim->model->sync_state && sim->model->sync_state(sim, err, errsz) != 0) {
+    if (sim->model->sync_state && sim->model->sync_state(&sim->mc, err, errsz) != 0) {
         memcpy(sim->q, old, sizeof old);
         return -1;
     }
     turn_sync_planar(&sim->turn, q[PL_THETA] - old[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
     watch_rebase(&sim->watch);
-    return shadow_sync(sim, err, errsz);
+    return sync_shadow(sim, err, errsz);
 }
 
 /* ---- the 3D turning model -------------------------------------------------------------- */
+
+/* Who moves the forwarder core in the 3D model (for its plastic impacts too). */
+static TurnFwdMode turning_fwd_mode(const Sim *sim)
+{
+    return sim_model_flags(sim) & MODEL_OWN_3D ? TURN_FWD_TORQUE : TURN_FWD_PRESCRIBED;
+}
 
 /* Zero state; the turner core's mode (a setting of its dams and ports) stays. */
 static void turning_reset(Sim *sim)
@@ -593,8 +464,8 @@ static void turning_reset(Sim *sim)
 /* The planar model has stepped from q0 to sim->q: it supplies the forwarder core's motion. */
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz)
 {
-    if (sim->model == &model_analytic && analytic_two_way(sim))
-        return 0; /* the model stepped it (analytic_step_3d) */
+    if (sim_model_flags(sim) & MODEL_OWN_3D)
+        return 0; /* the model stepped it */
     TurnInputs *in = &sim->turn_in;
     in->fwd = TURN_FWD_PRESCRIBED;
     in->gamma0 = q0[PL_GAMMA];
@@ -603,7 +474,7 @@ static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t
     in->gamma1 = q0[PL_GAMMA] + remainder(sim->q[PL_GAMMA] - q0[PL_GAMMA], 2.0 * M_PI);
     in->gamma_dot1 = sim->q[PL_GAMMA_DOT];
     in->gamma_ddot0 = in->gamma_ddot1 = NAN; /* cubic Hermite: works for every planar model */
-    turning_settings(sim);
+    model_turn_settings(&sim->turn, &sim->cfg);
     return turn_step(&sim->turn, &sim->robot, dt, in, err, errsz);
 }
 
@@ -670,32 +541,42 @@ int sim_turner_command(const Sim *sim, char *buf, size_t bufsz)
 
 static int no_gates(const Sim *sim, const char *what, char *err, size_t errsz)
 {
-    snprintf(err, errsz, "%s: the %s model has no gates or ports: they need `model tubes`", what, sim->model->name);
+    const ModelOps *with = sim_model_with(MODEL_HAS_TUBES);
+    snprintf(err, errsz, "%s: the %s model has no gates or ports: they need `model %s`", what, sim->model->name,
+             with ? with->name : "...");
     return -1;
 }
 
 bool sim_has_gates(const Sim *sim)
 {
-    return sim->model->set_gate && sim->model->sensors && sim->model->sensors(sim);
+    const ModelOps *m = sim->model;
+    return (sim_model_flags(sim) & MODEL_HAS_TUBES) && m->set_gate && m->sensors && m->sensors(&sim->mc);
 }
 
 int sim_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz)
 {
     if (!sim_has_gates(sim))
         return no_gates(sim, "gate", err, errsz);
-    return sim->model->set_gate(sim, j, fn, err, errsz);
+    return sim->model->set_gate(&sim->mc, j, fn, err, errsz);
 }
 
 int sim_set_port(Sim *sim, int i, TnPort mode, char *err, size_t errsz)
 {
     if (!sim_has_gates(sim) || !sim->model->set_port)
         return no_gates(sim, "port", err, errsz);
-    return sim->model->set_port(sim, i, mode, err, errsz);
+    return sim->model->set_port(&sim->mc, i, mode, err, errsz);
+}
+
+int sim_describe_gates(const Sim *sim, const char *what, char *buf, size_t bufsz, char *err, size_t errsz)
+{
+    if (!sim_has_gates(sim) || !sim->model->describe)
+        return no_gates(sim, what, err, errsz);
+    return sim->model->describe(&sim->mc, what, buf, bufsz, err, errsz);
 }
 
 bool sim_sensor_view(const Sim *sim, SensorView *v)
 {
-    const Sensors *s = sim->model->sensors ? sim->model->sensors(sim) : NULL;
+    const Sensors *s = sim->model->sensors ? sim->model->sensors(&sim->mc) : NULL;
     sensors_view(v, s, &sim->turn, &sim->robot, sim->cfg.turning);
     return s != NULL;
 }
@@ -723,10 +604,11 @@ void sim_sample(const Sim *sim, TmSample *s)
     s->v[TM_DISSIPATED] = sim->dissipated;
     turning_fill(sim, s);
     if (sim->model->fill)
-        sim->model->fill(sim, s);
+        sim->model->fill(&sim->mc, s);
     if (sim->control.fill)
         sim->control.fill(sim, sim->control.user, s);
-    shadow_fill(sim, s);
+    if (sim->shadow.fill)
+        sim->shadow.fill(sim, sim->shadow.user, s);
 }
 
 void sim_set_control(Sim *sim, const SimControl *control)
@@ -734,6 +616,35 @@ void sim_set_control(Sim *sim, const SimControl *control)
     if (sim->control.free)
         sim->control.free(sim->control.user);
     sim->control = control ? *control : (SimControl){0};
+}
+
+void sim_set_shadow(Sim *sim, const SimShadow *shadow)
+{
+    if (sim->shadow.free)
+        sim->shadow.free(sim->shadow.user);
+    sim->shadow = shadow ? *shadow : (SimShadow){0};
+}
+
+/* The shadow starts again from the present state; one that cannot is removed. */
+static int sync_shadow(Sim *sim, char *err, size_t errsz)
+{
+    if (!sim->shadow.sync || sim->shadow.sync(sim, sim->shadow.user, err, errsz) == 0)
+        return 0;
+    sim_set_shadow(sim, NULL);
+    return -1;
+}
+
+/* The watchdog's sample checks, every WATCH_EVERY_S of simulated time (watch.h). */
+static int watch_step(Sim *sim, char *err, size_t errsz)
+{
+    WatchState *w = &sim->watch;
+    if (w->have_ref && sim->steps < w->next)
+        return 0;
+    long every = lround(WATCH_EVERY_S / sim->cfg.dt);
+    w->next = sim->steps + (every < 1 ? 1 : every);
+    TmSample s;
+    sim_sample(sim, &s);
+    return watch_judge(w, &sim->mc, &s, err, errsz);
 }
 
 SimStatus sim_step(Sim *sim, char *err, size_t errsz)
@@ -751,14 +662,16 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
     sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);
     double q0[PL_N];
     memcpy(q0, sim->q, sizeof q0);
-    int rc = sim->model->step(sim, dt, sim->tau, err, errsz);
-    if (rc == SIM_MODEL_INVALID) {
+    /* q_theta, q_gamma: the 3D model's reaction in a two-way coupling of the Box2D models, to come */
+    ModelInput in = {.tau = sim->tau, .drive = &sim->drive, .q_theta = 0.0, .q_gamma = 0.0};
+    int rc = sim->model->step(&sim->mc, dt, &in, err, errsz);
+    if (rc == MODEL_INVALID) {
         sim->watch.stopped = true;
         return SIM_INVALID;
     }
     if (rc != 0)
         return SIM_ERROR;
-    if (watch_check_state(sim, err, errsz) != 0) {
+    if (watch_check_state(&sim->mc, err, errsz) != 0) {
         sim->watch.stopped = true;
         return SIM_INVALID;
     }
@@ -770,11 +683,11 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
         sim->watch.stopped = true;
         return SIM_INVALID;
     }
-    if (sim->shadow && shadow_step(sim, q0, dt, err, errsz) != 0)
+    if (sim->shadow.step && sim->shadow.step(sim, sim->shadow.user, q0, dt, err, errsz) != 0)
         return SIM_ERROR;
     sim->steps++;
     sim->t = sim->t_base + (double)(sim->steps - sim->steps_base) * dt;
-    if (watch_check(sim, err, errsz) != 0) {
+    if (watch_step(sim, err, errsz) != 0) {
         sim->watch.stopped = true;
         return SIM_INVALID;
     }

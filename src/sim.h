@@ -1,5 +1,6 @@
-/* Simulation state and fixed-step stepping (like MuJoCo's mjData), the model interface the
- * analytic and Box2D models plug into, settings, and the telemetry snapshot the dashboard reads. */
+/* Simulation state and fixed-step stepping (like MuJoCo's mjData), settings, and the telemetry
+ * snapshot the dashboard reads.  The models plug in through model.h (their context, ModelCtx, is
+ * the only part of a Sim they see) and are listed in models.h. */
 #ifndef RR_SIM_H
 #define RR_SIM_H
 
@@ -8,10 +9,13 @@
 #include <stddef.h>
 
 #include "drive.h"
+#include "model.h"
+#include "models.h"
 #include "ode.h"
 #include "planar.h"
 #include "robot.h"
 #include "sensors.h"
+#include "settings.h"
 #include "telemetry.h"
 #include "tubenet.h"
 #include "turning.h"
@@ -31,56 +35,18 @@ typedef struct SimControl {
     void *user;                                                  ///< the controller's state
 } SimControl;
 
-/// A physics model: the analytic planar model or a Box2D rig (arm, tubes).  Every model keeps the
-/// planar state sim->q = [theta, theta_dot, gamma, gamma_dot] current after each step.
-/// What a model's step returns when its state left what it can represent (the run stops, exit 1).
-#define SIM_MODEL_INVALID (-2)
-
-typedef struct ModelOps {
-    const char *name;
-    const char *help;
-    /// Builds the model from sim->robot and sim->q.  Returns 0 or -1 with a message.
-    int (*init)(Sim *sim, char *err, size_t errsz);
-    void (*destroy)(Sim *sim);
-    /// Advances by dt seconds with drive torque tau (held over the step).  Returns 0, -1 on an
-    /// error, or SIM_MODEL_INVALID with "t = ... s: what" when the state left what the model holds.
-    /// It adds the step's energy to sim->work and sim->dissipated.
-    int (*step)(Sim *sim, double dt, double tau, char *err, size_t errsz);
-    /// Called after sim->q was written by `state` or `reset`; the model moves its bodies to match.
-    int (*sync_state)(Sim *sim, char *err, size_t errsz);
-    /// Fills the columns the model owns: x, y, v, xc, yc, energy and its own (sim fills t, the
-    /// planar state, tau and power; the others read 0 unless a model fills them).
-    void (*fill)(const Sim *sim, TmSample *s);
-    /* Actuators and sensors, typed (NULL: the model has none; see sim_set_gate). */
-    /// Gate j (0..3) to function fn.  Returns 0, or -1 with a message and nothing changed.
-    int (*set_gate)(Sim *sim, int j, TnGate fn, char *err, size_t errsz);
-    /// Port i (0..3) to mode.  Returns 0, or -1 with a message and nothing changed.
-    int (*set_port)(Sim *sim, int i, TnPort mode, char *err, size_t errsz);
-    /// The sensors after the last step (circular sensors, IMU, gravity sensor), or NULL.
-    const Sensors *(*sensors)(const Sim *sim);
-} ModelOps;
-
-/// The models, ended by a row with name == NULL.
-extern const ModelOps *const sim_models[];
-const ModelOps *sim_model_find(const char *name);
-
-/// How the planar and the 3D turning model are coupled (docs/turning.md section 5).
-typedef enum SimCoupling {
-    SIM_COUPLE_ONE_WAY = 0, ///< the planar model prescribes the forwarder core; it feels nothing of the 3D motion
-    SIM_COUPLE_TWO_WAY = 1, ///< analytic (consistent): the 3D model integrates the core; the planar state is read back
-} SimCoupling;
-
-typedef struct SimConfig {
-    double dt;                ///< physics step, s
-    OdeMethod integrator;     ///< for the analytic model and the 3D turning model
-    OdeAdaptive adaptive;     ///< tolerances for ODE_DOPRI5
-    PlanarVariant variant;    ///< analytic model variant
-    double expect_tol;        ///< default absolute tolerance of `expect a == b`
-    double ring_dt;           ///< seconds between ring-buffer samples
-    double arm_substep;       ///< model arm: the largest Box2D step, s (a step dt takes ceil(dt / it))
-    bool turning;             ///< step the 3D turning model after the planar one (`set turning on|off`)
-    SimCoupling coupling;     ///< planar and 3D models coupled one way or both (`set coupling`)
-} SimConfig;
+/// A second model stepped beside the driving one and fed its drive (the shadow, shadow.h), so the
+/// two can be compared as they run.  sim.c knows this hook, not the shadow; every field may be NULL.
+typedef struct SimShadow {
+    /// Starts it again from sim's present state (robot, settings, model, state).  On error it says
+    /// why and sim removes it (calls free).
+    int (*sync)(Sim *sim, void *user, char *err, size_t errsz);
+    /// Advances it over the step sim has just taken from planar state q0 (sim->t still the start).
+    int (*step)(Sim *sim, void *user, const double *q0, double dt, char *err, size_t errsz);
+    void (*fill)(const Sim *sim, const void *user, TmSample *s); ///< its telemetry columns
+    void (*free)(void *user);                                    ///< removed, replaced or sim_free
+    void *user;                                                  ///< its state
+} SimShadow;
 
 SimConfig sim_config_default(void);
 
@@ -95,7 +61,9 @@ struct Sim {
     char robot_why[320];
     SimConfig cfg;
     const ModelOps *model;
-    void *model_data;   ///< the model's own state, owned by the model
+    /// What the model sees (model.h): pointers into this Sim (so a Sim is not moved once
+    /// sim_init has run) and the model's own data (mc.data).
+    ModelCtx mc;
     double q[PL_N];     ///< theta, theta_dot, gamma, gamma_dot
     double t;           ///< simulated time, s
     long steps;         ///< physics steps taken since reset
@@ -127,8 +95,8 @@ struct Sim {
     unsigned long model_gen;
     /// Warnings raised while stepping (warn.h), once per run each; the front ends drain them.
     WarnQueue warn;
-    /// The shadow model (shadow.h) stepped beside this one; NULL: none.
-    struct Shadow *shadow;
+    /// The shadow model (shadow.h) stepped beside this one; all NULL: none.
+    SimShadow shadow;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.
     volatile sig_atomic_t *interrupt;
 };
@@ -211,17 +179,19 @@ int sim_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz);
 int sim_set_port(Sim *sim, int i, TnPort mode, char *err, size_t errsz);
 /// Does the model have gates and ports (and a scene built)?
 bool sim_has_gates(const Sim *sim);
+/// `gate` / `port` without arguments: one line on the gates and ports now (`what` names the
+/// command).  Returns 0, or -1 with a message (a model without gates).
+int sim_describe_gates(const Sim *sim, const char *what, char *buf, size_t bufsz, char *err, size_t errsz);
+/// The model's flags now (model.h: MODEL_HAS_TUBES, MODEL_OWN_3D, ...).
+unsigned sim_model_flags(const Sim *sim);
 /// What a controller reads: the model's sensors and the 3D model's IMU (sensors.h).  Returns
 /// false (v all 0) when the model has no sensors.
 bool sim_sensor_view(const Sim *sim, SensorView *v);
 
 /// Installs a controller (freeing the one installed before, if any).
 void sim_set_control(Sim *sim, const SimControl *control);
-
-/// One physics step.
-/// Adds a planar step from q0 to sim->q under drive tau to sim->work and sim->dissipated: the drive's
-/// power tau gamma_dot and the viscous friction's zeta (theta_dot^2 + gamma_dot^2), trapezoid rule.
-void planar_budget(Sim *sim, const double *q0, double tau, double dt);
+/// Installs a shadow (freeing the one installed before, if any); NULL: none.
+void sim_set_shadow(Sim *sim, const SimShadow *shadow);
 
 /// One physics step.  SIM_INVALID: the watchdog stopped it (watch.h); err says what happened.
 SimStatus sim_step(Sim *sim, char *err, size_t errsz);

@@ -9,6 +9,7 @@
 #include "b2floor.h"
 #include "b2shim.h"
 #include "sensors.h"
+#include "watch.h"
 
 /* Frames and signs (docs/geometry.md): the shell frame is the shell body's local frame, origin at
  * its centre, angles counter-clockwise as in Box2D.  The thesis's angles grow clockwise, so
@@ -112,19 +113,19 @@ static b2sVec2 v2(const double p[2])
     return (b2sVec2){p[0], p[1]};
 }
 
-bool tubes_active(const Sim *sim)
+bool tubes_active(const ModelCtx *mc)
 {
-    return sim->model == &tubes_model_ops && sim->model_data;
+    return mc->model == &tubes_model_ops && mc->data;
 }
 
-static void tubes_destroy(Sim *sim)
+static void tubes_destroy(ModelCtx *mc)
 {
-    Tubes *m = sim->model_data;
+    Tubes *m = mc->data;
     if (!m)
         return;
     b2s_world_destroy(m->world);
     free(m);
-    sim->model_data = NULL;
+    mc->data = NULL;
 }
 
 /* ---- building the scene ------------------------------------------------------------------ */
@@ -411,7 +412,7 @@ static void read_bodies(Tubes *m)
 }
 
 /* Planar state from the bodies (theta and gamma accumulated across steps). */
-static void write_q(Sim *sim, Tubes *m)
+static void write_q(ModelCtx *mc, Tubes *m)
 {
     double vrel[2];
     core_local(m, m->loc, vrel);
@@ -421,19 +422,19 @@ static void write_q(Sim *sim, Tubes *m)
     m->last_sa = m->sa;
     m->last_beta = beta;
     double rho = fmax(hypot(m->loc[0], m->loc[1]), 0.25 * m->geom.r);
-    sim->q[PL_THETA] = m->theta;
-    sim->q[PL_THETA_DOT] = -m->sw;
-    sim->q[PL_GAMMA] = m->gamma;
-    sim->q[PL_GAMMA_DOT] = -(m->loc[0] * vrel[1] - m->loc[1] * vrel[0]) / (rho * rho);
+    mc->q[PL_THETA] = m->theta;
+    mc->q[PL_THETA_DOT] = -m->sw;
+    mc->q[PL_GAMMA] = m->gamma;
+    mc->q[PL_GAMMA_DOT] = -(m->loc[0] * vrel[1] - m->loc[1] * vrel[0]) / (rho * rho);
 }
 
 /* Puts the shell at x = R theta and the core on the ring at gamma, resting on the outer wall,
- * rolling on it, with the velocities sim->q says. */
-static int place(Sim *sim, Tubes *m, char *err, size_t errsz)
+ * rolling on it, with the velocities mc->q says. */
+static int place(ModelCtx *mc, Tubes *m, char *err, size_t errsz)
 {
-    const Robot *rb = &sim->robot;
-    double theta = sim->q[PL_THETA], td = sim->q[PL_THETA_DOT];
-    double gamma = sim->q[PL_GAMMA], gd = sim->q[PL_GAMMA_DOT];
+    const Robot *rb = mc->robot;
+    double theta = mc->q[PL_THETA], td = mc->q[PL_THETA_DOT];
+    double gamma = mc->q[PL_GAMMA], gd = mc->q[PL_GAMMA_DOT];
     double x = rb->R * theta;
     m->x_offset = x - fmod(x, RECENTRE_M);
     double sa = -wrap_pi(theta), sw = -td;
@@ -470,15 +471,15 @@ static int place(Sim *sim, Tubes *m, char *err, size_t errsz)
     return 0;
 }
 
-static int tubes_init(Sim *sim, char *err, size_t errsz)
+static int tubes_init(ModelCtx *mc, char *err, size_t errsz)
 {
-    const Robot *rb = &sim->robot;
+    const Robot *rb = mc->robot;
     Tubes *m = calloc(1, sizeof *m);
     if (!m) {
         snprintf(err, errsz, "out of memory");
         return -1;
     }
-    sim->model_data = m;
+    mc->data = m;
     if (tn_geom_init(&m->geom, rb->r, rb->rc, rb->clearance, err, errsz) != 0)
         goto fail;
     const TnGeom *g = &m->geom;
@@ -492,7 +493,7 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
     m->Ms = rb->Ms;
     m->Is = rb->Is;
     m->mu_core = rb->mu_core;
-    double mu = rb->mc * rb->Ms / (rb->mc + rb->Ms), w1 = liner_w(sim->cfg.dt, 1);
+    double mu = rb->mc * rb->Ms / (rb->mc + rb->Ms), w1 = liner_w(mc->cfg->dt, 1);
     m->liner_k = mu * w1 * w1;
     m->air_next = -1;
     m->airp = air_params(rb->p_supply, rb->p_suction, rb->t_rise, rb->tank_V, g);
@@ -530,18 +531,18 @@ static int tubes_init(Sim *sim, char *err, size_t errsz)
         snprintf(err, errsz, "tube model: Box2D refused the core's mass data");
         goto fail;
     }
-    if (place(sim, m, err, errsz) != 0)
+    if (place(mc, m, err, errsz) != 0)
         goto fail;
     return 0;
 fail:
-    tubes_destroy(sim);
+    tubes_destroy(mc);
     return -1;
 }
 
-static int tubes_sync(Sim *sim, char *err, size_t errsz)
+static int tubes_sync(ModelCtx *mc, char *err, size_t errsz)
 {
-    Tubes *m = sim->model_data;
-    return place(sim, m, err, errsz);
+    Tubes *m = mc->data;
+    return place(mc, m, err, errsz);
 }
 
 /* ---- stepping ----------------------------------------------------------------------------- */
@@ -648,9 +649,9 @@ static double contact_losses(Tubes *m, const BodyState *b0, double *floor_impuls
 
 /* The forces of one sub-step on core and shell (shell frame), what they will do (for the energy
  * budget) and Box2D's step.  Returns 0 or -1. */
-static int substep(Sim *sim, Tubes *m, double h, int n, double tau, double *floor_impulse)
+static int substep(ModelCtx *mc, Tubes *m, double h, int n, double tau, double *floor_impulse)
 {
-    const Robot *rb = &sim->robot;
+    const Robot *rb = mc->robot;
     const TnGeom *g = &m->geom;
     double vrel[2];
     core_local(m, m->loc, vrel);
@@ -783,21 +784,23 @@ static int substep(Sim *sim, Tubes *m, double h, int n, double tau, double *floo
         }
     }
     double diss_crr = tr * fabs(swm);
-    sim->work += work * h;
-    sim->dissipated += (diss_zeta + diss_liner + diss_crr) * h;
+    *mc->work += work * h;
+    *mc->dissipated += (diss_zeta + diss_liner + diss_crr) * h;
     m->diss[TUBES_DISS_ZETA] += diss_zeta * h;
     m->diss[TUBES_DISS_LINER] += diss_liner * h;
     m->diss[TUBES_DISS_CRR] += diss_crr * h;
     double diss_contacts = contact_losses(m, &b0, floor_impulse);
     m->diss[TUBES_DISS_CONTACTS] += diss_contacts;
-    sim->dissipated += diss_contacts;
+    *mc->dissipated += diss_contacts;
     return 0;
 }
 
-static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
+/* in->q_theta, in->q_gamma are not taken (yet) */
+static int tubes_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, size_t errsz)
 {
-    Tubes *m = sim->model_data;
-    const Robot *rb = &sim->robot;
+    double tau = in->tau;
+    Tubes *m = mc->data;
+    const Robot *rb = mc->robot;
     const TnGeom *g = &m->geom;
     double vrel[2];
     core_local(m, m->loc, vrel);
@@ -828,23 +831,23 @@ static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
                      "t = %.6g s: a core of mc = %g kg in a shell of Ms = %g kg sinks %.2g mm into the outer wall's "
                      "liner under its weight even at %d sub-steps (the tube model holds %.2g mm); set a smaller "
                      "dt or a less extreme mass ratio",
-                     sim->t, rb->mc, rb->Ms, 1e3 * sink, SUB_MAX, 1e3 * SUB_SINK);
+                     *mc->t, rb->mc, rb->Ms, 1e3 * sink, SUB_MAX, 1e3 * SUB_SINK);
         else
             snprintf(err, errsz,
                      "t = %.6g s: the core may reach %.3g m/s against its tube in one step, more than the tube "
                      "model holds at dt = %g s (%d sub-steps of rc/4 each); set a smaller dt, or less pressure "
                      "or a heavier core",
-                     sim->t, v_est, dt, SUB_MAX);
-        return SIM_MODEL_INVALID;
+                     *mc->t, v_est, dt, SUB_MAX);
+        return MODEL_INVALID;
     }
     m->substeps = n;
     double h = dt / n, impulse = 0.0;
     for (int i = 0; i < n; i++)
-        if (substep(sim, m, h, n, tau, &impulse) != 0) {
+        if (substep(mc, m, h, n, tau, &impulse) != 0) {
             snprintf(err, errsz, "tube model: Box2D step failed");
             return -1;
         }
-    write_q(sim, m);
+    write_q(mc, m);
     m->fn = impulse / dt;
     m->pos = tn_locate(g, m->loc[0], m->loc[1], m->pos.edge, closed_mouths(m));
     sensors_update_rings(&m->sens, g, &m->pos);
@@ -856,9 +859,9 @@ static int tubes_step(Sim *sim, double dt, double tau, char *err, size_t errsz)
         return -1;
     }
     for (int i = 0; i < PL_N; i++) {
-        if (!isfinite(sim->q[i]) || !isfinite(m->cp.x) || !isfinite(m->cp.y)) {
-            snprintf(err, errsz, "t = %.6g s: the tube model's state is no longer finite (try a smaller dt)", sim->t);
-            return SIM_MODEL_INVALID;
+        if (!isfinite(mc->q[i]) || !isfinite(m->cp.x) || !isfinite(m->cp.y)) {
+            snprintf(err, errsz, "t = %.6g s: the tube model's state is no longer finite (try a smaller dt)", *mc->t);
+            return MODEL_INVALID;
         }
     }
     return 0;
@@ -873,10 +876,10 @@ static double liner_energy(const Tubes *m)
     return delta > 0.0 ? 0.5 * m->liner_k * delta * delta : 0.0;
 }
 
-static void tubes_fill(const Sim *sim, TmSample *s)
+static void tubes_fill(const ModelCtx *mc, TmSample *s)
 {
-    const Tubes *m = sim->model_data;
-    const Robot *rb = &sim->robot;
+    const Tubes *m = mc->data;
+    const Robot *rb = mc->robot;
     s->v[TM_X] = m->sp.x + m->x_offset;
     s->v[TM_Y] = m->sp.y;
     s->v[TM_V] = m->sv.x;
@@ -916,22 +919,22 @@ static void tubes_fill(const Sim *sim, TmSample *s)
 
 /* ---- actuators and queries ---------------------------------------------------------------- */
 
-static int no_gates(const Sim *sim, const char *what, char *err, size_t errsz)
+static int no_gates(const ModelCtx *mc, const char *what, char *err, size_t errsz)
 {
     snprintf(err, errsz, "%s: the %s model has no gates or ports: they need `model tubes`", what,
-             sim->model->name);
+             mc->model->name);
     return -1;
 }
 
-static int tubes_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz)
+static int tubes_set_gate(ModelCtx *mc, int j, TnGate fn, char *err, size_t errsz)
 {
     if (j < 0 || j >= TN_NJ || fn < TN_GATE_I || fn > TN_GATE_III) {
         snprintf(err, errsz, "gate: no gate %d or function %d", j + 1, (int)fn);
         return -1;
     }
-    if (!tubes_active(sim))
-        return no_gates(sim, "gate", err, errsz);
-    Tubes *m = sim->model_data;
+    if (!tubes_active(mc))
+        return no_gates(mc, "gate", err, errsz);
+    Tubes *m = mc->data;
     m->gate[j] = fn;
     if (apply_gate(m, j) != 0) {
         snprintf(err, errsz, "gate G%d: Box2D refused the change", j + 1);
@@ -940,24 +943,24 @@ static int tubes_set_gate(Sim *sim, int j, TnGate fn, char *err, size_t errsz)
     return 0;
 }
 
-static int tubes_set_port(Sim *sim, int i, TnPort mode, char *err, size_t errsz)
+static int tubes_set_port(ModelCtx *mc, int i, TnPort mode, char *err, size_t errsz)
 {
     if (i < 0 || i >= TN_NJ || mode < TN_PORT_O || mode > TN_PORT_T) {
         snprintf(err, errsz, "port: no port %d or mode %d", i + 1, (int)mode);
         return -1;
     }
-    if (!tubes_active(sim))
-        return no_gates(sim, "port", err, errsz);
-    Tubes *m = sim->model_data;
+    if (!tubes_active(mc))
+        return no_gates(mc, "port", err, errsz);
+    Tubes *m = mc->data;
     m->air.mode[i] = mode;
     return 0;
 }
 
-int tubes_describe(const Sim *sim, const char *what, char *buf, size_t bufsz, char *err, size_t errsz)
+int tubes_describe(const ModelCtx *mc, const char *what, char *buf, size_t bufsz, char *err, size_t errsz)
 {
-    if (!tubes_active(sim))
-        return no_gates(sim, what, err, errsz);
-    const Tubes *m = sim->model_data;
+    if (!tubes_active(mc))
+        return no_gates(mc, what, err, errsz);
+    const Tubes *m = mc->data;
     size_t n = 0;
     for (int j = 0; j < TN_NJ && n < bufsz; j++)
         n += (size_t)snprintf(buf + n, bufsz - n, "G%d %s%s  ", j + 1, tn_gate_fn_name(m->gate[j]),
@@ -970,21 +973,21 @@ int tubes_describe(const Sim *sim, const char *what, char *buf, size_t bufsz, ch
     return 0;
 }
 
-const Sensors *tubes_sensors(const Sim *sim)
+const Sensors *tubes_sensors(const ModelCtx *mc)
 {
-    return tubes_active(sim) ? &((const Tubes *)sim->model_data)->sens : NULL;
+    return tubes_active(mc) ? &((const Tubes *)mc->data)->sens : NULL;
 }
 
-const TnGeom *tubes_geom(const Sim *sim)
+const TnGeom *tubes_geom(const ModelCtx *mc)
 {
-    return tubes_active(sim) ? &((const Tubes *)sim->model_data)->geom : NULL;
+    return tubes_active(mc) ? &((const Tubes *)mc->data)->geom : NULL;
 }
 
-double tubes_wall_gap(const Sim *sim)
+double tubes_wall_gap(const ModelCtx *mc)
 {
-    if (!tubes_active(sim))
+    if (!tubes_active(mc))
         return NAN;
-    const Tubes *m = sim->model_data;
+    const Tubes *m = mc->data;
     const TnGeom *g = &m->geom;
     double gap = tn_wall_gap(g, m->loc[0], m->loc[1]);
     /* closed gate edges, at their ideal lines (the Box2D lines less the skin compensation) */
@@ -997,40 +1000,58 @@ double tubes_wall_gap(const Sim *sim)
     return gap;
 }
 
-int tubes_dissipation(const Sim *sim, double out[TUBES_DISS_N])
+/* The watchdog's check of this model (ModelOps.check): the core no deeper in a wall of its tube
+ * (fixed walls, closed gate edges, or off its centre line beyond the clearance) than
+ * WATCH_WALL_TOL_RC of its radius. */
+static int tubes_check(const ModelCtx *mc, const TmSample *s, char *err, size_t errsz)
 {
-    if (!tubes_active(sim))
+    const TnGeom *g = tubes_geom(mc);
+    if (!g)
+        return 0;
+    double into = fmax(-tubes_wall_gap(mc), tn_centreline_distance(g, s->v[TM_CORE_SX], s->v[TM_CORE_SY]) - g->c);
+    if (into > WATCH_WALL_TOL_RC * g->rc) {
+        snprintf(err, errsz,
+                 "t = %.6g s: the core left its tube: %.1f mm into a wall (clearance %.1f mm, tolerance rc/2 = %.1f mm)",
+                 *mc->t, 1e3 * into, 1e3 * g->c, 1e3 * WATCH_WALL_TOL_RC * g->rc);
         return -1;
-    memcpy(out, ((const Tubes *)sim->model_data)->diss, sizeof(double) * TUBES_DISS_N);
+    }
     return 0;
 }
 
-double tubes_box2d_seconds(const Sim *sim)
+int tubes_dissipation(const ModelCtx *mc, double out[TUBES_DISS_N])
+{
+    if (!tubes_active(mc))
+        return -1;
+    memcpy(out, ((const Tubes *)mc->data)->diss, sizeof(double) * TUBES_DISS_N);
+    return 0;
+}
+
+double tubes_box2d_seconds(const ModelCtx *mc)
 {
     b2sProfile prof;
-    if (!tubes_active(sim) || b2s_world_get_profile(((const Tubes *)sim->model_data)->world, &prof) != B2S_OK)
+    if (!tubes_active(mc) || b2s_world_get_profile(((const Tubes *)mc->data)->world, &prof) != B2S_OK)
         return 0.0;
     return 1e-3 * prof.step_total_ms; /* Box2D's own timer round b2World::Step */
 }
 
-int tubes_shell_velocity(const Sim *sim, double v[2], double *omega)
+int tubes_shell_velocity(const ModelCtx *mc, double v[2], double *omega)
 {
-    if (!tubes_active(sim))
+    if (!tubes_active(mc))
         return -1;
-    const Tubes *m = sim->model_data;
+    const Tubes *m = mc->data;
     v[0] = m->sv.x;
     v[1] = m->sv.y;
     *omega = m->sw;
     return 0;
 }
 
-int tubes_place_core(Sim *sim, double x, double y, double vx, double vy, char *err, size_t errsz)
+int tubes_place_core(ModelCtx *mc, double x, double y, double vx, double vy, char *err, size_t errsz)
 {
-    if (!tubes_active(sim)) {
+    if (!tubes_active(mc)) {
         snprintf(err, errsz, "tube model not running");
         return -1;
     }
-    Tubes *m = sim->model_data;
+    Tubes *m = mc->data;
     double c = cos(m->sa), s = sin(m->sa);
     b2sVec2 p = {m->sp.x + c * x - s * y, m->sp.y + s * x + c * y};
     /* the shell's material point there, plus the relative velocity */
@@ -1041,19 +1062,20 @@ int tubes_place_core(Sim *sim, double x, double y, double vx, double vy, char *e
         return -1;
     }
     read_bodies(m);
-    write_q(sim, m);
+    write_q(mc, m);
     m->pos = tn_locate(&m->geom, m->loc[0], m->loc[1], -1, closed_mouths(m));
     if (place_backstop(m, atan2(m->loc[1], m->loc[0]), err, errsz) != 0)
         return -1;
     release_overlapped(m);
     sensors_update_rings(&m->sens, &m->geom, &m->pos);
-    watch_rebase(&sim->watch); /* moved by hand: the energy is measured anew */
+    watch_rebase(mc->watch); /* moved by hand: the energy is measured anew */
     return 0;
 }
 
 const ModelOps tubes_model_ops = {
     .name = "tubes",
     .help = "Box2D tube network: free core, gates G1-G4, air ports P1-P4, sensors (docs/geometry.md)",
+    .flags = MODEL_HAS_TUBES,
     .init = tubes_init,
     .destroy = tubes_destroy,
     .step = tubes_step,
@@ -1062,4 +1084,6 @@ const ModelOps tubes_model_ops = {
     .set_gate = tubes_set_gate,
     .set_port = tubes_set_port,
     .sensors = tubes_sensors,
+    .describe = tubes_describe,
+    .check = tubes_check,
 };

@@ -4,20 +4,22 @@
  * core further into a wall of its tube than WATCH_WALL_TOL_RC core radii (the tube model), or the
  * energy risen by more than the tolerance below with no work put in (E(t) - E(0) - work +
  * dissipated: the numerical residual, docs/geometry.md "Energy budget").  Model-agnostic: it reads
- * the telemetry sample, every WATCH_EVERY_S of simulated time, and the planar state every step. */
+ * the telemetry sample, every WATCH_EVERY_S of simulated time, and the planar state every step,
+ * through the model's context (model.h); a model's own checks (the tube model's walls) are its
+ * ModelOps.check.  sim.c calls it (sim_step); it knows no Sim. */
 #ifndef RR_WATCH_H
 #define RR_WATCH_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "model.h"
+
 #define WATCH_EVERY_S 0.01      ///< s of simulated time between the sample checks
 #define WATCH_FLOOR_TOL 3e-3    ///< m: the shell centre this far below R is in the floor
 #define WATCH_WALL_TOL_RC 0.5   ///< the core this many of its radii into a wall has left its tube
 #define WATCH_ENERGY_ABS 0.05   ///< J: the energy residual allowed ...
 #define WATCH_ENERGY_REL 0.05   ///< ... plus this share of (Ms + mc) g R, work and dissipation
-
-struct Sim;
 
 /// The watchdog's reference: the energy, work and dissipation where it was last taken.
 typedef struct WatchState {
@@ -30,16 +32,13 @@ typedef struct WatchState {
 /// The state was set by hand (reset, `state`, a rebuild, a new dt): the energy is measured anew.
 void watch_rebase(WatchState *w);
 
-/// Checks the planar state right after the model's step (before t advances): finite values.
-/// Returns 0, or -1 with "t = ... s: what happened" in err.
-int watch_check_state(const struct Sim *sim, char *err, size_t errsz);
+/// Checks the planar state of the model in mc right after its step (before t advances): finite
+/// values.  Returns 0, or -1 with "t = ... s: what happened" in err.
+int watch_check_state(const ModelCtx *mc, char *err, size_t errsz);
 
-/// Checks the state after a step (every WATCH_EVERY_S: the sample checks of watch_judge).  Returns 0, or -1 with "t = ... s: what happened" in err.
-int watch_check(struct Sim *sim, char *err, size_t errsz);
-
-/// The sample checks alone, on sample s of sim now (watch_check calls it; tests feed it samples).
-/// The first after a rebase takes the energy reference.  Returns 0 or -1 with the message.
-struct TmSample;
-int watch_judge(struct Sim *sim, const struct TmSample *s, char *err, size_t errsz);
+/// The sample checks on sample s of the model in mc now (sim_step calls it every WATCH_EVERY_S;
+/// tests feed it samples): finite columns, the floor, the model's own check, the energy.  The first
+/// after a rebase takes the energy reference into w.  Returns 0 or -1 with the message.
+int watch_judge(WatchState *w, const ModelCtx *mc, const TmSample *s, char *err, size_t errsz);
 
 #endif

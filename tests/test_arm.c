@@ -145,7 +145,7 @@ static void test_arm_state_placement(void **state)
     memcpy(q, sim.q, sizeof q);
     assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
     assert_memory_equal(q, sim.q, sizeof q);
-    assert_true(arm_box2d_seconds(&sim) == 0.0);
+    assert_true(arm_box2d_seconds(&sim.mc) == 0.0);
     sim_free(&sim);
 }
 

@@ -82,14 +82,14 @@ static void test_every_gait_survives_interruption_at_every_state(void **state)
             gait(&sim, next);
             run(&sim, 2.0);
             s = sample(&sim);
-            double gap = tubes_wall_gap(&sim);
+            double gap = tubes_wall_gap(&sim.mc);
             if (!(gap > -2.5e-3))
                 fail_msg("%s interrupted at state %d by %s: the core is %g m into a wall", gaits[g], k + 1, next, -gap);
             assert_true(isfinite(s.v[TM_THETA_DOT]) && fabs(s.v[TM_THETA_DOT]) < 10.0);
             assert_true(s.v[TM_Y] < sim.robot.R + 0.01);
             gait(&sim, "stop");
             run(&sim, 1.0);
-            assert_true(tubes_wall_gap(&sim) > -2.5e-3);
+            assert_true(tubes_wall_gap(&sim.mc) > -2.5e-3);
             sim_free(&sim);
             interrupted++;
         }
@@ -247,7 +247,7 @@ static void test_jump_lifts_the_shell(void **state)
         TmSample smp;
         smp = sample(&sim);
         hmax = fmax(hmax, smp.v[TM_Y] - sim.robot.R);
-        gap = fmin(gap, tubes_wall_gap(&sim));
+        gap = fmin(gap, tubes_wall_gap(&sim.mc));
     }
     GaitStatus st;
     gaits_status(&sim, &st);

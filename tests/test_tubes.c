@@ -40,7 +40,7 @@ static int edge_of(const Sim *sim)
  * against the outer wall, in a spoke on its axis. */
 static void put_core(Sim *sim, int edge, double s)
 {
-    const TnGeom *g = tubes_geom(sim);
+    const TnGeom *g = tubes_geom(&sim->mc);
     double p[2];
     tn_edge_point(g, edge, s, p, NULL);
     if (tn_edge_is_arc(edge)) {
@@ -48,7 +48,7 @@ static void put_core(Sim *sim, int edge, double s)
         p[1] *= (g->r + g->c) / g->r;
     }
     char err[256];
-    must(tubes_place_core(sim, p[0], p[1], 0.0, 0.0, err, sizeof err), "place core", err);
+    must(tubes_place_core(&sim->mc, p[0], p[1], 0.0, 0.0, err, sizeof err), "place core", err);
 }
 
 /* ---- the graph -------------------------------------------------------------------------- */
@@ -128,7 +128,7 @@ static void test_soak_core_stays_in_the_tubes(void **state)
      * the whole network */
     must(sim_set(&sim, "p_supply", "20000", err, sizeof err), "set p_supply", err);
     must(sim_set(&sim, "p_suction", "20000", err, sizeof err), "set p_suction", err);
-    const TnGeom *g = tubes_geom(&sim);
+    const TnGeom *g = tubes_geom(&sim.mc);
     static const char *const gates[] = {"G1", "G2", "G3", "G4"}, *const fns[] = {"I", "II", "III"};
     static const char *const ports[] = {"P1", "P2", "P3", "P4"}, *const modes[] = {"O", "S", "I", "T"};
     const double tol = 1.0e-3; /* m: Box2D's slop is 0.5 mm at this scale */
@@ -161,7 +161,7 @@ static void test_soak_core_stays_in_the_tubes(void **state)
         /* Box2D 2.4 makes a contact only once two shapes overlap, so in an impact the core may go
          * as deep as it moved in its last step (v dt: 2 mm at 2 m/s) before it is stopped and
          * pushed out; beyond that, Box2D's tolerance */
-        double fixed = tn_wall_gap(g, x, y), gap = tubes_wall_gap(&sim);
+        double fixed = tn_wall_gap(g, x, y), gap = tubes_wall_gap(&sim.mc);
         double moved = hypot(x - last_xy[0], y - last_xy[1]);
         last_xy[0] = x;
         last_xy[1] = y;
@@ -228,7 +228,7 @@ static void test_gate_I_stops_the_core(void **state)
     const TnGeom *g;
     Sim sim;
     start(&sim, "0.3", "0");
-    g = tubes_geom(&sim);
+    g = tubes_geom(&sim.mc);
     double len = tn_edge_length(g, A1);
     /* along A1 towards J2, pushed from P4 behind it */
     gate(&sim, "G2", "I");
@@ -292,7 +292,7 @@ static void test_gate_III_routes_into_and_out_of_the_spoke(void **state)
     for (int from = 0; from < 2; from++) {
         Sim sim;
         start(&sim, "0.3", "0");
-        const TnGeom *g = tubes_geom(&sim);
+        const TnGeom *g = tubes_geom(&sim.mc);
         gate(&sim, "G2", "III");
         if (from == 0) {
             port(&sim, "P4", "I"); /* along A1 */
@@ -345,7 +345,7 @@ static void test_gate_closing_waits_for_the_core(void **state)
     TmSample s = sample(&sim);
     assert_true(s.v[TM_G1] == 1.0);
     assert_true(((int)s.v[TM_GPEND] & 1) == 1);
-    assert_true(tubes_wall_gap(&sim) > -1e-4); /* not trapped */
+    assert_true(tubes_wall_gap(&sim.mc) > -1e-4); /* not trapped */
     port(&sim, "P1", "S");                     /* pull it away along A1 (the air from P4 cannot pass G1) */
     run(&sim, 1.0);
     s = sample(&sim);
@@ -389,7 +389,7 @@ static void test_sensor_bits_rise_and_fall(void **state)
         last_j2 = j2;
         /* the bit means: the core is within the ring's half-width along the tube */
         if (edge_of(&sim) == A1)
-            assert_int_equal(p1, fabs(s.v[TM_CORE_S] - tn_port_s(tubes_geom(&sim))) <= SENSOR_HALF_WIDTH);
+            assert_int_equal(p1, fabs(s.v[TM_CORE_S] - tn_port_s(tubes_geom(&sim.mc))) <= SENSOR_HALF_WIDTH);
     }
     print_message("P1 ring: on at %.3f s, off at %.3f s; J2 ring changed %d times\n", t_on, t_off,
                   changes_j2);
@@ -478,16 +478,16 @@ static double throw_at_J4(const char *function, double *s_at_jump, unsigned *see
     Sim sim;
     start(&sim, "0", "9.8");
     gate(&sim, "G4", function);
-    const TnGeom *g = tubes_geom(&sim);
+    const TnGeom *g = tubes_geom(&sim.mc);
     double p[2], t[2], v[2], w, wprev, jump = 0.0, k = (g->r + g->c) / g->r;
     tn_edge_point(g, A4, 0.40, p, t);
     char err[256];
-    must(tubes_place_core(&sim, k * p[0], k * p[1], -3.0 * t[0], -3.0 * t[1], err, sizeof err), "place", err);
-    tubes_shell_velocity(&sim, v, &wprev);
+    must(tubes_place_core(&sim.mc, k * p[0], k * p[1], -3.0 * t[0], -3.0 * t[1], err, sizeof err), "place", err);
+    tubes_shell_velocity(&sim.mc, v, &wprev);
     *seen = 0;
     for (int i = 0; i < 300; i++) {
         run(&sim, 0.001);
-        tubes_shell_velocity(&sim, v, &w);
+        tubes_shell_velocity(&sim.mc, v, &w);
         *seen |= 1u << edge_of(&sim);
         if (fabs(w - wprev) > jump) {
             jump = fabs(w - wprev);
@@ -606,7 +606,7 @@ static void test_torque_drive_matches_analytic(void **state)
         /* the closed form of the mean speed: the pulse's angular impulse over the rolling inertia */
         if (k == 1) {
             const Robot *rb = &sim.robot;
-            const TnGeom *g = tubes_geom(&sim);
+            const TnGeom *g = tubes_geom(&sim.mc);
             double J = rb->Ms * rb->R * rb->R + rb->Is + rb->mc * rb->R * rb->R;
             double J_ball = J + 0.4 * rb->mc * (g->r + g->w) * (g->r + g->w);
             print_message("Fig 4.4 drive, mean theta_dot over 1-10 s: analytic %.4f, tubes %.4f rad/s; "

@@ -34,7 +34,7 @@ static SimStatus run_for(Sim *sim, double seconds, char *err, size_t errsz)
 /* The core's worst excursion off its centre line beyond the clearance, m, over `seconds`. */
 static double worst_excursion(Sim *sim, double seconds, int *edges_seen)
 {
-    const TnGeom *g = tubes_geom(sim);
+    const TnGeom *g = tubes_geom(&sim->mc);
     double worst = 0.0;
     char err[512];
     *edges_seen = 0;
@@ -44,7 +44,7 @@ static double worst_excursion(Sim *sim, double seconds, int *edges_seen)
             fail_msg("t = %g s: %s", sim->t, err);
         TmSample s = sample(sim);
         double dev = tn_centreline_distance(g, s.v[TM_CORE_SX], s.v[TM_CORE_SY]) - g->c;
-        worst = fmax(worst, fmax(dev, -tubes_wall_gap(sim)));
+        worst = fmax(worst, fmax(dev, -tubes_wall_gap(&sim->mc)));
         *edges_seen |= 1 << ((int)s.v[TM_CORE_EDGE] - 1);
     }
     return worst;
@@ -181,7 +181,7 @@ static void test_watchdog_core_off_its_tube(void **state)
     start_model(&sim, "tubes", NULL);
     char err[512];
     /* 3 cm beyond the outer wall, between the shell and the liner's working range */
-    must(tubes_place_core(&sim, 0.0, -(sim.robot.r + 0.035), 0.0, 0.0, err, sizeof err), "place", err);
+    must(tubes_place_core(&sim.mc, 0.0, -(sim.robot.r + 0.035), 0.0, 0.0, err, sizeof err), "place", err);
     assert_int_equal(sim_step(&sim, err, sizeof err), SIM_INVALID);
     print_message("core placed outside its tube: %s\n", err);
     assert_non_null(strstr(err, "t = 0.001 s: the core left its tube"));
@@ -196,16 +196,16 @@ static void test_watchdog_floor_and_finite(void **state)
     start_model(&sim, "arm", NULL);
     char err[512];
     TmSample s = sample(&sim);
-    assert_int_equal(watch_judge(&sim, &s, err, sizeof err), 0);
+    assert_int_equal(watch_judge(&sim.watch, &sim.mc, &s, err, sizeof err), 0);
     s.v[TM_Y] = sim.robot.R - 0.9 * WATCH_FLOOR_TOL;
-    assert_int_equal(watch_judge(&sim, &s, err, sizeof err), 0);
+    assert_int_equal(watch_judge(&sim.watch, &sim.mc, &s, err, sizeof err), 0);
     s.v[TM_Y] = sim.robot.R - 1.1 * WATCH_FLOOR_TOL;
-    assert_int_equal(watch_judge(&sim, &s, err, sizeof err), -1);
+    assert_int_equal(watch_judge(&sim.watch, &sim.mc, &s, err, sizeof err), -1);
     print_message("%s\n", err);
     assert_non_null(strstr(err, "deep in the floor"));
     s = sample(&sim);
     s.v[TM_FN] = NAN;
-    assert_int_equal(watch_judge(&sim, &s, err, sizeof err), -1);
+    assert_int_equal(watch_judge(&sim.watch, &sim.mc, &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "fn is no longer finite"));
     sim_free(&sim);
 
@@ -233,7 +233,7 @@ static void test_watchdog_energy_rising(void **state)
         /* 1 rad/s more, unannounced: about 0.8 J for the analytic model */
         sim.q[PL_THETA_DOT] += 1.0;
         if (sim.model->sync_state)
-            must(sim.model->sync_state(&sim, err, sizeof err), "sync", err);
+            must(sim.model->sync_state(&sim.mc, err, sizeof err), "sync", err);
         SimStatus st = run_for(&sim, 0.1, err, sizeof err);
         print_message("%s: %s\n", models[k], err);
         assert_int_equal(st, SIM_INVALID);
@@ -317,7 +317,7 @@ static void test_budget_closes_in_every_model(void **state)
     double worst, res = residual(&sim, 10.0, &worst);
     TmSample s = sample(&sim);
     double d[TUBES_DISS_N];
-    assert_int_equal(tubes_dissipation(&sim, d), 0);
+    assert_int_equal(tubes_dissipation(&sim.mc, d), 0);
     print_message("tubes, circulate at 8 kPa: work %.2f J, dissipated %.2f J (zeta %.2f, liner %.2f, crr %.2f, contacts %.2f), "
                   "residual %.3f J\n",
                   s.v[TM_WORK], s.v[TM_DISSIPATED], d[TUBES_DISS_ZETA], d[TUBES_DISS_LINER], d[TUBES_DISS_CRR],
@@ -343,7 +343,7 @@ static void test_liner_friction_is_counted(void **state)
         double e0 = sample(&sim).v[TM_ENERGY], worst, res = residual(&sim, 10.0, &worst);
         TmSample s = sample(&sim);
         double d[TUBES_DISS_N];
-        tubes_dissipation(&sim, d);
+        tubes_dissipation(&sim.mc, d);
         print_message("zeta 0, mu_core and liner_damping %s, core sent round at 12 rad/s: energy %.3f -> %.3f J, dissipated %.3f J "
                       "(liner %.3f, contacts %.3f), residual %.3f J\n",
                       k ? "0" : "0.3", e0, s.v[TM_ENERGY], s.v[TM_DISSIPATED], d[TUBES_DISS_LINER],

@@ -274,7 +274,7 @@ static void draw_xsec(Ui *ui, const TmSample *s, Rect r)
     panel(r, "cross-section");
     const Sim *sim = &ui->sim;
     /* gates, ports and sensors: the tube model's (tubenet.h geometry); other models have none */
-    bool tubes = strcmp(sim->model->name, "tubes") == 0;
+    bool tubes = sim_model_flags(sim) & MODEL_HAS_TUBES;
     int gates[4], ports[4], press[4], sens_j[4], sens_p[4];
     bool any_gate = false, any_port = false;
     for (int i = 0; i < 4; i++) {
