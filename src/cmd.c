@@ -506,12 +506,23 @@ static CmdStatus do_echo(CmdCtx *ctx, int argc, char **argv)
     return CMD_OK;
 }
 
+/* `set NAME VALUE [NAME VALUE ...]`: the words come in pairs (checked before a macro runs too) */
+static int set_pairs_check(int argc, char **argv, char *err, size_t errsz)
+{
+    if (argc <= 3 || argc % 2 == 1)
+        return 0;
+    snprintf(err, errsz, "set: '%s' has no value (set NAME VALUE [NAME VALUE ...])", argv[argc - 1]);
+    return -1;
+}
+
 int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errsz)
 {
     char text[CMD_MAX_LINE + 1], why[600];
     bool wait_until = strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0;
     bool pause_when = strcmp(c->name, "pause") == 0 && argc > 2 && strcmp(argv[1], "when") == 0 &&
                       !(argc == 3 && strcmp(argv[2], "off") == 0);
+    if (strcmp(c->name, "set") == 0)
+        return set_pairs_check(argc, argv, err, errsz);
     if (strcmp(c->name, "echo") == 0) {
         char out[1];
         if (join_whole(text, sizeof text, argv + 1, argc - 1, "echo", err, errsz) != 0 ||
@@ -656,11 +667,25 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
         cmd_printf(ctx, OUT_INFO, "%s = %s", argv[1], buf);
         return CMD_OK;
     }
-    if (sim_set(sim, argv[1], argv[2], ctx->err, sizeof ctx->err) != 0)
+    if (set_pairs_check(argc, argv, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
-    if (sim->robot_pending) /* kept: its partner may come next (issue 11.6) */
+    int n = (argc - 1) / 2, bad = 0;
+    char why[sizeof ctx->err];
+    if (sim_set_many(sim, n, (const char *const *)argv + 1, &bad, why, sizeof why) != 0) {
+        if (n == 1)
+            return cmd_fail(ctx, "%s", why);
+        return cmd_fail(ctx, "set: pair %d of %d (%s %s): %s; nothing was set", bad + 1, n, argv[1 + 2 * bad],
+                        argv[2 + 2 * bad], why);
+    }
+    if (sim->robot_pending) { /* kept: its partner may come next (issue 11.6) */
+        char names[256];
+        size_t len = 0;
+        names[0] = '\0';
+        for (int i = 0; i < n && len < sizeof names; i++)
+            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", i ? " " : "", argv[1 + 2 * i]);
         cmd_printf(ctx, OUT_INFO, "set %s: kept, but not consistent yet: %s; the next run, model or state refuses "
-                   "until a set fixes it", argv[1], sim->robot_why);
+                   "until a set fixes it", names, sim->robot_why);
+    }
     return CMD_OK;
 }
 
@@ -1477,7 +1502,12 @@ const Command cmd_table[] = {
      "  model minus the shadow). It starts from this model's state, and again after reset, state,\n"
      "  set and model; reset all turns it off",
      do_shadow, CMD_F_STATE},
-    {"set", "[NAME [VALUE]]", 0, 2, "list, show or set a robot parameter or setting", NULL, do_set, CMD_F_STATE},
+    {"set", "[NAME [VALUE [NAME VALUE ...]]]", 0, -1, "list, show or set robot parameters and settings",
+     "  set NAME VALUE NAME VALUE ... sets them all at once: every pair is checked first (nothing changes if\n"
+     "  one is bad; the error names it), then the robot once, so a pair that only fits together goes in one\n"
+     "  set: 'set R 0.3 r 0.26'.  One at a time works too, in any order: a robot left inconsistent is kept\n"
+     "  and the next run, model or state refuses until a set fixes it.",
+     do_set, CMD_F_STATE},
     {"get", "NAME", 1, 1, "print a parameter, setting or telemetry value", NULL, do_get, 0},
     {"preset", "{presets}", 1, 1, "load the robot of the thesis's Simulink (Table 4.1) or Adams model",
      NULL, do_preset, CMD_F_STATE},

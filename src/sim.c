@@ -239,29 +239,53 @@ void sim_apply_config(Sim *sim, const SimConfig *cfg)
 
 int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz)
 {
-    if (robot_param_find(name)) {
-        double v;
-        if (parse_number(value, &v) != 0) {
-            snprintf(err, errsz, "%s: '%s' is not a number", name, value);
-            return -1;
-        }
-        Robot next = sim->robot;
-        if (robot_set(&next, name, v, err, errsz) != 0)
-            return -1; /* out of its range: refused, nothing changes */
-        /* Consistency (the tube fits in the shell...) is checked where the robot is used, so that
-         * settings can come in any order: `set R 0.3` then `set r 0.26` is a valid pair. */
-        char why[sizeof sim->robot_why];
-        if (sim_set_robot(sim, &next, why, sizeof why) == 0)
-            return 0;
-        sim->robot = next; /* kept; the scene stays the last consistent robot's */
-        sim->robot_pending = true;
-        snprintf(sim->robot_why, sizeof sim->robot_why, "%s", why);
-        return 0;
-    }
+    const char *pair[2] = {name, value};
+    return sim_set_many(sim, 1, pair, NULL, err, errsz);
+}
+
+int sim_set_many(Sim *sim, int n, const char *const *pairs, int *bad, char *err, size_t errsz)
+{
+    /* every pair into copies first: a bad one changes nothing */
+    Robot next = sim->robot;
     SimConfig cfg = sim->cfg;
-    if (sim_config_set(&cfg, name, value, err, errsz) != 0)
-        return -1;
-    sim_apply_config(sim, &cfg);
+    bool robot = false, settings = false;
+    for (int i = 0; i < n; i++) {
+        const char *name = pairs[2 * i], *value = pairs[2 * i + 1];
+        if (bad)
+            *bad = i;
+        for (int j = 0; j < i; j++)
+            if (strcmp(pairs[2 * j], name) == 0) {
+                snprintf(err, errsz, "%s is given twice", name);
+                return -1;
+            }
+        if (robot_param_find(name)) {
+            double v;
+            if (parse_number(value, &v) != 0) {
+                snprintf(err, errsz, "%s: '%s' is not a number", name, value);
+                return -1;
+            }
+            if (robot_set(&next, name, v, err, errsz) != 0)
+                return -1; /* out of its range: refused, nothing changes */
+            robot = true;
+        } else if (sim_config_set(&cfg, name, value, err, errsz) != 0) {
+            return -1;
+        } else {
+            settings = true;
+        }
+    }
+    if (robot) {
+        /* Consistency (the tube fits in the shell...) is checked once, on the whole group, and
+         * where the robot is used, so that settings can come in any order: `set R 0.3` then
+         * `set r 0.26` is a valid pair. */
+        char why[sizeof sim->robot_why];
+        if (sim_set_robot(sim, &next, why, sizeof why) != 0) {
+            sim->robot = next; /* kept; the scene stays the last consistent robot's */
+            sim->robot_pending = true;
+            snprintf(sim->robot_why, sizeof sim->robot_why, "%s", why);
+        }
+    }
+    if (settings)
+        sim_apply_config(sim, &cfg);
     return 0;
 }
 

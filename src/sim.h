@@ -124,6 +124,11 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz);
 /// `set NAME VALUE`: a robot parameter (robot_params) or a setting (sim_settings).
 /// On error returns -1 with a message naming the parameter and its range; nothing changes.
 int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz);
+/// `set NAME VALUE NAME VALUE ...`: N pairs (PAIRS holds 2N words) applied together: every pair is
+/// checked first (a bad one, or a name given twice, changes nothing: -1, *bad its index from 0 if
+/// BAD is not NULL), then the robot's consistency once for the whole group (an inconsistent
+/// robot is kept pending, as by sim_set).
+int sim_set_many(Sim *sim, int n, const char *const *pairs, int *bad, char *err, size_t errsz);
 /// A setting into *cfg alone (for config files applied all at once).  Nothing changes on error.
 int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *err, size_t errsz);
 void sim_apply_config(Sim *sim, const SimConfig *cfg);

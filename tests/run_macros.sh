@@ -6,6 +6,7 @@
 #        # exit: N              the exit status
 #        # stderr: TEXT         a line of stderr must contain TEXT (may repeat)
 #        # stdout: TEXT         a line of stdout must contain TEXT (may repeat)
+#        # stdout-lacks: TEXT   no line of stdout may contain TEXT (may repeat)
 #        # creates: PATH        a file the run must leave behind (relative to a scratch dir)
 #        # args: WORDS          options given before --headless (e.g. --set mc=0.5)
 #    and runs with a scratch directory as its working directory.
@@ -43,6 +44,11 @@ EOT
         [ -z "$pat" ] || grep -qF -- "$pat" "$dir/stdout" || bad="$bad; stdout lacks '$pat'"
     done <<EOT
 $(sed -n 's/^# stdout: //p' "$f")
+EOT
+    while IFS= read -r pat; do
+        [ -z "$pat" ] || ! grep -qF -- "$pat" "$dir/stdout" || bad="$bad; stdout has '$pat'"
+    done <<EOT
+$(sed -n 's/^# stdout-lacks: //p' "$f")
 EOT
     for p in $(sed -n 's/^# creates: //p' "$f"); do
         [ -s "$dir/$p" ] || bad="$bad; did not create $p"

@@ -5,6 +5,10 @@
 #ifndef RR_TEST_SUPPORT_H
 #define RR_TEST_SUPPORT_H
 
+#include <stdio.h>
+#include <string.h>
+
+#include "cmd.h"
 #include "sim.h"
 #include "tubenet.h"
 
@@ -58,6 +62,18 @@ static inline void port(Sim *sim, const char *p, const char *md)
     TnPort mode;
     assert_int_equal(tn_port_mode_parse(md, &mode), 0);
     must(sim_set_port(sim, tn_port_parse(p), mode, err, sizeof err), "port", err);
+}
+
+/// Runs one command line (words split at blanks, at most 16) through the one table, as a key,
+/// the command line or a macro does.
+static inline CmdStatus dispatch_line(CmdCtx *ctx, const char *line)
+{
+    char buf[256], *argv[16];
+    int argc = 0;
+    snprintf(buf, sizeof buf, "%s", line);
+    for (char *w = strtok(buf, " "); w && argc < 16; w = strtok(NULL, " "))
+        argv[argc++] = w;
+    return cmd_dispatch(ctx, argc, argv);
 }
 
 #endif

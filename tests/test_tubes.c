@@ -525,16 +525,6 @@ static void discard(void *user, OutKind kind, const char *text)
     (void)user, (void)kind, (void)text;
 }
 
-static CmdStatus dispatch(CmdCtx *ctx, const char *line)
-{
-    char buf[256], *argv[8];
-    int argc = 0;
-    snprintf(buf, sizeof buf, "%s", line);
-    for (char *w = strtok(buf, " "); w && argc < 8; w = strtok(NULL, " "))
-        argv[argc++] = w;
-    return cmd_dispatch(ctx, argc, argv);
-}
-
 static void test_bad_commands_change_nothing(void **state)
 {
     (void)state;
@@ -546,15 +536,15 @@ static void test_bad_commands_change_nothing(void **state)
     static const char *const models[] = {"analytic", "arm"};
     for (int i = 0; i < 2; i++) {
         must(sim_set_model(&sim, models[i], err, sizeof err), "model", err);
-        assert_int_equal(dispatch(&ctx, "gate G1 I"), CMD_BAD_INPUT);
+        assert_int_equal(dispatch_line(&ctx, "gate G1 I"), CMD_BAD_INPUT);
         assert_non_null(strstr(ctx.err, "model tubes"));
-        assert_int_equal(dispatch(&ctx, "port P2 S"), CMD_BAD_INPUT);
+        assert_int_equal(dispatch_line(&ctx, "port P2 S"), CMD_BAD_INPUT);
         assert_non_null(strstr(ctx.err, "model tubes"));
         assert_true(sample(&sim).v[TM_G1] == 0.0);
     }
     must(sim_set_model(&sim, "tubes", err, sizeof err), "model tubes", err);
-    assert_int_equal(dispatch(&ctx, "gate G3 III"), CMD_OK);
-    assert_int_equal(dispatch(&ctx, "port P4 t"), CMD_OK); /* case does not matter */
+    assert_int_equal(dispatch_line(&ctx, "gate G3 III"), CMD_OK);
+    assert_int_equal(dispatch_line(&ctx, "port P4 t"), CMD_OK); /* case does not matter */
     run(&sim, 0.1);
     TmSample before = sample(&sim);
     static const struct {
@@ -566,7 +556,7 @@ static void test_bad_commands_change_nothing(void **state)
         {"port P1 II", "no mode"},          {"port P2", "usage: port"},     {"gate G1 I II", "usage: gate"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        CmdStatus st = dispatch(&ctx, bad[i].line);
+        CmdStatus st = dispatch_line(&ctx, bad[i].line);
         if (st != CMD_BAD_INPUT || !strstr(ctx.err, bad[i].says))
             fail_msg("'%s': status %d, message '%s' (wanted '%s')", bad[i].line, st, ctx.err, bad[i].says);
     }

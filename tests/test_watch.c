@@ -417,6 +417,57 @@ static void test_settings_in_any_order(void **state)
     sim_free(&sim);
 }
 
+/* `set R 0.3 r 0.26` (issue 11.6, the grouped form): the pairs go in together, the robot is
+ * checked and the scene built once; a bad pair (or a lone name, or a name twice) changes nothing,
+ * and the message names the pair.  One at a time still keeps an inconsistent robot pending. */
+static void test_grouped_settings(void **state)
+{
+    (void)state;
+    static const char *const models[] = {"analytic", "arm", "tubes"};
+    for (int k = 0; k < 3; k++) {
+        Sim sim;
+        start_model(&sim, models[k], NULL);
+        CmdCtx ctx = {.sim = &sim};
+        unsigned long gen = sim.model_gen;
+        assert_int_equal(dispatch_line(&ctx, "set R 0.3 r 0.26 dt 0.0005"), CMD_OK);
+        assert_false(sim.robot_pending);
+        assert_true(sim.robot.R == 0.3 && sim.robot.r == 0.26 && sim.cfg.dt == 0.0005);
+        if (k > 0) /* a Box2D scene: built once for the group */
+            assert_true(sim.model_gen == gen + 1);
+        char err[512];
+        assert_int_equal(run_for(&sim, 0.2, err, sizeof err), SIM_OK);
+        assert_true(fabs(sample(&sim).v[TM_Y] - 0.3) < 1e-4);
+
+        /* bad pairs: nothing changes, the message names the pair */
+        Robot before = sim.robot;
+        SimConfig cfg = sim.cfg;
+        gen = sim.model_gen;
+        static const struct { const char *line, *msg; } bad[] = {
+            {"set R 0.4 r abc", "set: pair 2 of 2 (r abc): r: 'abc' is not a number; nothing was set"},
+            {"set mc 0.2 dt 0.001 zeta -1", "set: pair 3 of 3 (zeta -1): zeta = -1 is outside its range"},
+            {"set dt 0.001 Rx 0.4", "set: pair 2 of 2 (Rx 0.4): unknown parameter 'Rx'"},
+            {"set R 0.4 R 0.5", "set: pair 2 of 2 (R 0.5): R is given twice"},
+            {"set R 0.4 r", "set: 'r' has no value"},
+        };
+        for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            assert_int_equal(dispatch_line(&ctx, bad[i].line), CMD_BAD_INPUT);
+            if (!strstr(ctx.err, bad[i].msg))
+                fail_msg("%s: '%s', wanted '%s'", bad[i].line, ctx.err, bad[i].msg);
+            assert_memory_equal(&sim.robot, &before, sizeof before);
+            assert_memory_equal(&sim.cfg, &cfg, sizeof cfg);
+            assert_true(sim.model_gen == gen && !sim.robot_pending);
+        }
+        /* a group that leaves the robot inconsistent is kept pending, as one set is */
+        assert_int_equal(dispatch_line(&ctx, "set R 0.25 Ms 3"), CMD_OK);
+        assert_true(sim.robot_pending && sim.robot.R == 0.25 && sim.robot.Ms == 3.0);
+        assert_int_equal(sim_step(&sim, err, sizeof err), SIM_ERROR);
+        assert_int_equal(dispatch_line(&ctx, "set r 0.2"), CMD_OK);
+        assert_false(sim.robot_pending);
+        assert_int_equal(run_for(&sim, 0.1, err, sizeof err), SIM_OK);
+        sim_free(&sim);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -432,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_budget_closes_in_every_model),
         cmocka_unit_test(test_liner_friction_is_counted),
         cmocka_unit_test(test_settings_in_any_order),
+        cmocka_unit_test(test_grouped_settings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
