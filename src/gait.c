@@ -760,8 +760,9 @@ int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, c
         return -1;
     }
     if (!sim_has_gates(sim)) {
-        snprintf(err, errsz, "gait %s: the %s model has no gates or ports: gaits need `model tubes`", name,
-                 sim->model->name);
+        const ModelOps *with = sim_model_with(MODEL_HAS_TUBES); /* the models that have them */
+        snprintf(err, errsz, "gait %s: the %s model has no gates or ports: gaits need `model %s`", name,
+                 sim->model->name, with ? with->name : "...");
         return -1;
     }
     if (opt && (opt->cycles < 0 || !(opt->speed >= 0.0) || opt->speed > 100.0 || !(opt->push >= 0.0) ||
