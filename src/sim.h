@@ -60,7 +60,7 @@ struct Sim {
     bool robot_pending;
     char robot_why[320];
     SimConfig cfg;
-    const ModelOps *model;
+    const ModelOps *model; ///< the driving model (models.h); mc.model is the same, sim.c sets both
     /// What the model sees (model.h): pointers into this Sim (so a Sim is not moved once
     /// sim_init has run) and the model's own data (mc.data).
     ModelCtx mc;
