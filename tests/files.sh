@@ -105,6 +105,37 @@ if [ $rc != 0 ] || [ $rows != 201 ] || [ "$(sed -n 3p q.csv | cut -d, -f1)" != 0
     fail "log every 0.0015 with dt 1e-3: at the first step at or after each multiple" "exit $rc, $rows rows (want 201): $(cut -d, -f1 q.csv | head -6 | tr '\n' ' ')"
 fi
 
+# --- standard output that cannot be written: exit 2, said on stderr; the logs whole and untouched
+check
+printf 'model analytic\nlog o.csv every 0.01\necho hello\nrun 1\nexpect t > 0\necho t = {t}\n' > m.rr
+rm -f o.csv; "$BIN" --headless m.rr >/dev/full 2>err; rc=$?
+if [ $rc != 2 ] || ! grep -q "^m.rr: standard output: .*No space left" err || [ "$(wc -l < o.csv)" != 102 ] || ! whole_csv o.csv; then
+    fail "stdout on a full device: exit 2, said, the log whole" "exit $rc (want 2), $(wc -l < o.csv) lines (want 102); $(cat err)"
+fi
+check
+printf 'model analytic\nrepeat 2000\necho a line of output, many times over, past stdio buffer\nend\nlog f.csv\nrun 0.5\n' > m.rr
+rm -f f.csv; "$BIN" --headless m.rr >/dev/full 2>err; rc=$?
+if [ $rc != 2 ] || [ "$(grep -c 'standard output' err)" != 1 ] || [ "$(wc -l < f.csv)" != 502 ] || ! whole_csv f.csv; then
+    fail "stdout failing mid-run: said once, the run and its log complete" "exit $rc (want 2), $(wc -l < f.csv) lines (want 502); $(head -c 300 err)"
+fi
+check
+printf 'model analytic\nlog c.csv every 0.01\necho hello\nrun 1\n' > m.rr
+rm -f c.csv; "$BIN" --headless m.rr >&- 2>err; rc=$?
+# (a closed descriptor 1 would be the next file opened: the log, with the echo inside it)
+if [ $rc != 2 ] || ! grep -q "standard output is closed" err || { [ -e c.csv ] && grep -q hello c.csv; }; then
+    fail "a closed stdout: exit 2, said, nothing printed into a log" "exit $rc (want 2); $(cat err); c.csv: $(head -c 60 c.csv 2>/dev/null)"
+fi
+check
+"$BIN" --headless - <&- >out 2>err; rc=$?
+if [ $rc != 2 ] || ! grep -q "standard input is closed" err; then
+    fail "--headless - with stdin closed: exit 2" "exit $rc; $(cat err)"
+fi
+check
+"$BIN" --version >/dev/full 2>err; rc=$?
+if [ $rc != 2 ] || ! grep -q "standard output" err; then
+    fail "--version on a full device: exit 2" "exit $rc; $(cat err)"
+fi
+
 # --- signals (10.6): SIGTERM between commands, SIGHUP like SIGTERM with whole rows
 check
 printf 'model analytic\nrepeat 1000000\nset zeta 0.5\nset zeta 0.6\nstate theta 0\nend\n' > m.rr

@@ -1,5 +1,6 @@
 #include "headless.h"
 
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -16,14 +17,26 @@ static void on_signal(int sig)
     stop_signal = sig;
 }
 
+/* The first error writing stdout (/dev/full, EIO): the run goes on, so its logs are whole, and
+ * ends with exit 2 saying so. */
+static int stdout_errno;
+
+static void stdout_check(void)
+{
+    if (ferror(stdout) && !stdout_errno)
+        stdout_errno = errno ? errno : EIO;
+}
+
 static void print_line(void *user, OutKind kind, const char *text)
 {
     (void)user;
     FILE *fp = kind == OUT_ERROR ? stderr : stdout;
+    errno = 0;
     fputs(text, fp);
     fputc('\n', fp);
     if (kind == OUT_ERROR)
         fflush(stdout);
+    stdout_check();
 }
 
 /* The physics' warnings (warn.h) on stderr, at the macro line that ran the steps. */
@@ -82,13 +95,15 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
             drain_warnings(&sim, &in);
             if (follow.last == FOLLOW_GAIT) { /* `step gait` reached a state change: say which */
                 if (!follow.trace)
-                    printf("%s\n", follow.msg);
+                    print_line(NULL, OUT_INFO, follow.msg);
                 follow.last = FOLLOW_NONE;
             }
             if (a == ADV_BREAK) { /* `pause when`: the run stops here, not an error */
                 char where[600];
                 interp_where(&in, where, sizeof where);
-                printf("%s: %s; the run stops here (headless)\n", where, follow.msg);
+                char line[sizeof where + sizeof follow.msg + 64];
+                snprintf(line, sizeof line, "%s: %s; the run stops here (headless)", where, follow.msg);
+                print_line(NULL, OUT_INFO, line);
                 break;
             }
             if (a == ADV_ERROR) {
@@ -110,10 +125,19 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
         }
         break;
     }
-    fflush(stdout);
+    const char *file = strcmp(path, "-") == 0 ? "<stdin>" : path;
+    errno = 0;
+    if (fflush(stdout) != 0)
+        stdout_check();
+    if (stdout_errno) {
+        fprintf(stderr, "%s: standard output: %s: what the run printed is lost (its logs are whole)\n", file,
+                strerror(stdout_errno));
+        if (status == 0 || status == 1)
+            status = 2;
+    }
     /* Every sample recorded reaches the disk, whatever ended the run. */
     if (sim_log_stop_err(&sim, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: at the end: %s\n", strcmp(path, "-") == 0 ? "<stdin>" : path, err);
+        fprintf(stderr, "%s: at the end: %s\n", file, err);
         if (status == 0 || status == 1)
             status = 2;
     }

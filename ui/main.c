@@ -1,5 +1,7 @@
 /* rollroller: terminal simulator and teleoperation console for the RollRoller spherical robot.
  * With no arguments it opens the dashboard; --headless FILE runs a macro file without one. */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,6 +9,8 @@
 
 #include "headless.h"
 #include "loop.h"
+
+static int stdin_closed; /* descriptor 0 was closed at start (it is /dev/null now): `--headless -` is refused */
 
 static void usage(FILE *fp)
 {
@@ -66,6 +70,10 @@ static int run(int argc, char **argv, const char **sets)
         fputs("rollroller: --play opens the dashboard; --headless runs without one: pick one\n", stderr);
         return 2;
     }
+    if (headless && stdin_closed && strcmp(macro, "-") == 0) {
+        fputs("rollroller: --headless -: standard input is closed: no macro to read\n", stderr);
+        return 2;
+    }
     if (headless)
         return headless_run(macro, config, sets, nsets);
     if (play && access(play, R_OK) != 0) {
@@ -80,8 +88,36 @@ static int run(int argc, char **argv, const char **sets)
     return ui_run(config, sets, nsets, bench_s, play);
 }
 
+/* Descriptors 0, 1 and 2 open before any file is: a closed one would be the next file opened (a
+ * log) and what is printed would land in it.  A closed stdin or stderr becomes /dev/null; a
+ * closed stdout is refused (all it should show would be lost without a word).  0, or -1. */
+static int std_fds_open(void)
+{
+    int closed_out = 0;
+    for (int fd = 0; fd <= 2; fd++) {
+        if (fcntl(fd, F_GETFD) != -1 || errno != EBADF)
+            continue;
+        int null = open("/dev/null", O_RDWR);
+        if (null != fd) { /* the lowest free descriptor is fd: anything else is beyond help */
+            if (null >= 0)
+                close(null);
+            return -1;
+        }
+        closed_out |= fd == 1;
+        stdin_closed |= fd == 0;
+    }
+    if (closed_out) {
+        fputs("rollroller: standard output is closed: what the run prints would be lost (give >/dev/null to "
+              "discard it)\n", stderr);
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (std_fds_open() != 0)
+        return 2;
     const char **sets = calloc((size_t)argc, sizeof *sets); /* --set NAME=VALUE, in order */
     if (!sets) {
         fputs("rollroller: out of memory\n", stderr);
@@ -89,5 +125,11 @@ int main(int argc, char **argv)
     }
     int status = run(argc, argv, sets);
     free(sets);
+    /* what was printed must have reached stdout (a headless run has said so itself, with exit 2) */
+    errno = 0;
+    if ((fflush(stdout) != 0 || ferror(stdout)) && (status == 0 || status == 1)) {
+        fprintf(stderr, "rollroller: standard output: %s\n", strerror(errno ? errno : EIO));
+        status = 2;
+    }
     return status;
 }
