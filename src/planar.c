@@ -5,15 +5,33 @@
 
 PlanarCoef planar_coef(const Robot *robot, PlanarVariant variant)
 {
-    double b = robot->mc * robot->R * robot->r;
+    double b = robot->mc * robot->R * robot->r, D = robot->Ic + robot->mc * robot->r * robot->r;
     return (PlanarCoef){
         .b = variant == PLANAR_THESIS ? b : -b,
         .h = robot->mc * robot->g * robot->r,
-        .D = robot->Ic + robot->mc * robot->r * robot->r,
+        .D = D,
         .a = robot->Ms * robot->R * robot->R + robot->Is + robot->Ic + robot->mc * robot->R * robot->R +
              robot->mc * robot->r * robot->r,
         .zeta = robot->zeta,
+        .Bc = D,
+        .Dg = D,
+        .zeta_g = robot->zeta,
     };
+}
+
+PlanarCoef planar_coef_core(const Robot *robot, PlanarVariant variant, double r, double Ic, double spin,
+                            double zeta_g)
+{
+    Robot rb = *robot;
+    rb.r = r;
+    rb.Ic = Ic;
+    PlanarCoef c = planar_coef(&rb, variant);
+    /* T holds 1/2 Ic (theta_dot + spin gamma_dot)^2: Ic in A as before, spin Ic in B, spin^2 Ic in D */
+    double mr2 = robot->mc * r * r;
+    c.Bc = mr2 + spin * Ic;
+    c.Dg = mr2 + spin * spin * Ic;
+    c.zeta_g = zeta_g;
+    return c;
 }
 
 void planar_accel(const PlanarCoef *c, const double *x, double tau, double *theta_dd, double *gamma_dd)
@@ -30,32 +48,40 @@ void planar_accel(const PlanarCoef *c, const double *x, double tau, double *thet
                  c->zeta * (td * B - gd * A)) * inv_E;
 }
 
+/* The terms of eqs. (1), (2) of docs/models.md that are not the accelerations': f1, f2 of M a = f,
+ * and M's entries, for any core spin. */
+static void planar_system(const PlanarCoef *c, const double *x, double tau, double *A, double *B, double *f1,
+                          double *f2)
+{
+    double phi = x[PL_THETA] + x[PL_GAMMA];
+    double s = sin(phi), co = cos(phi);
+    double td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
+    double C = (td + gd) * (td + gd);
+    *A = c->a + 2.0 * c->b * co;
+    *B = c->Bc + c->b * co;
+    *f1 = c->b * s * C - c->h * s - c->zeta * td;
+    *f2 = tau - c->h * s - c->zeta_g * gd;
+}
+
 void planar_accel_q(const PlanarCoef *c, const double *x, double tau, double q_theta, double q_gamma,
                     double *theta_dd, double *gamma_dd)
 {
-    /* M a = f + q: q_gamma adds to the drive; q_theta's share by Cramer's rule, (D, -B) / E */
-    planar_accel(c, x, tau + q_gamma, theta_dd, gamma_dd);
-    double co = cos(x[PL_THETA] + x[PL_GAMMA]);
-    double A = c->a + 2.0 * c->b * co;
-    double B = c->D + c->b * co;
-    double inv_E = 1.0 / (A * c->D - B * B);
-    *theta_dd += c->D * q_theta * inv_E;
-    *gamma_dd -= B * q_theta * inv_E;
+    double A, B, f1, f2;
+    planar_system(c, x, tau, &A, &B, &f1, &f2);
+    f1 += q_theta;
+    f2 += q_gamma;
+    double inv_E = 1.0 / (A * c->Dg - B * B);
+    *theta_dd = (c->Dg * f1 - B * f2) * inv_E;
+    *gamma_dd = (A * f2 - B * f1) * inv_E;
 }
 
 void planar_residual(const PlanarCoef *c, const double *x, double tau, double theta_dd, double gamma_dd,
                      double *q_theta, double *q_gamma)
 {
-    double phi = x[PL_THETA] + x[PL_GAMMA];
-    double s = sin(phi), co = cos(phi);
-    double td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
-    double A = c->a + 2.0 * c->b * co;
-    double B = c->D + c->b * co;
-    double C = (td + gd) * (td + gd);
-    double f1 = c->b * s * C - c->h * s - c->zeta * td;
-    double f2 = tau - c->h * s - c->zeta * gd;
+    double A, B, f1, f2;
+    planar_system(c, x, tau, &A, &B, &f1, &f2);
     *q_theta = A * theta_dd + B * gamma_dd - f1;
-    *q_gamma = B * theta_dd + c->D * gamma_dd - f2;
+    *q_gamma = B * theta_dd + c->Dg * gamma_dd - f2;
 }
 
 double planar_energy(const PlanarCoef *c, const double *x)

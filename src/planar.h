@@ -17,15 +17,26 @@ typedef struct PlanarCoef {
     double D;    ///< Ic + mc r^2, kg m^2
     double a;    ///< Ms R^2 + Is + Ic + mc R^2 + mc r^2, kg m^2
     double zeta; ///< viscous friction, N m s/rad
+    /// The core's spin (planar_coef_core): B = Bc + b cos(phi) and M_gamma,gamma = Dg, and its tube
+    /// friction zeta_g gamma_dot.  The thesis's core turns with its arm, spin 1: Bc = Dg = D,
+    /// zeta_g = zeta (planar_coef).
+    double Bc, Dg, zeta_g;
 } PlanarCoef;
 
 PlanarCoef planar_coef(const Robot *robot, PlanarVariant variant);
+/// The coefficients for a core on a circle of radius r whose spin is theta_dot + spin gamma_dot,
+/// with inertia Ic and tube friction zeta_g (instead of the robot's r, Ic, spin 1 and zeta): a ball
+/// rolling on the tube's outer wall has spin = -r / rc (docs/turning.md section 5.1).  Only
+/// planar_accel_q and planar_residual read Bc, Dg and zeta_g.
+PlanarCoef planar_coef_core(const Robot *robot, PlanarVariant variant, double r, double Ic, double spin,
+                            double zeta_g);
 
 /// theta'' and gamma'' for state x and drive torque tau (N m).
 void planar_accel(const PlanarCoef *c, const double *x, double tau, double *theta_dd, double *gamma_dd);
 
 /// theta'' and gamma'' with extra generalized forces q_theta, q_gamma (N m, conjugate to theta and
-/// gamma) beside the model's own: the two-way coupling's (docs/turning.md section 5.1).
+/// gamma) beside the model's own: the two-way coupling's (docs/turning.md section 5.1).  The 2x2
+/// system M a = f + q solved as it stands (any core spin, Bc and Dg).
 void planar_accel_q(const PlanarCoef *c, const double *x, double tau, double q_theta, double q_gamma,
                     double *theta_dd, double *gamma_dd);
 

@@ -103,6 +103,7 @@ enum { NU = 5, NU_G = 3, NU_U = 4 }; /* generalized speeds: omega (3), gamma_dot
 typedef struct TurnCtx {
     const Robot *rb;
     const TurnInputs *in;
+    double r, Ic, spin, zeta; /* the forwarder core's circle, spin inertia and ratio, friction (fwd_*) */
     bool fwd_known;    /* gamma(t) prescribed */
     bool turner_fixed; /* held, or no turner mass */
     bool gb;           /* the turner core is on the GB (else on the MM ellipse) */
@@ -175,7 +176,7 @@ static void kinematics(TurnCtx *c, double t, const double *x, TurnKin *k)
         else
             su = sin(xi), cu = cos(xi);
     }
-    double pc[3] = {-rb->r * sg, 0.0, -rb->r * cg}, pcd[3] = {-rb->r * cg, 0.0, rb->r * sg};
+    double r = c->r, pc[3] = {-r * sg, 0.0, -r * cg}, pcd[3] = {-r * cg, 0.0, r * sg};
     double pt[3], ptd[3];
     turner_point(rb, c->gb, xi, su, cu, pt, ptd);
     mat_vec(k->Q, pc, k->rc);
@@ -210,7 +211,7 @@ static inline void add_point_inertia(double *M, double m, const double d[3])
 static void mass_and_forces(const TurnCtx *c, const TurnKin *k, double *M, double *f)
 {
     const Robot *rb = c->rb;
-    const double R = rb->R, mc = rb->mc, mt = rb->mt, Ic = rb->Ic;
+    const double R = rb->R, mc = rb->mc, mt = rb->mt, Ic = c->Ic, Ick = c->Ic * c->spin;
     double dc[3] = {k->rc[0], k->rc[1], k->rc[2] + R}; /* from the contact point */
     double dt[3] = {k->rt[0], k->rt[1], k->rt[2] + R};
 
@@ -223,11 +224,11 @@ static void mass_and_forces(const TurnCtx *c, const TurnKin *k, double *M, doubl
     double a[3];
     cross(dc, k->tc, a);
     for (int i = 0; i < 3; i++)
-        M[i * NU + NU_G] = M[NU_G * NU + i] = mc * a[i] + Ic * k->e[i];
+        M[i * NU + NU_G] = M[NU_G * NU + i] = mc * a[i] + Ick * k->e[i];
     cross(dt, k->tt, a);
     for (int i = 0; i < 3; i++)
         M[i * NU + NU_U] = M[NU_U * NU + i] = mt * a[i];
-    M[NU_G * NU + NU_G] = mc * dot(k->tc, k->tc) + Ic;
+    M[NU_G * NU + NU_G] = mc * dot(k->tc, k->tc) + Ick * c->spin;
     M[NU_U * NU + NU_U] = mt * dot(k->tt, k->tt);
     if (!f)
         return;
@@ -255,12 +256,12 @@ static void mass_and_forces(const TurnCtx *c, const TurnKin *k, double *M, doubl
     cross(dt, Ft, mom_t);
     cross(w, k->e, we);
     /* rolling resistance on the horizontal spin, drilling friction on the vertical one */
-    f[0] = mom_c[0] + mom_t[0] - Ic * k->gd * we[0] - rb->zeta * w[0];
-    f[1] = mom_c[1] + mom_t[1] - Ic * k->gd * we[1] - rb->zeta * w[1];
-    f[2] = mom_c[2] + mom_t[2] - Ic * k->gd * we[2] - rb->zeta_d * w[2];
+    f[0] = mom_c[0] + mom_t[0] - Ick * k->gd * we[0] - rb->zeta * w[0];
+    f[1] = mom_c[1] + mom_t[1] - Ick * k->gd * we[1] - rb->zeta * w[1];
+    f[2] = mom_c[2] + mom_t[2] - Ick * k->gd * we[2] - rb->zeta_d * w[2];
     f[NU_G] = dot(k->tc, Fc);
     if (!c->fwd_known)
-        f[NU_G] += c->in->tau - rb->zeta * k->gd;
+        f[NU_G] += c->in->tau - c->zeta * k->gd;
     double tlen2 = dot(k->tt, k->tt);
     f[NU_U] = dot(k->tt, Ft) - turner_friction(rb) * tlen2 * k->ud;
     if (c->in->turner == TURNER_PUSH)
@@ -386,6 +387,10 @@ static void ctx_make(TurnCtx *c, const TurnModel *m, const Robot *rb, const Turn
     memset(c, 0, sizeof *c);
     c->rb = rb;
     c->in = in;
+    c->r = isnan(m->fwd_r) ? rb->r : m->fwd_r;
+    c->Ic = isnan(m->fwd_Ic) ? rb->Ic : m->fwd_Ic;
+    c->zeta = isnan(m->fwd_zeta) ? rb->zeta : m->fwd_zeta;
+    c->spin = m->fwd_spin;
     c->fwd_known = in->fwd == TURN_FWD_PRESCRIBED;
     c->turner_fixed = m->held || !(rb->mt > 0.0);
     c->gb = m->path == TURN_PATH_GB;
@@ -602,6 +607,8 @@ void turn_init(TurnModel *m, const Robot *rb)
     m->cache_s = NAN;
     m->arc_a = NAN;
     m->g_val = NAN;
+    m->fwd_r = m->fwd_Ic = m->fwd_zeta = NAN;
+    m->fwd_spin = 1.0;
     arc_refresh(m, rb);
 }
 
@@ -1022,6 +1029,16 @@ void turn_coupled_accel(const TurnModel *m, const Robot *rb, const TurnInputs *i
     *gamma_dd = dx[TS_GAMMA_DOT];
 }
 
+void turn_core_ball(TurnModel *m, const Robot *rb, bool ball)
+{
+    double rho = rb->r + rb->clearance;
+    m->fwd_r = ball ? rho : NAN;
+    m->fwd_Ic = ball ? 0.4 * rb->mc * rb->rc * rb->rc : NAN;
+    m->fwd_spin = ball ? -rho / rb->rc : 1.0;
+    /* the tube model's friction on the core, (zeta / r^2) times its speed rho gamma_dot, at rho */
+    m->fwd_zeta = ball ? rb->zeta * (rho * rho) / (rb->r * rb->r) : NAN;
+}
+
 /* ---- outputs ----------------------------------------------------------------------------- */
 
 static void ctx_for_state(TurnCtx *c, const TurnModel *m, const Robot *rb, const TurnInputs *in)
@@ -1055,7 +1072,7 @@ double turn_power(const TurnModel *m, const Robot *rb, const TurnInputs *in)
     double sdot2 = dot(k.tt, k.tt) * k.ud * k.ud;
     double P = -rb->zeta * (k.w[0] * k.w[0] + k.w[1] * k.w[1]) - rb->zeta_d * k.w[2] * k.w[2] -
                drill_limit(rb) * fabs(k.w[2]); /* stuck, w_z = 0: no power */
-    P += in->tau * k.gd - rb->zeta * k.gd * k.gd;
+    P += in->tau * k.gd - c.zeta * k.gd * k.gd;
     P -= turner_friction(rb) * sdot2;
     if (in->turner == TURNER_PUSH && !c.turner_fixed)
         P += in->push_N * sqrt(dot(k.tt, k.tt)) * k.ud;

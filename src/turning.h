@@ -99,6 +99,14 @@ typedef struct TurnModel {
     /// Arc length as a Fourier series, s(u) = arc[0] u + sum arc[k] sin(2 k u), for (arc_a, arc_b)
     double arc_a, arc_b, arc[TURN_ARC_K + 1];
     int arc_n;            ///< terms used; 0: not converged, outputs fall back to quadrature
+    /// The forwarder core: on a circle of radius fwd_r (NAN: the robot's r), its angular velocity
+    /// omega + fwd_spin gamma_dot e with the isotropic inertia fwd_Ic (NAN: the robot's Ic), its
+    /// tube friction fwd_zeta gamma_dot (NAN: the robot's zeta).  turn_init: NAN, NAN, 1, NAN: the
+    /// thesis's core turning with its arm.  A ball rolling without slip on the tube's outer wall
+    /// (the tube model, its centre at rho = r + clearance) spins at omega - (rho / rc) gamma_dot e:
+    /// fwd_r = rho, fwd_spin = -rho / rc with its own (2/5) mc rc^2 (turn_core_ball; docs/turning.md
+    /// section 5.1).
+    double fwd_r, fwd_Ic, fwd_spin, fwd_zeta;
 } TurnModel;
 
 /// At rest, upright, heading 0, at the origin; forwarder core at the bottom; turner core held at
@@ -127,6 +135,10 @@ void turn_place_turner(TurnModel *m, const Robot *rb, TurnPath path, double s, b
 /// order).  Changes nothing.
 void turn_coupled_accel(const TurnModel *m, const Robot *rb, const TurnInputs *in, double gamma, double gamma_dot,
                         double tau, double lead, double *theta_dd, double *gamma_dd);
+
+/// The forwarder core as the tube model has it, a ball rolling on the outer wall (fwd_r, fwd_Ic,
+/// fwd_spin above), or (ball false) the thesis's core turning with its arm.
+void turn_core_ball(TurnModel *m, const Robot *rb, bool ball);
 
 /// What the dashboard and telemetry show.
 typedef struct TurnOutputs {

@@ -12,6 +12,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "ode.h"
 #include "planar.h"
 #include "robot.h"
 
@@ -24,21 +25,59 @@ static void state_of(int i, double x[PL_N])
     x[PL_GAMMA_DOT] = -4.0 * cos(0.9 * i);
 }
 
-/* No extra force: exactly planar_accel (the one-way models' numbers do not move). */
+/* No extra force: planar_accel's closed form (docs/models.md 2.5), to rounding; and the thesis's
+ * core (spin 1, the robot's Ic) is planar_coef's. */
 static void test_accel_q_zero_is_accel(void **state)
 {
     (void)state;
     Robot rb = robot_default();
+    double worst = 0.0;
     for (int v = 0; v < 2; v++) {
-        PlanarCoef c = planar_coef(&rb, (PlanarVariant)v);
+        PlanarCoef c = planar_coef(&rb, (PlanarVariant)v), cc = planar_coef_core(&rb, (PlanarVariant)v, rb.r, rb.Ic, 1.0, rb.zeta);
+        assert_true(cc.a == c.a && cc.D == c.D && fabs(cc.Bc - c.Bc) < 1e-16 && fabs(cc.Dg - c.Dg) < 1e-16);
         for (int i = 0; i < 20; i++) {
             double x[PL_N], a0, b0, a1, b1;
             state_of(i, x);
             planar_accel(&c, x, 1.7, &a0, &b0);
             planar_accel_q(&c, x, 1.7, 0.0, 0.0, &a1, &b1);
-            assert_true(a0 == a1 && b0 == b1);
+            worst = fmax(worst, fmax(fabs(a1 - a0), fabs(b1 - b0)) / fmax(1.0, fmax(fabs(a0), fabs(b0))));
         }
     }
+    print_message("planar_accel_q without extra forces against planar_accel: %.1e (relative)\n", worst);
+    assert_true(worst < 1e-13);
+}
+
+static void accel_q_deriv(double t, const double *x, double *dx, void *vctx)
+{
+    (void)t;
+    dx[PL_THETA] = x[PL_THETA_DOT];
+    dx[PL_GAMMA] = x[PL_GAMMA_DOT];
+    planar_accel_q(vctx, x, 0.0, 0.0, 0.0, &dx[PL_THETA_DOT], &dx[PL_GAMMA_DOT]);
+}
+
+/* A core that spins at theta_dot + k gamma_dot (a ball rolling on the outer wall: k = -rho / rc):
+ * the equations are Lagrange's for T = T_shell + 1/2 mc |v_c|^2 + 1/2 Ic (theta_dot + k gamma_dot)^2,
+ * checked by the energy balance: with no friction and no drive, H = T + V stays put. */
+static void test_spinning_core_energy(void **state)
+{
+    (void)state;
+    Robot rb = robot_default();
+    rb.zeta = 0.0;
+    double Ic = 0.4 * rb.mc * rb.rc * rb.rc, k = -(rb.r + rb.clearance) / rb.rc;
+    PlanarCoef c = planar_coef_core(&rb, PLANAR_CONSISTENT, rb.r + rb.clearance, Ic, k, 0.0);
+    double x[PL_N] = {0.0, 2.0, 0.3, -1.0}, h = 1e-4;
+    double H0 = NAN, drift = 0.0;
+    for (int i = 0; i <= 30000; i++) { /* 3 s */
+        double phi = x[PL_THETA] + x[PL_GAMMA], co = cos(phi);
+        double A = c.a + 2.0 * c.b * co, B = c.Bc + c.b * co, td = x[PL_THETA_DOT], gd = x[PL_GAMMA_DOT];
+        double H = 0.5 * (A * td * td + 2.0 * B * td * gd + c.Dg * gd * gd) - c.h * co;
+        if (i == 0)
+            H0 = H;
+        drift = fmax(drift, fabs(H - H0));
+        ode_rk4_step(accel_q_deriv, &c, PL_N, 0.0, x, h);
+    }
+    print_message("ball core (spin %.2f, Ic %.3g kg m^2): energy drift %.1e J of %.4f J over 3 s\n", k, Ic, drift, H0);
+    assert_true(drift < 1e-9);
 }
 
 /* q_gamma acts as the drive does (Q_gamma = tau); q_theta is a torque on the shell alone: the
@@ -100,6 +139,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_accel_q_zero_is_accel),
+        cmocka_unit_test(test_spinning_core_energy),
         cmocka_unit_test(test_accel_q_is_generalized_force),
         cmocka_unit_test(test_residual_inverts_accel),
     };

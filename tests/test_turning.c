@@ -109,14 +109,17 @@ static void test_energy_conserved(void **state)
         TurnerMode mode;
         TurnPath path;
         double s;
+        bool ball; /* the forwarder core a ball rolling on the tube's outer wall (turn_core_ball) */
     } cases[] = {
-        {"turner core free on the MM (sloshing)", TURNER_FREE, TURN_PATH_MM, 0.0},
-        {"turner core held at the right axle end", TURNER_HOLD, TURN_PATH_GB, -0.317},
-        {"turner core held on the MM, off the axle", TURNER_HOLD, TURN_PATH_MM, 0.3},
+        {"turner core free on the MM (sloshing)", TURNER_FREE, TURN_PATH_MM, 0.0, false},
+        {"turner core held at the right axle end", TURNER_HOLD, TURN_PATH_GB, -0.317, false},
+        {"turner core held on the MM, off the axle", TURNER_HOLD, TURN_PATH_MM, 0.3, false},
+        {"turner core free on the MM, forwarder core a rolling ball", TURNER_FREE, TURN_PATH_MM, 0.0, true},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         TurnModel m;
         turn_init(&m, &rb);
+        turn_core_ball(&m, &rb, cases[c].ball);
         TurnInputs in = torque_inputs(cases[c].mode, cases[c].path, cases[c].s);
         if (cases[c].mode == TURNER_FREE)
             free_turner(&m, cases[c].path, cases[c].path == TURN_PATH_MM ? 0.7 : 0.1, 0.5);
@@ -1069,7 +1072,7 @@ static void test_coupled_accel_is_torque_model(void **state)
 }
 
 /* In the planar limit (no turner mass, upright, rolling straight) the 3D model is the planar
- * one: the coupling forces vanish, whatever the state. */
+ * one: the coupling forces vanish, whatever the state, for either forwarder core. */
 static void test_coupling_forces_vanish_in_planar_limit(void **state)
 {
     (void)state;
@@ -1077,9 +1080,10 @@ static void test_coupling_forces_vanish_in_planar_limit(void **state)
     rb.mt = 0.0;
     TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.0);
     double worst[2] = {0.0, 0.0};
-    for (int i = 0; i < 12; i++) {
+    for (int i = 0; i < 24; i++) { /* the thesis's core, then a ball rolling on the outer wall */
         TurnModel m;
         turn_init(&m, &rb);
+        turn_core_ball(&m, &rb, i >= 12);
         double q[PL_N] = {0.5 * i, 3.0 * sin(i), 0.9 * i - 4.0, 5.0 * cos(1.7 * i)};
         turn_sync_planar(&m, q[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
         for (int lead = 0; lead < 2; lead++) {
@@ -1120,18 +1124,20 @@ typedef struct CoupledRun {
  * (RK4) with the coupling forces held over each step, and the 3D model following its gamma(t),
  * against the 3D model that moves the forwarder core itself (the analytic two-way run).  The
  * MuJoCo turn of issue 11: from upright at 3 rad/s, turner core held at d, zeta 0, mu_drill 0. */
-static CoupledRun coupled_turn(double d, double dt, double lead)
+static CoupledRun coupled_turn(double d, double dt, double lead, bool ball)
 {
     Robot rb = robot_default();
     rb.zeta = 0.0, rb.mu_drill = 0.0;
     TurnModel a, b;
     turn_init(&a, &rb);
+    turn_core_ball(&a, &rb, ball);
     turn_sync_planar(&a, 0.0, 3.0, 0.0, -3.0);
     turn_place_turner(&a, &rb, TURN_PATH_GB, d, true, TURN_FWD_PRESCRIBED);
     b = a;
     TurnInputs in = turn_inputs_default(), ib = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
     in.hold_s = d;
-    PlanarQRun pq = {.c = planar_coef(&rb, PLANAR_CONSISTENT)};
+    PlanarQRun pq = {.c = ball ? planar_coef_core(&rb, PLANAR_CONSISTENT, a.fwd_r, a.fwd_Ic, a.fwd_spin, a.fwd_zeta)
+                               : planar_coef(&rb, PLANAR_CONSISTENT)};
     double q[PL_N] = {0.0, 3.0, 0.0, -3.0}, h0a = 0.0, h0b = 0.0, la = 0.0, lb = 0.0, pa[2] = {0}, pb[2] = {0};
     CoupledRun r = {0};
     long n = lround(40.0 / dt), n8 = lround(8.0 / dt);
@@ -1170,8 +1176,8 @@ static void test_coupling_forces_reproduce_two_way(void **state)
     (void)state;
     const double ds[2] = {0.1, 0.317};
     for (int i = 0; i < 2; i++) {
-        CoupledRun mid = coupled_turn(ds[i], 1e-3, 0.5), mid2 = coupled_turn(ds[i], 5e-4, 0.5);
-        CoupledRun start = coupled_turn(ds[i], 1e-3, 0.0), start2 = coupled_turn(ds[i], 5e-4, 0.0);
+        CoupledRun mid = coupled_turn(ds[i], 1e-3, 0.5, false), mid2 = coupled_turn(ds[i], 5e-4, 0.5, false);
+        CoupledRun start = coupled_turn(ds[i], 1e-3, 0.0, false), start2 = coupled_turn(ds[i], 5e-4, 0.0, false);
         double em = fabs(mid.rho / mid.rho_ref - 1.0), em2 = fabs(mid2.rho / mid2.rho_ref - 1.0);
         double es = fabs(start.rho / start.rho_ref - 1.0), es2 = fabs(start2.rho / start2.rho_ref - 1.0);
         print_message("d = %.3f m: 3D alone %.5f m; planar + forces at the midpoint %.5f m (%.1e; dt/2 %.1e; path %.1e m, "
@@ -1181,6 +1187,12 @@ static void test_coupling_forces_reproduce_two_way(void **state)
         assert_true(es < 5e-3 && es > 10.0 * em);
         assert_true(es2 / es > 0.4 && es2 / es < 0.6);   /* first order */
         assert_true(mid2.dX / mid.dX < 0.35);            /* second order */
+        /* the tube model's core, a ball rolling on the outer wall: the same agreement */
+        CoupledRun ball = coupled_turn(ds[i], 1e-3, 0.5, true);
+        double eb = fabs(ball.rho / ball.rho_ref - 1.0);
+        print_message("  ball core: 3D alone %.5f m, planar + forces %.5f m (%.1e; path %.1e m)\n", ball.rho_ref,
+                      ball.rho, eb, ball.dX);
+        assert_true(eb < 2e-6 && ball.dX < 1e-4);
     }
 }
 
