@@ -47,16 +47,23 @@ CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...)
     return CMD_BAD_INPUT;
 }
 
-int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out)
+/* A finite number, whole word; else -1 with the message naming WHAT (the pre-run check and the
+ * command itself say the same). */
+static int parse_number(const char *what, const char *text, double *out, char *err, size_t errsz)
 {
     char *end;
     double v = strtod(text, &end);
     if (end == text || *end != '\0' || !isfinite(v)) {
-        cmd_fail(ctx, "%s: '%s' is not a finite number", what, text);
+        snprintf(err, errsz, "%s: '%s' is not a finite number", what, text);
         return -1;
     }
     *out = v;
     return 0;
+}
+
+int cmd_number(CmdCtx *ctx, const char *what, const char *text, double *out)
+{
+    return parse_number(what, text, out, ctx->err, sizeof ctx->err);
 }
 
 /* Optimal string alignment distance: Levenshtein plus adjacent transpositions ("rnu" -> "run"). */
@@ -523,6 +530,19 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
                       !(argc == 3 && strcmp(argv[2], "off") == 0);
     if (strcmp(c->name, "set") == 0)
         return set_pairs_check(argc, argv, err, errsz);
+    /* the seconds of run and wait, and the timeouts of `wait until` and `step gait` (their bounds
+     * depend on the front end: checked when the line runs) */
+    double v;
+    bool step_gait = strcmp(c->name, "step") == 0 && argc == 4 && strcmp(argv[1], "gait") == 0 &&
+                     strcmp(argv[2], "timeout") == 0;
+    if ((strcmp(c->name, "run") == 0 || (strcmp(c->name, "wait") == 0 && !wait_until && argc == 2)) &&
+        parse_number(c->name, argv[1], &v, err, errsz) != 0)
+        return -1;
+    if (wait_until && cmd_wait_expr_end(argc, argv) < argc &&
+        parse_number("wait ... timeout", argv[argc - 1], &v, err, errsz) != 0)
+        return -1;
+    if (step_gait && parse_number("step gait timeout", argv[3], &v, err, errsz) != 0)
+        return -1;
     if (strcmp(c->name, "echo") == 0) {
         char out[1];
         if (join_whole(text, sizeof text, argv + 1, argc - 1, "echo", err, errsz) != 0 ||

@@ -139,7 +139,9 @@ CmdStatus cmd_fail(CmdCtx *ctx, const char *fmt, ...) __attribute__((format(prin
 size_t cmd_join(char *buf, size_t bufsz, char *const *words, int n);
 
 /// What can be checked of a command line before anything runs: every expression it holds
-/// (`expect`, `wait until`, each `{EXPR}` of `echo`) parses and fits whole.  0, or -1 with err.
+/// (`expect`, `wait until`, each `{EXPR}` of `echo`) parses and fits whole; the seconds of `run`
+/// and `wait` and the timeouts of `wait until` and `step gait` are numbers; `set`'s words come in
+/// pairs.  0, or -1 with err.
 int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errsz);
 
 /// `wait until EXPR [timeout S]`: the index one past EXPR's last word.

@@ -639,6 +639,35 @@ static void test_echo_checked_before_run(void **state)
     harness_free(h);
 }
 
+/* The numbers whose place the syntax fixes (the seconds of run and wait, the timeouts of `wait
+ * until` and `step gait`) and set's pairs are checked before anything runs, with FILE:LINE: a
+ * `wait until ... timeout abc` after a run used to be found only when it ran. */
+static void test_numbers_checked_before_run(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    static const struct { const char *line, *msg; } bad[] = {
+        {"wait until t > 1 timeout abc", "m.rr:3: wait ... timeout: 'abc' is not a finite number"},
+        {"wait until t > 1 timeout inf", "m.rr:3: wait ... timeout: 'inf' is not a finite number"},
+        {"run 1x", "m.rr:3: run: '1x' is not a finite number"},
+        {"wait soon", "m.rr:3: wait: 'soon' is not a finite number"},
+        {"step gait timeout 5s", "m.rr:3: step gait timeout: '5s' is not a finite number"},
+        {"set R 0.3 r", "m.rr:3: set: 'r' has no value"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, "echo first\nrun 0.01\n%s\n", bad[i].line);
+        ASSERT_ERR(h, text, 2, bad[i].msg);
+        assert_null(strstr(h->out, "first"));
+        assert_true(h->sim.t == 0.0);
+    }
+    /* well-formed ones run; their bounds are the front end's, checked when they run */
+    assert_int_equal(run(h, "wait until t > 0.005 timeout 0.1\nexpect t > 0.004\nrun 0\nwait 0.01\n"), 0);
+    ASSERT_ERR(h, "echo first\nwait until t > 1 timeout -1\n", 2, "m.rr:2: wait: timeout must be in [0, 100000] s");
+    assert_non_null(strstr(h->out, "first"));
+    harness_free(h);
+}
+
 /* A NUL byte is refused with its line and column (before: the text after it was never seen);
  * a UTF-8 byte-order mark is skipped. */
 static void test_nul_and_bom(void **state)
@@ -861,6 +890,7 @@ int main(void)
         cmocka_unit_test(test_reset_all_from_a_diverged_state),
         cmocka_unit_test(test_long_expressions_whole),
         cmocka_unit_test(test_echo_checked_before_run),
+        cmocka_unit_test(test_numbers_checked_before_run),
         cmocka_unit_test(test_nul_and_bom),
         cmocka_unit_test(test_file_size_limit),
         cmocka_unit_test(test_play_loop_memory),
