@@ -633,6 +633,12 @@ void sim_sample(const Sim *sim, TmSample *s)
         sim->control.fill(sim, sim->control.user, s);
     if (sim->shadow.fill)
         sim->shadow.fill(sim, sim->shadow.user, s);
+    /* A zero has no sign in telemetry.  The CSV writes each double to the last bit (numfmt.h), so
+     * the -0 of a negated exact 0 (the drill torque -f/e of a straight run, the lean of an upright
+     * shell, a closed port's air force) read "-0", a sign the physics does not mean. */
+    for (int i = 0; i < TM_COUNT; i++)
+        if (s->v[i] == 0.0)
+            s->v[i] = 0.0;
 }
 
 void sim_set_control(Sim *sim, const SimControl *control)

@@ -13,6 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "sim.h"
 #include "telemetry.h"
 
 static uint64_t rng_next(uint64_t *seed)
@@ -286,6 +287,32 @@ static void test_stats(void **state)
     assert_true(st.min[TM_THETA] == 2 + 1e9 && st.max[TM_THETA] == 9 + 1e9);
 }
 
+/* A zero in telemetry has no sign: the physics' -0 (the negated exact 0 of the drill torque in a
+ * straight run, the lean of an upright shell, a closed port's air force) was written "-0" by the
+ * bit-exact CSV, a sign the model does not mean.  Every model, driven and at rest, every step. */
+static void test_sample_zeros_unsigned(void **state)
+{
+    (void)state;
+    static const char *const models[] = {"analytic", "arm", "tubes"};
+    for (int k = 0; k < 3; k++) {
+        Sim sim;
+        char err[512];
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, models[k], err, sizeof err), 0);
+        sim.drive = (Drive){.kind = DRIVE_PULSE, .value = -1.0, .t_on = 0.0, .t_off = 0.3};
+        for (int i = 0; i < 600; i++) {
+            if (sim_step(&sim, err, sizeof err) != SIM_OK)
+                fail_msg("%s: %s", models[k], err);
+            TmSample s;
+            sim_sample(&sim, &s);
+            for (int c = 0; c < TM_COUNT; c++)
+                if (s.v[c] == 0.0 && signbit(s.v[c]))
+                    fail_msg("%s, t = %g s: column %s is -0", models[k], sim.t, telemetry_columns[c].name);
+        }
+        sim_free(&sim);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -295,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_log_reads_back_bit_exact),
         cmocka_unit_test(test_log_columns_and_digits),
         cmocka_unit_test(test_stats),
+        cmocka_unit_test(test_sample_zeros_unsigned),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
