@@ -103,8 +103,9 @@ static int analytic_step_3d(ModelCtx *mc, double dt, double tau, char *err, size
     return 0;
 }
 
-/* in->q_theta, in->q_gamma are not taken (yet): the 3D reaction reaches this model through
- * analytic_step_3d, which integrates the 3D equations themselves. */
+/* in->q_theta, in->q_gamma are not taken: two-way with `consistent`, the 3D reaction reaches this
+ * model through analytic_step_3d, which integrates the 3D equations themselves; with `thesis` the
+ * coupling stays one-way (its equations are not the 3D ones' planar limit). */
 static int analytic_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, size_t errsz)
 {
     double tau = in->tau, t = *mc->t;

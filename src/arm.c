@@ -196,7 +196,6 @@ static int arm_recentre(Arm *m)
     return rc;
 }
 
-/* in->q_theta, in->q_gamma are not taken (yet) */
 static int arm_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, size_t errsz)
 {
     double tau = in->tau;
@@ -223,8 +222,9 @@ static int arm_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, si
     for (long i = 0; i < n; i++) {
         double q0[PL_N];
         memcpy(q0, mc->q, sizeof q0);
-        double tc = tau - zg * q0[PL_GAMMA_DOT];
-        double ts = -tc - zt * q0[PL_THETA_DOT];
+        /* the two-way coupling's forces: q_gamma between arm and shell as the drive, q_theta on the shell */
+        double tc = tau + in->q_gamma - zg * q0[PL_GAMMA_DOT];
+        double ts = -tc + in->q_theta - zt * q0[PL_THETA_DOT];
         rc |= b2s_body_apply_torque(m->arm, -tc, true);
         rc |= b2s_body_apply_torque(m->shell, -ts, true);
         rc |= b2floor_spring(m->floor, &m->fdef);
@@ -241,7 +241,7 @@ static int arm_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, si
             fn += ci.normal_impulse, ft += ci.tangent_impulse, m->contact = true;
         /* the energy budget: each torque times the mean of the rates it acts on */
         double gm = 0.5 * (q0[PL_GAMMA_DOT] + mc->q[PL_GAMMA_DOT]), tm = 0.5 * (q0[PL_THETA_DOT] + mc->q[PL_THETA_DOT]);
-        *mc->work += tau * gm * h;
+        *mc->work += ((tau + in->q_gamma) * gm + in->q_theta * tm) * h;
         *mc->dissipated += (zg * q0[PL_GAMMA_DOT] * gm + zt * q0[PL_THETA_DOT] * tm) * h;
     }
     m->fn = fn / dt;

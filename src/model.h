@@ -54,7 +54,9 @@ typedef struct ModelInput {
     /// drive (DRIVE_STEPS sums) at its stage times instead of holding tau.
     const Drive *drive;
     /// Extra generalized forces, N m, conjugate to theta and gamma (0: none): the 3D model's
-    /// reaction on the planar one in a two-way coupling (issue 11.5).  A model may ignore them.
+    /// reaction on the planar one in a two-way coupling (coupling.h; docs/turning.md section 5.1):
+    /// q_theta a torque on the shell alone, q_gamma one between the forwarder core and the shell,
+    /// as the drive.  A model that takes them adds their work to *work.  A model may ignore them.
     double q_theta, q_gamma;
 } ModelInput;
 
@@ -66,6 +68,9 @@ typedef struct ModelInput {
 #define MODEL_HAS_TUBES (1u << 0) ///< gates, ports and tube sensors (set_gate, set_port, sensors, describe); air moves its core
 #define MODEL_OWN_3D (1u << 1)    ///< it steps the 3D turning model itself (mc->turn): sim does not
 #define MODEL_INTEGRATOR (1u << 2) ///< it integrates with the `integrator` setting (RK4 or dopri5)
+/// its forwarder core is a ball rolling on the tube's outer wall, not a core turning with its arm:
+/// the 3D model takes it so in a two-way coupling (turn_core_ball, docs/turning.md section 5.1)
+#define MODEL_BALL_CORE (1u << 3)
 
 struct ModelOps {
     const char *name; ///< `model NAME`

@@ -12,7 +12,9 @@
 /// How the planar and the 3D turning model are coupled (docs/turning.md section 5).
 typedef enum SimCoupling {
     SIM_COUPLE_ONE_WAY = 0, ///< the planar model prescribes the forwarder core; it feels nothing of the 3D motion
-    SIM_COUPLE_TWO_WAY = 1, ///< analytic (consistent): the 3D model integrates the core; the planar state is read back
+    /// analytic (consistent): the 3D model integrates the core, the planar state is read back; arm,
+    /// tubes: the 3D effects enter their step as generalized forces (coupling.h, ModelInput.q_theta, q_gamma)
+    SIM_COUPLE_TWO_WAY = 1,
 } SimCoupling;
 
 typedef struct SimConfig {

@@ -1,5 +1,6 @@
 #include "sim.h"
 
+#include "coupling.h"
 #include "numfmt.h"
 
 #include <math.h>
@@ -11,6 +12,7 @@
 
 static void turning_reset(Sim *sim);
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz);
+static void turning_couple(Sim *sim, ModelInput *in, double dt);
 static void turning_fill(const Sim *sim, TmSample *s);
 static int sync_shadow(Sim *sim, char *err, size_t errsz);
 
@@ -88,7 +90,9 @@ const SimSetting sim_settings[] = {
      "the 3D turning model beside the planar one (off: the path is a straight line along X)"},
     {"coupling", SIM_SET_CHOICE, NULL, 0, 0, coupling_names, CFG(coupling),
      "planar and 3D turning models: one-way (the planar model prescribes the forwarder core) or two-way "
-     "(analytic, consistent: the 3D model moves the core and the planar state is read back)"},
+     "(the core feels the lean, the turn and the turner core's mass: analytic, consistent: the 3D model moves "
+     "the core and the planar state is read back; arm, tubes: the 3D effects act on the Box2D bodies as two "
+     "generalized forces, whose work counts in `work`; analytic, thesis: one-way)"},
     {"arm_substep", SIM_SET_REAL, "s", 1e-6, 0.01, NULL, CFG(arm_substep),
      "model arm: the largest Box2D step (a physics step takes ceil(dt / arm_substep))"},
     {NULL, 0, NULL, 0, 0, NULL, 0, NULL},
@@ -485,6 +489,20 @@ static void turning_reset(Sim *sim)
         turn_place_turner(&sim->turn, &sim->robot, sim->turn_in.path, sim->turn_in.hold_s, true, turning_fwd_mode(sim));
 }
 
+/* Two-way coupling with a model that moves the forwarder core itself (arm, tubes; docs/turning.md
+ * section 5.1): the 3D model takes the model's forwarder core as it is (a ball rolling on the
+ * outer wall in the tube model), and the 3D effects enter the model's step as the generalized
+ * forces q_theta, q_gamma of coupling.h, evaluated at the step's midpoint.  One-way, or a model
+ * that steps the 3D model itself: none, and the thesis's core. */
+static void turning_couple(Sim *sim, ModelInput *in, double dt)
+{
+    unsigned flags = sim_model_flags(sim);
+    bool two = sim->cfg.turning && sim->cfg.coupling == SIM_COUPLE_TWO_WAY && !(flags & MODEL_OWN_3D);
+    turn_core_ball(&sim->turn, &sim->robot, two && (flags & MODEL_BALL_CORE));
+    if (two)
+        coupling_forces(&sim->turn, &sim->robot, &sim->turn_in, sim->q, in->tau, 0.5 * dt, &in->q_theta, &in->q_gamma);
+}
+
 /* The planar model has stepped from q0 to sim->q: it supplies the forwarder core's motion. */
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz)
 {
@@ -692,8 +710,8 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
     sim->tau = drive_eval(&sim->drive, sim->t + 0.5 * dt);
     double q0[PL_N];
     memcpy(q0, sim->q, sizeof q0);
-    /* q_theta, q_gamma: the 3D model's reaction in a two-way coupling of the Box2D models, to come */
     ModelInput in = {.tau = sim->tau, .drive = &sim->drive, .q_theta = 0.0, .q_gamma = 0.0};
+    turning_couple(sim, &in, dt);
     int rc = sim->model->step(&sim->mc, dt, &in, err, errsz);
     if (rc == MODEL_INVALID) {
         sim->watch.stopped = true;

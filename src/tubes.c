@@ -649,7 +649,7 @@ static double contact_losses(Tubes *m, const BodyState *b0, double *floor_impuls
 
 /* The forces of one sub-step on core and shell (shell frame), what they will do (for the energy
  * budget) and Box2D's step.  Returns 0 or -1. */
-static int substep(ModelCtx *mc, Tubes *m, double h, int n, double tau, double *floor_impulse)
+static int substep(ModelCtx *mc, Tubes *m, double h, int n, double tau, double q_theta, double *floor_impulse)
 {
     const Robot *rb = mc->robot;
     const TnGeom *g = &m->geom;
@@ -712,7 +712,8 @@ static int substep(ModelCtx *mc, Tubes *m, double h, int n, double tau, double *
     double fz[2] = {-cz_eff * v_t * t[0], -cz_eff * v_t * t[1]};
     /* the shell's viscous torque -zeta theta_dot about its centre, capped in the same way */
     double zs_eff = fmin(rb->zeta, ZETA_CAP * rb->Is / h);
-    double torque_core = 0.0, torque_shell = -zs_eff * m->sw;
+    /* the two-way coupling's q_theta: a torque on the shell alone, clockwise positive (thesis sense) */
+    double torque_core = 0.0, torque_shell = -zs_eff * m->sw - q_theta;
     /* the liner: the smooth outer wall */
     double fl[2] = {0.0, 0.0}, f_damp = 0.0, ft = 0.0, slip0 = 0.0, vr0 = 0.0;
     double delta = rho - (g->r + g->c);
@@ -770,7 +771,7 @@ static int substep(ModelCtx *mc, Tubes *m, double h, int n, double tau, double *
     core_local(m, loc1, vrel1);
     double vm[2] = {0.5 * (vrel[0] + vrel1[0]), 0.5 * (vrel[1] + vrel1[1])};
     double swm = 0.5 * (sw0 + m->sw);
-    double work = (fa[0] + fd[0]) * vm[0] + (fa[1] + fd[1]) * vm[1];
+    double work = (fa[0] + fd[0]) * vm[0] + (fa[1] + fd[1]) * vm[1] - q_theta * swm;
     double diss_zeta = -(fz[0] * vm[0] + fz[1] * vm[1]) + zs_eff * sw0 * swm;
     double diss_liner = 0.0;
     if (delta > 0.0) {
@@ -795,10 +796,11 @@ static int substep(ModelCtx *mc, Tubes *m, double h, int n, double tau, double *
     return 0;
 }
 
-/* in->q_theta, in->q_gamma are not taken (yet) */
 static int tubes_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, size_t errsz)
 {
-    double tau = in->tau;
+    /* the two-way coupling's q_gamma acts as the drive: a force along the tube on the core, its
+     * reaction on the shell */
+    double tau = in->tau + in->q_gamma;
     Tubes *m = mc->data;
     const Robot *rb = mc->robot;
     const TnGeom *g = &m->geom;
@@ -843,7 +845,7 @@ static int tubes_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, 
     m->substeps = n;
     double h = dt / n, impulse = 0.0;
     for (int i = 0; i < n; i++)
-        if (substep(mc, m, h, n, tau, &impulse) != 0) {
+        if (substep(mc, m, h, n, tau, in->q_theta, &impulse) != 0) {
             snprintf(err, errsz, "tube model: Box2D step failed");
             return -1;
         }
@@ -1075,7 +1077,7 @@ int tubes_place_core(ModelCtx *mc, double x, double y, double vx, double vy, cha
 const ModelOps tubes_model_ops = {
     .name = "tubes",
     .help = "Box2D tube network: free core, gates G1-G4, air ports P1-P4, sensors (docs/geometry.md)",
-    .flags = MODEL_HAS_TUBES,
+    .flags = MODEL_HAS_TUBES | MODEL_BALL_CORE,
     .init = tubes_init,
     .destroy = tubes_destroy,
     .step = tubes_step,

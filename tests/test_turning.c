@@ -933,12 +933,12 @@ static void test_driven_turn_radius(void **state)
 /* A coupled turn in model analytic: from upright at 3 rad/s, the turner core held on the GB at d,
  * no rolling resistance, no drilling friction; radius (path / heading change) and mean lean over
  * 8-40 s, as the MuJoCo reference of issue 11 measures them. */
-static RadiusWin mujoco_turn(const char *coupling, double d, TurnModel *own)
+static RadiusWin mujoco_turn_in(const char *model, const char *coupling, double d, TurnModel *own, double *residual)
 {
     Sim sim;
     char err[256];
     assert_int_equal(sim_init(&sim, err, sizeof err), 0);
-    assert_int_equal(sim_set_model(&sim, "analytic", err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, model, err, sizeof err), 0);
     assert_int_equal(sim_set(&sim, "coupling", coupling, err, sizeof err), 0);
     assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
     assert_int_equal(sim_set(&sim, "mu_drill", "0", err, sizeof err), 0);
@@ -948,8 +948,15 @@ static RadiusWin mujoco_turn(const char *coupling, double d, TurnModel *own)
     TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, d);
     if (own)
         *own = sim.turn;
+    TmSample s0;
+    sim_sample(&sim, &s0);
     double t = 0.0, to = 0.0;
     RadiusWin w = radius_window(&sim, NULL, NULL, &t, 8.0, 40.0);
+    if (residual) { /* E(t) - E(0) - work + dissipated, J */
+        TmSample s1;
+        sim_sample(&sim, &s1);
+        *residual = s1.v[TM_ENERGY] - s0.v[TM_ENERGY] - s1.v[TM_WORK] + s1.v[TM_DISSIPATED];
+    }
     if (own) { /* the same turn in a standalone 3D model that integrates the forwarder core */
         radius_window(&sim, own, &in, &to, 8.0, 40.0);
         TmSample s;
@@ -965,6 +972,11 @@ static RadiusWin mujoco_turn(const char *coupling, double d, TurnModel *own)
     }
     sim_free(&sim);
     return w;
+}
+
+static RadiusWin mujoco_turn(const char *coupling, double d, TurnModel *own)
+{
+    return mujoco_turn_in("analytic", coupling, d, own, NULL);
 }
 
 /* Issue 11's MuJoCo 3.12 model of the robot (free shell, hinge-driven forwarder core free to swing,
@@ -985,6 +997,86 @@ static void test_two_way_against_mujoco(void **state)
         assert_true(fabs(one.rho / mj[i] - 1.0) > 0.03);
         if (i == 1)
             assert_true(fabs(two.lean * DEG + 20.4) < 0.2);
+    }
+}
+
+/* The Box2D arm rig, two-way (docs/turning.md section 5.1): the 3D effects enter its step as the
+ * generalized forces of coupling.h, so the rig turns as the analytic two-way run, in which the 3D
+ * model moves the forwarder core itself: within 0.1 % of its radius and 0.1 deg of its mean lean
+ * (measured 0.005 % and 0.03 %), where the one-way rig is 3.9 % and 18 % short of MuJoCo.  The
+ * energy budget stays closed (the coupling forces' work is in `work`): E - E0 - work + dissipated
+ * within 0.05 J over 40 s (measured 9e-3 J). */
+static void test_two_way_arm_against_mujoco(void **state)
+{
+    (void)state;
+    const double ds[2] = {0.1, 0.317}, mj[2] = {3.888, 1.486};
+    for (int i = 0; i < 2; i++) {
+        double res_two, res_one;
+        RadiusWin an = mujoco_turn("two-way", ds[i], NULL);
+        RadiusWin two = mujoco_turn_in("arm", "two-way", ds[i], NULL, &res_two);
+        RadiusWin one = mujoco_turn_in("arm", "one-way", ds[i], NULL, &res_one);
+        print_message("d = %.3f m: arm two-way %.4f m (analytic two-way %.4f m, %+.3f %%; MuJoCo %.3f m, %+.2f %%), "
+                      "lean %.2f deg (analytic %.2f); arm one-way %.4f m (%+.2f %%); energy residual %.1e J two-way, "
+                      "%.1e J one-way\n", ds[i], two.rho, an.rho, 100.0 * (two.rho / an.rho - 1.0), mj[i],
+                      100.0 * (two.rho / mj[i] - 1.0), two.lean * DEG, an.lean * DEG, one.rho,
+                      100.0 * (one.rho / mj[i] - 1.0), res_two, res_one);
+        assert_true(fabs(two.rho / an.rho - 1.0) < 1e-3);
+        assert_true(fabs(two.lean - an.lean) * DEG < 0.1);
+        assert_true(fabs(one.rho / mj[i] - 1.0) > 0.03);
+        assert_true(fabs(res_two) < 0.05 && fabs(res_one) < 0.05);
+    }
+}
+
+/* The tube model, two-way, in a driven turn its core can follow: 2 N m against the default
+ * rolling resistance, no drilling friction, from rest, the turner core held at d = 0.05 and
+ * 0.1 m, radius over 8-20 s.
+ * Its core is a ball rolling on the tube's outer wall: the 3D model takes it so
+ * (turn_core_ball), and the reference is that 3D model alone, moving the ball itself under the
+ * same drive: within 0.1 % (measured 0.008 %), where the one-way tube model is 3.1 % and 10 % short.  (In
+ * the MuJoCo turn the undamped core climbs past the horizontal at a crawl and the ball falls off
+ * the outer wall, which no ring model holds: docs/turning.md section 5.1.) */
+static void test_two_way_tubes_driven_turn(void **state)
+{
+    (void)state;
+    const double ds[2] = {0.05, 0.1}, tau = 2.0; /* beyond 0.1 m the core passes the horizontal */
+    for (int i = 0; i < 2; i++) {
+        RadiusWin w[2], ref = {0};
+        double dw = 0.0, res = 0.0;
+        for (int two = 0; two < 2; two++) {
+            Sim sim;
+            char err[256];
+            assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+            assert_int_equal(sim_set_model(&sim, "tubes", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "coupling", two ? "two-way" : "one-way", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "mu_drill", "0", err, sizeof err), 0);
+            assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, ds[i], NAN, err, sizeof err), 0);
+            sim.drive = (Drive){.kind = DRIVE_CONST, .value = tau};
+            TurnModel own = sim.turn;
+            turn_core_ball(&own, &sim.robot, true);
+            TurnInputs in = torque_inputs(TURNER_HOLD, TURN_PATH_GB, ds[i]);
+            in.tau = tau;
+            TmSample s0, s1;
+            sim_sample(&sim, &s0);
+            double t = 0.0, to = 0.0;
+            w[two] = radius_window(&sim, NULL, NULL, &t, 8.0, 20.0);
+            if (two) {
+                ref = radius_window(&sim, &own, &in, &to, 8.0, 20.0);
+                TurnOutputs o;
+                turn_outputs(&sim.turn, &sim.robot, &o);
+                dw = fabs(sim.q[PL_THETA_DOT] - o.omega_roll);
+                sim_sample(&sim, &s1);
+                res = s1.v[TM_ENERGY] - s0.v[TM_ENERGY] - s1.v[TM_WORK] + s1.v[TM_DISSIPATED];
+            }
+            sim_free(&sim);
+        }
+        print_message("d = %.2f m, %g N m: tubes two-way %.4f m, ball-core 3D model alone %.4f m (%+.3f %%), one-way "
+                      "%.4f m (%+.1f %%); lean %.2f / %.2f deg; |theta_dot - omega_3d| %.1e rad/s at 20 s; energy "
+                      "residual %.1e J\n", ds[i], tau, w[1].rho, ref.rho, 100.0 * (w[1].rho / ref.rho - 1.0), w[0].rho,
+                      100.0 * (w[0].rho / ref.rho - 1.0), w[1].lean * DEG, ref.lean * DEG, dw, res);
+        assert_true(fabs(w[1].rho / ref.rho - 1.0) < 1e-3);
+        if (i == 1)
+            assert_true(fabs(w[0].rho / ref.rho - 1.0) > 0.05);
+        assert_true(dw < 5e-3 && fabs(res) < 0.05);
     }
 }
 
@@ -1017,6 +1109,45 @@ static void test_two_way_planar_limit(void **state)
                   th[0][0], th[0][1], th[1][0], th[1][1]);
     assert_true(fabs(th[0][1] - th[0][0]) < 3e-4 * fabs(th[0][0]));
     assert_true(th[1][1] / th[1][0] < 0.9);
+    /* the Box2D models, two-way, feel the turner core's mass too (they ran one-way before): the arm
+     * rig as the analytic two-way run, the tube model as the 3D model alone with its core, a ball
+     * rolling on the outer wall (which rolls 5 % less far than the thesis's core one-way) */
+    Robot rb = robot_default();
+    rb.zeta = 0.0;
+    TurnModel ball;
+    turn_init(&ball, &rb);
+    turn_core_ball(&ball, &rb, true);
+    TurnInputs bin = torque_inputs(TURNER_HOLD, TURN_PATH_GB, 0.0);
+    double th_ball = 0.0;
+    for (int i = 0; i < 5000; i++) {
+        TurnOutputs o0, o1;
+        turn_outputs(&ball, &rb, &o0);
+        bin.tau = i < 1000 ? 1.0 : 0.0;
+        step_ok(&ball, &rb, 1e-3, &bin);
+        turn_outputs(&ball, &rb, &o1);
+        th_ball += 0.5 * (o0.omega_roll + o1.omega_roll) * 1e-3;
+    }
+    for (int k = 0; k < 2; k++) {
+        double bx[2];
+        for (int two = 0; two < 2; two++) {
+            Sim sim;
+            char err[256];
+            assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+            assert_int_equal(sim_set_model(&sim, k ? "tubes" : "arm", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "coupling", two ? "two-way" : "one-way", err, sizeof err), 0);
+            sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0.0, .t_off = 1.0};
+            assert_int_equal(sim_run(&sim, 5.0, err, sizeof err), SIM_OK);
+            bx[two] = sim.q[PL_THETA];
+            sim_free(&sim);
+        }
+        double want = k ? th_ball : th[1][1];
+        print_message("  %s: one-way %.5f rad, two-way %.5f rad (%.4f of one-way; %s %.5f rad, %+.3f %%)\n",
+                      k ? "tubes" : "arm", bx[0], bx[1], bx[1] / bx[0], k ? "ball-core 3D model alone" : "analytic two-way",
+                      want, 100.0 * (bx[1] / want - 1.0));
+        assert_true(bx[1] / bx[0] < 0.9);
+        assert_true(fabs(bx[1] / want - 1.0) < 2e-3);
+    }
 }
 
 /* ---- two-way coupling by generalized forces (the Box2D models' form) ---------------------- */
@@ -1240,6 +1371,8 @@ int main(void)
         cmocka_unit_test(test_dopri5_matches_rk4),
         cmocka_unit_test(test_two_way_against_mujoco),
         cmocka_unit_test(test_two_way_planar_limit),
+        cmocka_unit_test(test_two_way_arm_against_mujoco),
+        cmocka_unit_test(test_two_way_tubes_driven_turn),
         cmocka_unit_test(test_coupled_accel_is_torque_model),
         cmocka_unit_test(test_coupling_forces_vanish_in_planar_limit),
         cmocka_unit_test(test_coupling_forces_reproduce_two_way),
