@@ -69,6 +69,8 @@ run: deps
 
 # The whole suite, without installing anything: used by `test` and `sanitize`.
 check: $(BIN) $(TESTS)
+	@tests/include_cycles.sh --self-test
+	@tests/include_cycles.sh src ui
 	@tests/run_unit.sh $(BUILD) $(TESTS)
 	@tests/run_macros.sh $(BIN)
 	@tests/sweep_check.sh $(BIN)
@@ -114,12 +116,12 @@ fuzz: deps $(FUZZ_BINS)
 	$(FUZZ_DIR)/fuzz_ini $(FUZZ_RUN) -max_len=4096 -dict=$(abspath tests/fuzz/ini.dict) \
 	    $(FUZZ_CORPUS_INI) $(abspath $(wildcard tests/fuzz/ini/seeds tests/fuzz/ini/regress))
 
-# In `make test`: 10 s each from the seeds alone (a grown corpus would take its own time to replay).
-# The module include graph of src/ and ui/ (issue 14); not in `check` until src/'s last cycles
-# are gone (docs/architecture.md, "Include cycles").
+# The module include graph of src/ and ui/ has no cycle (issue 14; also the first step of `check`).
 cycles:
+	@tests/include_cycles.sh --self-test
 	@tests/include_cycles.sh src ui
 
+# In `make test`: 10 s each from the seeds alone (a grown corpus would take its own time to replay).
 fuzz-short:
 	@rm -rf $(FUZZ_ABS)/short
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10 FUZZ_CORPUS=$(FUZZ_ABS)/short/corpus \
