@@ -15,7 +15,7 @@
 # them), then `status` (the run's exit status: 0 ok, 1 an expect failed, 2 bad input); one row per
 # point in grid order (the last axis fastest).  A run that printed no result line has empty result
 # fields.  Exit status: 0 when every run exited 0, 1 when some run did not (the table is written
-# either way), 2 for bad usage.
+# either way), 2 for bad usage or a table that cannot be written.
 set -eu
 
 usage() {
@@ -132,5 +132,12 @@ BEGIN {
     }
     if (failed) { print "sweep: " failed " of " n " runs did not exit 0" > "/dev/stderr"; exit 1 }
 }' > "$tmp/table.csv" && st=0 || st=$?
-if [ "$out" = - ]; then cat "$tmp/table.csv"; else cp "$tmp/table.csv" "$out"; fi
+# a table that cannot be written (disk full, no such folder) is no result: exit 2, not 1
+if [ "$out" = - ]; then
+    cat "$tmp/table.csv" 2>/dev/null || {
+        rc=$?; [ $rc -gt 128 ] && exit $rc # the reader went away (| head): as any filter
+        echo "sweep: cannot write the table to standard output" >&2; exit 2; }
+else
+    cp "$tmp/table.csv" "$out" 2>"$tmp/cp.err" || { echo "sweep: cannot write the table: $(cat "$tmp/cp.err")" >&2; exit 2; }
+fi
 exit $st

@@ -49,5 +49,11 @@ scripts/sweep.sh -j 0 -b "$bin" "$scratch/m.rr" mc=1 >/dev/null 2>&1; [ $? = 2 ]
 scripts/sweep.sh -b "$bin" "$scratch/m.rr" mc=-1 > "$scratch/n.csv" 2>"$scratch/e"; rc=$?
 { [ $rc = 1 ] && grep -q -- "--set mc=-1" "$scratch/e" && [ "$(sed -n 2p "$scratch/n.csv")" = "-1,2" ]; } ||
     bad "mc=-1: exit $rc, $(cat "$scratch/n.csv" "$scratch/e")"
-[ $fail = 0 ] && echo "sweep ok    grid order, job counts 1-3, joined names, 8 bad inputs"
+# a table that cannot be written is exit 2 with a message (it was exit 1, "some run failed", or 0)
+for o in "-o /dev/full" "-o $scratch/no/such/dir.csv" ""; do
+    # shellcheck disable=SC2086
+    scripts/sweep.sh -b "$bin" $o "$scratch/m.rr" mc=0.5 >/dev/full 2>"$scratch/e"; rc=$?
+    { [ $rc = 2 ] && grep -q "sweep: cannot write the table" "$scratch/e"; } || bad "table to ${o:-stdout} unwritable: exit $rc, $(cat "$scratch/e")"
+done
+[ $fail = 0 ] && echo "sweep ok    grid order, job counts 1-3, joined names, 8 bad inputs, 3 unwritable tables"
 exit $fail
