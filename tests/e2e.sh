@@ -573,6 +573,33 @@ if wait_for "$s" 'numbers' 10; then
 else fail "SIGTERM while recording: the dashboard did not open" "$(screen "$s")"; fi
 tm kill-session -t "$s" 2>/dev/null
 
+# a recording that cannot be written (here ulimit -f: 1000 bytes a file) says so when it first
+# fails, not only at its end; `record stop` keeps the old file; a recording whose start does not
+# fit is refused
+s=recfail
+start "$s" 100 30 prlimit --fsize=1000
+if wait_for "$s" 'numbers' 10; then
+    tl() { tm send-keys -t "$s" ':'; tm send-keys -t "$s" -l -- "$1"; tm send-keys -t "$s" Enter; }
+    tl "record $T/recfail.rr"
+    wait_for "$s" "record: writing" 3
+    said=""
+    for i in $(seq 10 60); do
+        tl "set zeta 0.$i"; wait_for "$s" ":set zeta 0.$i" 3
+        if screen "$s" | grep -q "record: writing '.*recfail.rr' failed: File too large"; then said=$i; break; fi
+    done
+    tl 'record stop'
+    wait_for "$s" "record: writing failed .*keeps its old content" 3 && kept=yes || kept=no
+    tl "record $T/recfail2.rr"
+    wait_for "$s" "record: cannot write '.*recfail2.rr': File too large" 3 && refused=yes || refused=no
+    if [ -n "$said" ] && [ $kept = yes ] && [ $refused = yes ] && [ ! -e "$T/recfail.rr" ] && [ ! -e "$T/recfail2.rr" ] &&
+       ! ls -a "$T" | grep -q '^\.recfail2\.rr\.'; then
+        pass "a recording past ulimit -f: said at the line it failed ($said), the old file kept; a start that does not fit refused"
+    else fail "a recording past ulimit -f: said at once, old file kept, a start that does not fit refused" \
+        "said at '$said', stop kept: $kept, start refused: $refused; $(ls -a "$T" | grep recfail)
+$(screen "$s")"; fi
+else fail "a recording past ulimit -f: the dashboard did not open" "$(screen "$s")"; fi
+tm kill-session -t "$s" 2>/dev/null
+
 # an unusable TERM
 s=badterm
 start "$s" 80 24 TERM=no-such-terminal

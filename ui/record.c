@@ -21,10 +21,25 @@ void rec_gap(Ui *ui)
     ui->rec_step = ui->steps_total;
 }
 
+/* The recording reached its file?  The first failed write (disk full, ulimit -f) is said at once,
+ * not only at `record stop`.  0, or the errno. */
+static int rec_flush(FILE *fp)
+{
+    errno = 0;
+    if (fflush(fp) == 0 && !ferror(fp))
+        return 0;
+    return errno ? errno : EIO;
+}
+
 void rec_write(Ui *ui, const char *line)
 {
     fprintf(ui->rec, "%s\n", line);
-    fflush(ui->rec);
+    int e = rec_flush(ui->rec);
+    if (e && !ui->rec_failed) {
+        ui->rec_failed = true;
+        ui_messagef(ui, OUT_ERROR, "record: writing '%s' failed: %s; record stop keeps the file as it was", ui->rec_path,
+                    strerror(e));
+    }
 }
 
 /* The robot, the settings and the model as macro lines that set them from `reset all`. */
@@ -170,7 +185,6 @@ static void rec_header(Ui *ui)
         fprintf(fp, "# (the 3D model's floor position and heading start again from here)\n");
     }
     fprintf(fp, "# what was typed and keyed, each after the time that passed before it:\n");
-    fflush(fp);
 }
 
 #define REC_FIRST_LINE "# recorded by the rollroller dashboard"
@@ -199,10 +213,19 @@ int rec_start(Ui *ui, const char *path, bool force, char *err, size_t errsz)
         return -1;
     }
     ui->rec = fp;
-    snprintf(ui->rec_path, sizeof ui->rec_path, "%s", path);
-    ui->ctx.recording = ui->side_ctx.recording = ui->rec_path;
     ui->rec_step = ui->steps_total;
     rec_header(ui);
+    int e = rec_flush(fp);
+    if (e) { /* not even its start fits: no recording */
+        snprintf(err, errsz, "record: cannot write '%s': %s", path, strerror(e));
+        fclose(fp);
+        ui->rec = NULL;
+        outfile_discard(&ui->rec_tmp);
+        return -1;
+    }
+    ui->rec_failed = false;
+    snprintf(ui->rec_path, sizeof ui->rec_path, "%s", path);
+    ui->ctx.recording = ui->side_ctx.recording = ui->rec_path;
     return 0;
 }
 

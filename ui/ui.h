@@ -87,6 +87,7 @@ typedef struct Ui {
     OutfileTemp rec_tmp;
     char rec_path[512];
     long rec_step;     ///< steps_total at the last recorded line
+    bool rec_failed;   ///< a write of the recording failed (said at once; `record stop` keeps the old file)
     /// The journal: every command that changed the simulation since the dashboard started (or
     /// the last `reset all`), after the time that passed before it, as a macro.  `record` writes
     /// it first, so a recording replays from exactly the state it began in.
