@@ -41,10 +41,21 @@ static int cannot(char *err, size_t errsz, const OutfileKind *kind, const char *
     return -1;
 }
 
-int outfile_open(const char *path, const OutfileKind *kind, bool force, char *err, size_t errsz)
+/* "" names nothing; "-" is stdin/stdout elsewhere (`--headless -`), so a file named '-' made
+ * without a word would surprise: it is written ./- */
+static int not_a_name(char *err, size_t errsz, const OutfileKind *kind, const char *path)
 {
     if (!*path)
         return refuse(err, errsz, kind, path, "is not a file name");
+    if (strcmp(path, "-") == 0)
+        return refuse(err, errsz, kind, path, "is not a file name here: standard output is not written to (./- names a file '-')");
+    return 0;
+}
+
+int outfile_open(const char *path, const OutfileKind *kind, bool force, char *err, size_t errsz)
+{
+    if (not_a_name(err, errsz, kind, path) != 0)
+        return -1;
     if (force) {
         /* through a link, over anything: but a FIFO or a device is still not truncated */
         int fd = open(path, O_WRONLY | O_CREAT | O_CLOEXEC | O_NOCTTY, 0666);
@@ -133,6 +144,8 @@ static void split_path(const char *path, char *dir, char *base)
 int outfile_temp_open(OutfileTemp *t, const char *path, const OutfileKind *kind, bool force, char *err,
                       size_t errsz)
 {
+    if (not_a_name(err, errsz, kind, path) != 0)
+        return -1;
     char target[PATH_MAX + 1];
     snprintf(target, sizeof target, "%s", path);
     struct stat st;

@@ -10,6 +10,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -153,6 +154,32 @@ static void test_temp_then_rename(void **state)
     assert_string_equal(buf, "echo hand-written\n");
 }
 
+/* "-" is standard input or output elsewhere (`--headless -`): `log -` and `record -` made a file
+ * named '-' without a word.  Refused; ./- names that file. */
+static void test_dash_is_not_a_file_name(void **state)
+{
+    (void)state;
+    char cwd[PATH_MAX], err[512];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(dir), 0);
+    const OutfileKind rec = {"record", "recording", starts_rec};
+    OutfileTemp t;
+    int fd1 = outfile_open("-", &csv_kind, false, err, sizeof err);
+    bool said1 = fd1 < 0 && strstr(err, "log: '-' is not a file name here") != NULL;
+    int fd2 = outfile_temp_open(&t, "-", &rec, true, err, sizeof err);
+    bool said2 = fd2 < 0 && strstr(err, "record: '-' is not a file name here") != NULL;
+    bool made = access("-", F_OK) == 0;
+    int fd3 = outfile_open("./-", &csv_kind, false, err, sizeof err);
+    assert_int_equal(chdir(cwd), 0);
+    if (fd1 >= 0)
+        close(fd1);
+    if (fd2 >= 0)
+        close(fd2);
+    assert_true(said1 && said2 && !made);
+    assert_true(fd3 >= 0);
+    close(fd3);
+}
+
 static void test_same_file(void **state)
 {
     (void)state;
@@ -224,6 +251,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_symlink_refused_unless_forced, setup, teardown),
         cmocka_unit_test_setup_teardown(test_temp_then_rename, setup, teardown),
         cmocka_unit_test_setup_teardown(test_same_file, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_dash_is_not_a_file_name, setup, teardown),
         cmocka_unit_test_setup_teardown(test_log_ends_on_a_whole_row, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
