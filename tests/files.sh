@@ -131,6 +131,11 @@ if [ $rc != 2 ] || ! grep -q "standard input is closed" err; then
     fail "--headless - with stdin closed: exit 2" "exit $rc; $(cat err)"
 fi
 check
+"$BIN" --bench-draw 5x </dev/null >out 2>err; rc=$?
+if [ $rc != 2 ] || ! grep -q -- "--bench-draw SECONDS" err; then
+    fail "--bench-draw 5x: not a number, refused" "exit $rc; $(cat err)"
+fi
+check
 "$BIN" --version >/dev/full 2>err; rc=$?
 if [ $rc != 2 ] || ! grep -q "standard output" err; then
     fail "--version on a full device: exit 2" "exit $rc; $(cat err)"

@@ -49,8 +49,9 @@ static int run(int argc, char **argv, const char **sets)
             play = argv[++i];
         } else if (strcmp(argv[i], "--bench-draw") == 0 && i + 1 < argc) {
             /* for `make bench`: the dashboard driven for N s, then its frame rate and CPU shares */
-            bench_s = atof(argv[++i]);
-            if (!(bench_s > 0.0 && bench_s <= 600.0)) {
+            char *end;
+            bench_s = strtod(argv[++i], &end);
+            if (end == argv[i] || *end || !(bench_s > 0.0 && bench_s <= 600.0)) { /* (atof took "5x" as 5) */
                 fprintf(stderr, "rollroller: --bench-draw SECONDS: from 0 to 600\n");
                 return 2;
             }
