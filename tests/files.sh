@@ -131,6 +131,12 @@ if [ $rc != 2 ] || ! grep -q "standard input is closed" err; then
     fail "--headless - with stdin closed: exit 2" "exit $rc; $(cat err)"
 fi
 check
+printf 'model analytic\nrepeat 50\necho line\nend\nlog pp.csv every 0.01\nrun 0.2\n' > m.rr
+rm -f pp.csv; { "$BIN" --headless m.rr 2>err; echo $? > rc; } | { exec 0<&-; sleep 0.3; }; rc=$(cat rc)
+if [ "$rc" != 141 ] || ! grep -q "reader of standard output went away" err || [ "$(wc -l < pp.csv)" != 22 ]; then
+    fail "stdout's reader gone before the last flush: exit 141 as SIGPIPE, the log whole" "exit $rc; $(wc -l < pp.csv) lines; $(cat err)"
+fi
+check
 "$BIN" --bench-draw 5x </dev/null >out 2>err; rc=$?
 if [ $rc != 2 ] || ! grep -q -- "--bench-draw SECONDS" err; then
     fail "--bench-draw 5x: not a number, refused" "exit $rc; $(cat err)"
