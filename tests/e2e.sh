@@ -157,6 +157,13 @@ if wait_for "$S" '^:model analytic' 3; then pass "Tab completes a command and it
 else fail "Tab completes a command and its argument" "$(screen "$S" | tail -2)"; fi
 tm send-keys -t "$S" Escape
 wait_gone "$S" '^:model' 2
+# ... and a grouped set's names and values after the first pair
+tm send-keys -t "$S" ':'; tm send-keys -t "$S" -l 'set zeta 0.1 integ'; tm send-keys -t "$S" Tab; tm send-keys -t "$S" -l 'dop'
+tm send-keys -t "$S" Tab
+if wait_for "$S" '^:set zeta 0.1 integrator dopri5' 3; then pass "Tab completes the names and values of a grouped set"
+else fail "Tab completes the names and values of a grouped set" "$(screen "$S" | tail -2)"; fi
+tm send-keys -t "$S" Escape
+wait_gone "$S" '^:set zeta' 2
 
 # help overlay
 tm send-keys -t "$S" '?'

@@ -216,11 +216,12 @@ static bool arg_candidates(char **words, int nwords, int argpos)
         return false;
     }
     if (strcmp(name, "set") == 0 || strcmp(name, "get") == 0) {
-        if (argpos == 1) {
+        bool set = name[0] == 's'; /* set NAME VALUE [NAME VALUE ...]: names at odd places */
+        if (argpos == 1 || (set && argpos % 2 == 1)) {
             add_params(true);
-            if (name[0] == 'g')
+            if (!set)
                 add_columns();
-        } else if (argpos == 2) {
+        } else if (argpos == 2 || set) {
             const SimSetting *s = sim_setting_find(prev);
             for (int i = 0; s && s->choices && s->choices[i]; i++)
                 cand_add(s->choices[i]);
