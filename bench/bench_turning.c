@@ -45,9 +45,9 @@ static double alone(long n, TurnerMode mode, TurnPath path, double hold_s, doubl
     return rate;
 }
 
-/* Steps/s of the whole simulation step with the given planar model, turning on or off.
- * Returns 0 when the model is not available. */
-static double coupled(const char *model, bool turning, long n, double *sink)
+/* Steps/s of the whole simulation step with the given planar model, turning on or off, coupled one
+ * way or two (docs/turning.md 5.1).  Returns 0 when the model is not available. */
+static double coupled(const char *model, bool turning, bool two_way, long n, double *sink)
 {
     Sim sim;
     char err[256];
@@ -58,6 +58,7 @@ static double coupled(const char *model, bool turning, long n, double *sink)
         exit(1);
     }
     sim.cfg.turning = turning;
+    sim_set(&sim, "coupling", two_way ? "two-way" : "one-way", err, sizeof err);
     sim_set(&sim, "zeta", "0", err, sizeof err); /* keeps rolling: no subnormal slow-down */
     sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 1.0, .t_on = 0, .t_off = 1};
     char e2[256];
@@ -102,14 +103,17 @@ int main(int argc, char **argv)
     const char *models[] = {"analytic", "arm", "tubes"};
     for (int k = 0; k < 3; k++) {
         long nk = k == 0 ? 1000000 : 20000;
-        double on = 0.0, off = 0.0;
+        double on = 0.0, off = 0.0, two = 0.0;
         for (int rep = 0; rep < 3; rep++) {
-            on = fmax(on, coupled(models[k], true, nk, &sink));
-            off = fmax(off, coupled(models[k], false, nk, &sink));
+            on = fmax(on, coupled(models[k], true, false, nk, &sink));
+            off = fmax(off, coupled(models[k], false, false, nk, &sink));
+            two = fmax(two, coupled(models[k], true, true, nk, &sink));
         }
         printf("turning model coupled to %s: %.3g steps/s, real-time factor %.0fx at dt 1e-3 "
                "(turning off: %.0fx; the 3D model costs %.2f us a step)\n",
                models[k], on, on * 1e-3, off * 1e-3, 1e6 * (1.0 / on - 1.0 / off));
+        printf("  two-way: %.3g steps/s, real-time factor %.0fx (%+.2f us a step against one-way)\n", two,
+               two * 1e-3, 1e6 * (1.0 / two - 1.0 / on));
     }
     if (sink == 12345.678)
         printf("%g\n", sink);
