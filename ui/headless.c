@@ -130,9 +130,11 @@ int headless_run(const char *path, const char *config, const char *const *sets, 
     if (fflush(stdout) != 0)
         stdout_check();
     if (stdout_errno == EPIPE) { /* its reader went away (SIGPIPE, caught): as during a run, 128 + 13 */
-        fprintf(stderr, "%s: the reader of standard output went away (signal %d); the logs are whole\n", file, SIGPIPE);
-        if (status == 0 || status == 1)
+        if (status == 0 || status == 1) { /* (a run it interrupted has said so) */
+            fprintf(stderr, "%s: the reader of standard output went away (signal %d); the logs are whole\n", file,
+                    SIGPIPE);
             status = 128 + SIGPIPE;
+        }
     } else if (stdout_errno) {
         fprintf(stderr, "%s: standard output: %s: what the run printed is lost (its logs are whole)\n", file,
                 strerror(stdout_errno));
