@@ -12,7 +12,8 @@
 
 static void turning_reset(Sim *sim);
 static int turning_step(Sim *sim, const double *q0, double dt, char *err, size_t errsz);
-static void turning_couple(Sim *sim, ModelInput *in, double dt);
+static bool turning_couple(Sim *sim, ModelInput *in, double dt);
+static void turning_check_apart(Sim *sim);
 static void turning_fill(const Sim *sim, TmSample *s);
 static int sync_shadow(Sim *sim, char *err, size_t errsz);
 
@@ -494,13 +495,33 @@ static void turning_reset(Sim *sim)
  * outer wall in the tube model), and the 3D effects enter the model's step as the generalized
  * forces q_theta, q_gamma of coupling.h, evaluated at the step's midpoint.  One-way, or a model
  * that steps the 3D model itself: none, and the thesis's core. */
-static void turning_couple(Sim *sim, ModelInput *in, double dt)
+static bool turning_couple(Sim *sim, ModelInput *in, double dt)
 {
     unsigned flags = sim_model_flags(sim);
     bool two = sim->cfg.turning && sim->cfg.coupling == SIM_COUPLE_TWO_WAY && !(flags & MODEL_OWN_3D);
     turn_core_ball(&sim->turn, &sim->robot, two && (flags & MODEL_BALL_CORE));
     if (two)
         coupling_forces(&sim->turn, &sim->robot, &sim->turn_in, sim->q, in->tau, 0.5 * dt, &in->q_theta, &in->q_gamma);
+    return two;
+}
+
+/* Coupled so, the two models' rolling rates agree to the Box2D model's accuracy (1e-3 rad/s in
+ * the MuJoCo turns); when they part, the model did what the 3D model cannot, and the 3D path no
+ * longer follows it: said once per run. */
+#define COUPLING_APART_ABS 0.02 /* rad/s ... */
+#define COUPLING_APART_REL 0.01 /* ... plus this share of the rolling rate */
+static void turning_check_apart(Sim *sim)
+{
+    if (warn_raised(&sim->warn, WARN_COUPLING_APART))
+        return;
+    TurnOutputs o;
+    turn_outputs(&sim->turn, &sim->robot, &o);
+    double w = sim->q[PL_THETA_DOT];
+    if (fabs(w - o.omega_roll) > COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll))
+        warn_once(&sim->warn, WARN_COUPLING_APART,
+                  "t = %.6g s: two-way coupling: theta_dot %.4g rad/s has left the 3D model's omega_3d %.4g rad/s "
+                  "(the %s model did what the 3D one cannot: its core off its circle, or off the floor)",
+                  sim->t + sim->cfg.dt, w, o.omega_roll, sim->model->name);
 }
 
 /* The planar model has stepped from q0 to sim->q: it supplies the forwarder core's motion. */
@@ -711,7 +732,7 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
     double q0[PL_N];
     memcpy(q0, sim->q, sizeof q0);
     ModelInput in = {.tau = sim->tau, .drive = &sim->drive, .q_theta = 0.0, .q_gamma = 0.0};
-    turning_couple(sim, &in, dt);
+    bool coupled = turning_couple(sim, &in, dt);
     int rc = sim->model->step(&sim->mc, dt, &in, err, errsz);
     if (rc == MODEL_INVALID) {
         sim->watch.stopped = true;
@@ -731,6 +752,8 @@ SimStatus sim_step(Sim *sim, char *err, size_t errsz)
         sim->watch.stopped = true;
         return SIM_INVALID;
     }
+    if (coupled)
+        turning_check_apart(sim);
     if (sim->shadow.step && sim->shadow.step(sim, sim->shadow.user, q0, dt, err, errsz) != 0)
         return SIM_ERROR;
     sim->steps++;

@@ -13,6 +13,9 @@ typedef enum WarnId {
     WARN_FLOOR_PULL = 1u << 0, ///< the analytic model needs the floor to pull the ball down (fn < 0)
     WARN_FLOOR_SLIP = 1u << 1, ///< it needs more friction than mu_floor fn (|ft| > mu_floor fn)
     WARN_JUMP_WEAK = 1u << 2,  ///< `gait jump`: the throw did not lift the shell (the push is too weak)
+    /// two-way coupling of a Box2D model: its rolling rate left the 3D model's (it did what the 3D
+    /// model cannot: the tube model's ball fell off the outer wall, the shell left the floor)
+    WARN_COUPLING_APART = 1u << 3,
 } WarnId;
 
 #define WARN_QUEUE 8     ///< texts held until drained; more are counted, not kept

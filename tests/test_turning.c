@@ -1066,6 +1066,7 @@ static void test_two_way_tubes_driven_turn(void **state)
                 dw = fabs(sim.q[PL_THETA_DOT] - o.omega_roll);
                 sim_sample(&sim, &s1);
                 res = s1.v[TM_ENERGY] - s0.v[TM_ENERGY] - s1.v[TM_WORK] + s1.v[TM_DISSIPATED];
+                assert_false(warn_raised(&sim.warn, WARN_COUPLING_APART));
             }
             sim_free(&sim);
         }
@@ -1077,6 +1078,36 @@ static void test_two_way_tubes_driven_turn(void **state)
         if (i == 1)
             assert_true(fabs(w[0].rho / ref.rho - 1.0) > 0.05);
         assert_true(dw < 5e-3 && fabs(res) < 0.05);
+    }
+}
+
+/* Two-way, a Box2D model's rolling rate and the 3D model's agree to its accuracy; where the model
+ * does what the 3D model cannot, they part, and the run says so once (and goes on): in the MuJoCo
+ * turn at the axle end the tube model's ball, its core lifted past the horizontal at a crawl,
+ * falls off the outer wall after about 5 s; the arm rig's core stays on its circle for all 40 s. */
+static void test_two_way_says_when_apart(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2; k++) {
+        Sim sim;
+        char err[256], text[WARN_TEXT];
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, k ? "tubes" : "arm", err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "coupling", "two-way", err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "zeta", "0", err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "mu_drill", "0", err, sizeof err), 0);
+        assert_int_equal(sim_set_state(&sim, "theta_dot", 3.0, err, sizeof err), 0);
+        assert_int_equal(sim_set_state(&sim, "gamma_dot", -3.0, err, sizeof err), 0);
+        assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, sim.robot.ht_a, NAN, err, sizeof err), 0);
+        assert_int_equal(sim_run(&sim, k ? 10.0 : 40.0, err, sizeof err), SIM_OK);
+        bool apart = warn_raised(&sim.warn, WARN_COUPLING_APART);
+        int got = warn_take(&sim.warn, text, sizeof text);
+        print_message("%s two-way, MuJoCo turn at the axle end: %s\n", k ? "tubes" : "arm",
+                      got ? text : "no warning");
+        assert_true(apart == (k == 1));
+        if (k)
+            assert_non_null(strstr(text, "two-way coupling"));
+        sim_free(&sim);
     }
 }
 
@@ -1373,6 +1404,7 @@ int main(void)
         cmocka_unit_test(test_two_way_planar_limit),
         cmocka_unit_test(test_two_way_arm_against_mujoco),
         cmocka_unit_test(test_two_way_tubes_driven_turn),
+        cmocka_unit_test(test_two_way_says_when_apart),
         cmocka_unit_test(test_coupled_accel_is_torque_model),
         cmocka_unit_test(test_coupling_forces_vanish_in_planar_limit),
         cmocka_unit_test(test_coupling_forces_reproduce_two_way),
