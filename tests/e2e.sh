@@ -164,6 +164,15 @@ if wait_for "$S" '^:set zeta 0.1 integrator dopri5' 3; then pass "Tab completes 
 else fail "Tab completes the names and values of a grouped set" "$(screen "$S" | tail -2)"; fi
 tm send-keys -t "$S" Escape
 wait_gone "$S" '^:set zeta' 2
+# a grouped set on a key: the same table as the command line and macros
+typeline 'bind F12 set zeta 0.25 integrator dopri5'
+tm send-keys -t "$S" F12
+typeline 'echo KEYSET zeta {zeta}'
+typeline 'get integrator'
+if wait_for "$S" 'KEYSET zeta 0.25' 3 && wait_for "$S" 'integrator = dopri5' 2; then pass "a key bound to a grouped set sets both"
+else fail "a key bound to a grouped set sets both" "$(screen "$S" | tail -8)"; fi
+typeline 'set zeta 0.8 integrator rk4'
+typeline 'bind F12 -'
 
 # help overlay
 tm send-keys -t "$S" '?'
