@@ -1081,6 +1081,36 @@ static void test_two_way_tubes_driven_turn(void **state)
     }
 }
 
+/* One-way (the default) the planar models feel nothing of the 3D one: with the turner core at the
+ * axle end, turning on, their planar state is bit for bit the one with turning off, in each
+ * model; two-way it is not (the coupling reaches them). */
+static void test_one_way_planar_untouched(void **state)
+{
+    (void)state;
+    const char *models[] = {"analytic", "arm", "tubes"};
+    for (int k = 0; k < 3; k++) {
+        double q[3][PL_N];
+        for (int run = 0; run < 3; run++) { /* turning off, on one-way, on two-way */
+            Sim sim;
+            char err[256];
+            assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+            assert_int_equal(sim_set_model(&sim, models[k], err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "turning", run ? "on" : "off", err, sizeof err), 0);
+            assert_int_equal(sim_set(&sim, "coupling", run == 2 ? "two-way" : "one-way", err, sizeof err), 0);
+            assert_int_equal(sim_turner(&sim, TURNER_HOLD, TURN_PATH_GB, sim.robot.ht_a, NAN, err, sizeof err), 0);
+            sim.drive = (Drive){.kind = DRIVE_PULSE, .value = 2.0, .t_on = 0.0, .t_off = 1.0};
+            assert_int_equal(sim_set_state(&sim, "theta_dot", 2.0, err, sizeof err), 0);
+            assert_int_equal(sim_run(&sim, 3.0, err, sizeof err), SIM_OK);
+            memcpy(q[run], sim.q, sizeof q[run]);
+            sim_free(&sim);
+        }
+        print_message("%s: theta after 3 s: turning off %.15f, one-way %.15f, two-way %.15f rad\n", models[k],
+                      q[0][PL_THETA], q[1][PL_THETA], q[2][PL_THETA]);
+        assert_memory_equal(q[0], q[1], sizeof q[0]);
+        assert_true(fabs(q[2][PL_THETA] - q[0][PL_THETA]) > 1e-3);
+    }
+}
+
 /* Two-way, a Box2D model's rolling rate and the 3D model's agree to its accuracy; where the model
  * does what the 3D model cannot, they part, and the run says so once (and goes on): in the MuJoCo
  * turn at the axle end the tube model's ball, its core lifted past the horizontal at a crawl,
@@ -1405,6 +1435,7 @@ int main(void)
         cmocka_unit_test(test_two_way_arm_against_mujoco),
         cmocka_unit_test(test_two_way_tubes_driven_turn),
         cmocka_unit_test(test_two_way_says_when_apart),
+        cmocka_unit_test(test_one_way_planar_untouched),
         cmocka_unit_test(test_coupled_accel_is_torque_model),
         cmocka_unit_test(test_coupling_forces_vanish_in_planar_limit),
         cmocka_unit_test(test_coupling_forces_reproduce_two_way),
