@@ -15,7 +15,8 @@
  *    and integrates theta with it (RK4); an arm shadow gets that torque plus a stiff servo on the
  *    arm's angle.
  * The shadow starts from the driving model's state when it is switched on, and again after
- * `reset`, `state`, a robot or settings change, and a model switch. */
+ * `reset`, `state`, a robot change or a change of a setting the models step with (not `tol`,
+ * `ring_dt`), and a model switch. */
 #ifndef RR_SHADOW_H
 #define RR_SHADOW_H
 

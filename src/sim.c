@@ -230,16 +230,40 @@ int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *er
     return -1;
 }
 
+/* Settings that change no physics: the expect tolerance and the dashboard's sample time. */
+static bool setting_is_physics(const SimSetting *s)
+{
+    return strcmp(s->name, "tol") != 0 && strcmp(s->name, "ring_dt") != 0;
+}
+
+/* Does going from a to b change a setting the models step with?  Read through the settings table
+ * (each value as `set` takes it back: exact), so a new setting is counted without an edit here. */
+static bool physics_changed(const SimConfig *a, const SimConfig *b)
+{
+    for (const SimSetting *s = sim_settings; s->name; s++) {
+        if (!setting_is_physics(s))
+            continue;
+        char va[64], vb[64];
+        sim_setting_format(a, s, va, sizeof va);
+        sim_setting_format(b, s, vb, sizeof vb);
+        if (strcmp(va, vb) != 0)
+            return true;
+    }
+    return false;
+}
+
 void sim_apply_config(Sim *sim, const SimConfig *cfg)
 {
     if (cfg->dt != sim->cfg.dt) {
         sim_rebase_time(sim);
         watch_rebase(&sim->watch); /* the tube model's liner stiffness follows dt */
     }
+    bool physics = physics_changed(&sim->cfg, cfg);
     sim->cfg = *cfg;
     sim_refresh(sim);
     char ignore[256]; /* the shadow's model stood with these settings' robot: a rebuild holds */
-    sync_shadow(sim, ignore, sizeof ignore);
+    if (physics) /* `set tol` mid-comparison must not start the shadow again */
+        sync_shadow(sim, ignore, sizeof ignore);
 }
 
 int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t errsz)

@@ -242,6 +242,21 @@ static void test_follows_reset_state_set_model(void **state)
     sim_sample(&sim, &s);
     assert_true(s.v[TM_THETA_REF] == 1.25 && s.v[TM_THETA_DOT_REF] == s.v[TM_THETA_DOT]);
 
+    /* settings that change no physics (the expect tolerance, the dashboard's sample time) leave
+     * the shadow running: its gap goes on from where it was */
+    assert_int_equal(sim_run(&sim, 0.5, err, sizeof err), SIM_OK);
+    sim_sample(&sim, &s);
+    double gap = s.v[TM_THETA_GAP], ref = s.v[TM_THETA_REF];
+    assert_true(gap != 0.0);
+    assert_int_equal(sim_set(&sim, "tol", "0.01", err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "ring_dt", "0.02", err, sizeof err), 0);
+    sim_sample(&sim, &s);
+    assert_true(s.v[TM_THETA_GAP] == gap && s.v[TM_THETA_REF] == ref);
+    /* one that does (the step) starts it again from the present state */
+    assert_int_equal(sim_set(&sim, "arm_substep", "5e-5", err, sizeof err), 0);
+    sim_sample(&sim, &s);
+    assert_true(s.v[TM_THETA_GAP] == 0.0);
+
     assert_int_equal(sim_set(&sim, "mc", "2", err, sizeof err), 0);
     assert_int_equal(sim_run(&sim, 0.5, err, sizeof err), SIM_OK);
     sim_sample(&sim, &s);
