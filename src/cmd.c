@@ -263,10 +263,13 @@ static int pool_list(const char **pool, int n, const char *const *names)
     return n;
 }
 
+/* What `state NAME VALUE` sets (sim_set_state's names; its bound on the value) */
+static const char *const state_names[] = {"theta", "theta_dot", "gamma", "gamma_dot", "phi", NULL};
+#define STATE_MAX 1e6
+
 /* The names command C takes at its arguments (ARGV: the words so far), for "did you mean". */
 static int word_pool(const Command *c, int argc, char **argv, const char **pool)
 {
-    static const char *const state_names[] = {"theta", "theta_dot", "gamma", "gamma_dot", "phi", NULL};
     static const char *const expr_words[] = {"abs", "sqrt", "sin", "cos", "deg", "mean", "std", "min", "max", "ptp",
                                              "rms", "pi", "and", "or", "not", "within", "until", "timeout", NULL};
     static const char *const gait_words[] = {"explain", "stop", "cycles", "speed", "push", "radius", NULL};
@@ -522,14 +525,130 @@ static int set_pairs_check(int argc, char **argv, char *err, size_t errsz)
     return -1;
 }
 
+/* `set`'s message for pair BAD of N refused with WHY (one pair: WHY alone) */
+static void set_pair_error(char *err, size_t errsz, int bad, int n, char **argv, const char *why)
+{
+    if (n == 1)
+        snprintf(err, errsz, "%s", why);
+    else
+        snprintf(err, errsz, "set: pair %d of %d (%s %s): %s; nothing was set", bad + 1, n, argv[1 + 2 * bad],
+                 argv[2 + 2 * bad], why);
+}
+
+/* What `set` can be told before the run: each name a parameter or setting, given once, each value
+ * a number in its fixed range or one of the setting's choices, as sim_set_many checks them.  The
+ * robot's consistency depends on what ran before: checked when the line runs. */
+static int set_check(int argc, char **argv, char *err, size_t errsz)
+{
+    if (set_pairs_check(argc, argv, err, errsz) != 0)
+        return -1;
+    if (argc == 2 && !robot_param_find(argv[1]) && !sim_setting_find(argv[1])) {
+        snprintf(err, errsz, "set: unknown parameter '%s'", argv[1]);
+        return -1;
+    }
+    Robot robot = robot_default();
+    SimConfig cfg = {0};
+    int n = (argc - 1) / 2;
+    for (int i = 0; i < n; i++) {
+        const char *name = argv[1 + 2 * i], *value = argv[2 + 2 * i];
+        char why[600];
+        int bad = 0;
+        for (int j = 0; j < i; j++)
+            if (strcmp(argv[1 + 2 * j], name) == 0) {
+                snprintf(why, sizeof why, "%s is given twice", name);
+                bad = 1;
+            }
+        if (!bad && robot_param_find(name)) {
+            char *end;
+            double v = strtod(value, &end);
+            if (end == value || *end != '\0') {
+                snprintf(why, sizeof why, "%s: '%s' is not a number", name, value);
+                bad = 1;
+            } else {
+                bad = robot_set(&robot, name, v, why, sizeof why) != 0;
+            }
+        } else if (!bad) {
+            bad = sim_config_set(&cfg, name, value, why, sizeof why) != 0;
+        }
+        if (bad) {
+            set_pair_error(err, errsz, i, n, argv, why);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* `state NAME VALUE`: a number within +-STATE_MAX, a state variable's name (the model's taking it is
+ * checked when it runs) */
+static int state_check(char **argv, char *err, size_t errsz)
+{
+    double v;
+    if (parse_number("state", argv[2], &v, err, errsz) != 0)
+        return -1;
+    if (fabs(v) > STATE_MAX) {
+        snprintf(err, errsz, "state %s: %g is not a finite value within +-1e6", argv[1], v);
+        return -1;
+    }
+    for (int i = 0; state_names[i]; i++)
+        if (strcmp(state_names[i], argv[1]) == 0)
+            return 0;
+    snprintf(err, errsz, "unknown state variable '%s' (theta, theta_dot, gamma, gamma_dot, phi)", argv[1]);
+    return -1;
+}
+
+static int get_check(const char *name, char *err, size_t errsz)
+{
+    if (robot_param_find(name) || sim_setting_find(name) || telemetry_find(name) >= 0)
+        return 0;
+    snprintf(err, errsz, "get: '%s' is neither a parameter, a setting nor a telemetry column", name);
+    return -1;
+}
+
+/* a model's name, said as sim_set_model says it */
+static int model_check(const char *name, char *err, size_t errsz)
+{
+    if (sim_model_find(name))
+        return 0;
+    size_t len = (size_t)snprintf(err, errsz, "unknown model '%s' (models:", name);
+    for (int i = 0; sim_models[i] && len < errsz; i++)
+        len += (size_t)snprintf(err + len, errsz - len, "%s %s", i ? "," : "", sim_models[i]->name);
+    if (len < errsz)
+        snprintf(err + len, errsz - len, ")");
+    return -1;
+}
+
+static int torque_parse(int argc, char **argv, double t_now, Drive *out, char *err, size_t errsz);
+
+/* Checks what the words of a line can say before anything runs, with the message the line would
+ * give when it runs: 0, or -1 with it in ERR. */
 int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errsz)
 {
     char text[CMD_MAX_LINE + 1], why[600];
     bool wait_until = strcmp(c->name, "wait") == 0 && argc > 1 && strcmp(argv[1], "until") == 0;
     bool pause_when = strcmp(c->name, "pause") == 0 && argc > 2 && strcmp(argv[1], "when") == 0 &&
                       !(argc == 3 && strcmp(argv[2], "off") == 0);
+    int rc = 0;
+    Drive drive;
     if (strcmp(c->name, "set") == 0)
-        return set_pairs_check(argc, argv, err, errsz);
+        rc = set_check(argc, argv, err, errsz);
+    else if (strcmp(c->name, "state") == 0)
+        rc = state_check(argv, err, errsz);
+    else if (strcmp(c->name, "torque") == 0)
+        rc = torque_parse(argc, argv, 0.0, &drive, err, errsz);
+    else if (strcmp(c->name, "get") == 0)
+        rc = get_check(argv[1], err, errsz);
+    else if (strcmp(c->name, "model") == 0 && argc == 2)
+        rc = model_check(argv[1], err, errsz);
+    else if (strcmp(c->name, "preset") == 0) {
+        Robot robot;
+        rc = robot_preset(argv[1], &robot, err, errsz);
+    }
+    if (rc != 0) {
+        add_suggestion(err, errsz, c, argc, argv);
+        return -1;
+    }
+    if (strcmp(c->name, "set") == 0 || strcmp(c->name, "state") == 0 || strcmp(c->name, "torque") == 0)
+        return 0;
     /* the seconds of run and wait, and the timeouts of `wait until` and `step gait` (their bounds
      * depend on the front end: checked when the line runs) */
     double v;
@@ -692,10 +811,8 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
     int n = (argc - 1) / 2, bad = 0;
     char why[sizeof ctx->err];
     if (sim_set_many(sim, n, (const char *const *)argv + 1, &bad, why, sizeof why) != 0) {
-        if (n == 1)
-            return cmd_fail(ctx, "%s", why);
-        return cmd_fail(ctx, "set: pair %d of %d (%s %s): %s; nothing was set", bad + 1, n, argv[1 + 2 * bad],
-                        argv[2 + 2 * bad], why);
+        set_pair_error(ctx->err, sizeof ctx->err, bad, n, argv, why);
+        return CMD_BAD_INPUT;
     }
     if (sim->robot_pending) { /* kept: its partner may come next (issue 11.6) */
         char names[256];
@@ -718,8 +835,8 @@ static CmdStatus do_get(CmdCtx *ctx, int argc, char **argv)
         return CMD_OK;
     }
     int col = telemetry_find(argv[1]);
-    if (col < 0)
-        return cmd_fail(ctx, "get: '%s' is neither a parameter, a setting nor a telemetry column", argv[1]);
+    if (col < 0 && get_check(argv[1], ctx->err, sizeof ctx->err) != 0)
+        return CMD_BAD_INPUT;
     TmSample s;
     sim_sample(ctx->sim, &s);
     cmd_printf(ctx, OUT_INFO, "%s = %.10g %s", argv[1], s.v[col], telemetry_columns[col].unit);
@@ -936,56 +1053,82 @@ static CmdStatus do_state(CmdCtx *ctx, int argc, char **argv)
 
 #define TORQUE_MAX 1e4 /* N m: far beyond any robot here, but keeps the numbers finite */
 
-static CmdStatus do_torque(CmdCtx *ctx, int argc, char **argv)
+/* The drive a `torque` line asks for, its times from T_NOW; -1 with the message.  Nothing in it
+ * depends on the state but T_NOW, so the pre-run check runs it too (with T_NOW 0). */
+static int torque_parse(int argc, char **argv, double t_now, Drive *out, char *err, size_t errsz)
 {
-    Sim *sim = ctx->sim;
     if (strcmp(argv[1], "off") == 0) {
-        if (argc != 2)
-            return cmd_fail(ctx, "usage: torque off");
-        sim->drive = (Drive){.kind = DRIVE_CONST};
-        return CMD_OK;
+        if (argc != 2) {
+            snprintf(err, errsz, "usage: torque off");
+            return -1;
+        }
+        *out = (Drive){.kind = DRIVE_CONST};
+        return 0;
     }
     if (strcmp(argv[1], "step") == 0) {
         /* torque step T0 H0 T1 H1 [step T0 H0 T1 H1]...: times from now, s */
         Drive d = {.kind = DRIVE_STEPS};
         int i = 1;
         while (i < argc) {
-            if (strcmp(argv[i], "step") != 0 || argc - i < 5)
-                return cmd_fail(ctx, "usage: torque step T0 H0 T1 H1 [step T0 H0 T1 H1]...");
-            if (d.nsteps == DRIVE_MAX_STEPS)
-                return cmd_fail(ctx, "torque: at most %d steps in a sum", DRIVE_MAX_STEPS);
+            if (strcmp(argv[i], "step") != 0 || argc - i < 5) {
+                snprintf(err, errsz, "usage: torque step T0 H0 T1 H1 [step T0 H0 T1 H1]...");
+                return -1;
+            }
+            if (d.nsteps == DRIVE_MAX_STEPS) {
+                snprintf(err, errsz, "torque: at most %d steps in a sum", DRIVE_MAX_STEPS);
+                return -1;
+            }
             double v[4];
             static const char *const what[] = {"torque step T0", "torque step H0", "torque step T1",
                                                "torque step H1"};
             for (int k = 0; k < 4; k++)
-                if (cmd_number(ctx, what[k], argv[i + 1 + k], &v[k]) != 0)
-                    return CMD_BAD_INPUT;
-            if (!(v[2] > v[0]) || v[0] < 0.0)
-                return cmd_fail(ctx, "torque step: need 0 <= T0 < T1 (got T0 = %g, T1 = %g)", v[0], v[2]);
-            if (fabs(v[1]) > TORQUE_MAX || fabs(v[3]) > TORQUE_MAX || v[2] > 1e6)
-                return cmd_fail(ctx, "torque step: heights within +-%g N m, times below 1e6 s", TORQUE_MAX);
-            d.steps[d.nsteps++] = (DriveStep){sim->t + v[0], v[1], sim->t + v[2], v[3]};
+                if (parse_number(what[k], argv[i + 1 + k], &v[k], err, errsz) != 0)
+                    return -1;
+            if (!(v[2] > v[0]) || v[0] < 0.0) {
+                snprintf(err, errsz, "torque step: need 0 <= T0 < T1 (got T0 = %g, T1 = %g)", v[0], v[2]);
+                return -1;
+            }
+            if (fabs(v[1]) > TORQUE_MAX || fabs(v[3]) > TORQUE_MAX || v[2] > 1e6) {
+                snprintf(err, errsz, "torque step: heights within +-%g N m, times below 1e6 s", TORQUE_MAX);
+                return -1;
+            }
+            d.steps[d.nsteps++] = (DriveStep){t_now + v[0], v[1], t_now + v[2], v[3]};
             i += 5;
         }
-        sim->drive = d;
-        return CMD_OK;
+        *out = d;
+        return 0;
     }
     double value, dur = 0.0;
-    if (cmd_number(ctx, "torque", argv[1], &value) != 0)
-        return CMD_BAD_INPUT;
-    if (fabs(value) > TORQUE_MAX)
-        return cmd_fail(ctx, "torque = %g is outside its range [-%g, %g] N m", value, TORQUE_MAX, TORQUE_MAX);
-    if (argc == 2) {
-        sim->drive = (Drive){.kind = DRIVE_CONST, .value = value};
-        return CMD_OK;
+    if (parse_number("torque", argv[1], &value, err, errsz) != 0)
+        return -1;
+    if (fabs(value) > TORQUE_MAX) {
+        snprintf(err, errsz, "torque = %g is outside its range [-%g, %g] N m", value, TORQUE_MAX, TORQUE_MAX);
+        return -1;
     }
-    if (argc != 4 || strcmp(argv[2], "for") != 0)
-        return cmd_fail(ctx, "usage: torque VALUE [for SECONDS] | torque step T0 H0 T1 H1 ... | torque off");
-    if (cmd_number(ctx, "torque ... for", argv[3], &dur) != 0)
+    if (argc == 2) {
+        *out = (Drive){.kind = DRIVE_CONST, .value = value};
+        return 0;
+    }
+    if (argc != 4 || strcmp(argv[2], "for") != 0) {
+        snprintf(err, errsz, "usage: torque VALUE [for SECONDS] | torque step T0 H0 T1 H1 ... | torque off");
+        return -1;
+    }
+    if (parse_number("torque ... for", argv[3], &dur, err, errsz) != 0)
+        return -1;
+    if (dur <= 0.0 || dur > 1e6) {
+        snprintf(err, errsz, "torque ... for %g: the duration must be in (0, 1e6] s", dur);
+        return -1;
+    }
+    *out = (Drive){.kind = DRIVE_PULSE, .value = value, .t_on = t_now, .t_off = t_now + dur};
+    return 0;
+}
+
+static CmdStatus do_torque(CmdCtx *ctx, int argc, char **argv)
+{
+    Drive d;
+    if (torque_parse(argc, argv, ctx->sim->t, &d, ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
-    if (dur <= 0.0 || dur > 1e6)
-        return cmd_fail(ctx, "torque ... for %g: the duration must be in (0, 1e6] s", dur);
-    sim->drive = (Drive){.kind = DRIVE_PULSE, .value = value, .t_on = sim->t, .t_off = sim->t + dur};
+    ctx->sim->drive = d;
     return CMD_OK;
 }
 

@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <sys/stat.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,7 +135,26 @@ typedef struct Parser {
     Program *prog;
     char *err;
     size_t errsz;
+    /* The macros that files played on lines before define (issue: 'play lib.rr' then 'm' was
+     * refused as an ambiguous prefix, since lib.rr's macros exist only once its play has run).
+     * Read from the files before the run; a call of one binds by name when it runs. */
+    char **played;      ///< macro names those files define, owned
+    int nplayed, capplayed;
+    char **scanned;     ///< the files read for them, owned (each once)
+    int nscanned, capscanned;
+    bool played_unread; ///< a played file could not be read before the run (a pipe, missing): any
+                        ///< name after it may be its macro, bound when it runs (the play says why it failed)
 } Parser;
+
+static void parser_free(Parser *ps)
+{
+    for (int i = 0; i < ps->nplayed; i++)
+        free(ps->played[i]);
+    for (int i = 0; i < ps->nscanned; i++)
+        free(ps->scanned[i]);
+    free(ps->played);
+    free(ps->scanned);
+}
 
 static int perr(Parser *ps, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static int perr(Parser *ps, int line, const char *fmt, ...)
@@ -161,11 +181,71 @@ const Macro *interp_find_macro(const Interp *in, const char *name)
     return find_macro_in(in->macros, in->nmacros, name);
 }
 
-/* A macro name this file defines wins over one defined before (redefinition). */
-static Macro *parser_find_macro(Parser *ps, const char *name)
+
+static bool parser_played_defines(const Parser *ps, const char *name)
 {
-    Macro *m = find_macro_in(ps->prog->macros, ps->prog->nmacros, name);
-    return m ? m : find_macro_in(ps->in->macros, ps->in->nmacros, name);
+    for (int i = 0; i < ps->nplayed; i++)
+        if (strcmp(ps->played[i], name) == 0)
+            return true;
+    return false;
+}
+
+#define SCAN_MAX_DEPTH 8 /* files played by played files, read for their macro names */
+
+/* The macro names file PATH defines, and those of the files it plays in turn, into ps->played. Only
+ * a regular file is read (a pipe would be used up, '-' is the macro itself); one that cannot be read
+ * leaves ps->played_unread set. Out of memory: the same (the names bind when they run). */
+static void parser_scan_played(Parser *ps, const char *path, int depth)
+{
+    for (int i = 0; i < ps->nscanned; i++)
+        if (strcmp(ps->scanned[i], path) == 0)
+            return;
+    char *copy = strdup(path);
+    if (!copy || PUSH(ps->scanned, ps->nscanned, ps->capscanned, copy) != 0) {
+        free(copy);
+        ps->played_unread = true;
+        return;
+    }
+    struct stat sb;
+    const CmdCtx *ctx = ps->in->ctx;
+    char *buf = NULL, why[600];
+    size_t len;
+    if (strcmp(path, "-") == 0 || (ctx && ctx->sandbox && strchr(path, '/')) || stat(path, &sb) != 0 ||
+        !S_ISREG(sb.st_mode) || infile_read(path, "the macro file", SCRIPT_MAX_FILE, false, &buf, &len, why, sizeof why) != 0) {
+        ps->played_unread = true;
+        return;
+    }
+    for (char *p = buf; p && *p;) {
+        char *nl = strchr(p, '\n');
+        if (nl)
+            *nl = '\0';
+        char *argv[SCRIPT_MAX_WORDS];
+        int argc = strlen(p) > CMD_MAX_LINE ? -1 : script_split(p, argv, SCRIPT_MAX_WORDS, why, sizeof why);
+        p = nl ? nl + 1 : NULL;
+        if (argc != 2)
+            continue;
+        if (strcmp(argv[0], "macro") == 0) {
+            char *name = parser_played_defines(ps, argv[1]) ? NULL : strdup(argv[1]);
+            if (name && PUSH(ps->played, ps->nplayed, ps->capplayed, name) != 0) {
+                free(name);
+                ps->played_unread = true;
+            }
+            continue;
+        }
+        const Command *c = cmd_find(argv[0], why, 0);
+        if (c && strcmp(c->name, "play") == 0 && strcmp(argv[1], "stop") != 0) {
+            if (depth < SCAN_MAX_DEPTH)
+                parser_scan_played(ps, argv[1], depth + 1);
+            else
+                ps->played_unread = true;
+        }
+    }
+    free(buf);
+}
+
+static bool macro_name_ok(const char *name)
+{
+    return name[0] == '_' || (name[0] >= 'a' && name[0] <= 'z') || (name[0] >= 'A' && name[0] <= 'Z');
 }
 
 typedef struct Open {
@@ -188,15 +268,23 @@ static int parse_command(Parser *ps, int line, int argc, char **argv, Block *int
     copy[argc] = NULL;
     st.argv = copy;
 
-    Macro *m = parser_find_macro(ps, argv[0]);
-    if (m) { /* exact macro names win over command prefixes; full command names are refused */
+    /* this file's macros, then those of the files it played before (a redefinition there wins
+     * when it runs), then those defined before */
+    Macro *m = find_macro_in(ps->prog->macros, ps->prog->nmacros, argv[0]);
+    bool late = !m && parser_played_defines(ps, argv[0]);
+    if (!m && !late)
+        m = find_macro_in(ps->in->macros, ps->in->nmacros, argv[0]);
+    char why[600];
+    const Command *c = m || late ? NULL : cmd_find(argv[0], why, sizeof why);
+    if (!m && !late && !c && ps->played_unread && argc == 1 && macro_name_ok(argv[0]))
+        late = true; /* perhaps a macro of the file that could not be read; its play says why */
+    if (m || late) { /* exact macro names win over command prefixes; full command names are refused */
         if (argc != 1)
             return perr(ps, line, "macro '%s' takes no arguments", argv[0]);
         st.kind = ST_CALL;
         st.macro = m;
+        st.late = late;
     } else {
-        char why[600];
-        const Command *c = cmd_find(argv[0], why, sizeof why);
         if (!c)
             return perr(ps, line, "%s", why);
         if (c->flags & CMD_F_BLOCK)
@@ -207,6 +295,8 @@ static int parse_command(Parser *ps, int line, int argc, char **argv, Block *int
             return perr(ps, line, "%s", why);
         st.kind = ST_CMD;
         st.cmd = c;
+        if (strcmp(c->name, "play") == 0 && argc == 2 && strcmp(argv[1], "stop") != 0)
+            parser_scan_played(ps, argv[1], 0);
     }
     if (PUSH(into->items, into->n, into->cap, st) != 0)
         return perr(ps, line, "out of memory");
@@ -268,7 +358,7 @@ static int parse_program(Parser *ps)
                 return perr(ps, line, "a macro cannot be defined inside '%s' (opened at line %d)",
                             open[0].what, open[0].line);
             const char *name = argv[1];
-            if (!(name[0] == '_' || (name[0] >= 'a' && name[0] <= 'z') || (name[0] >= 'A' && name[0] <= 'Z')))
+            if (!macro_name_ok(name))
                 return perr(ps, line, "macro name '%s' must start with a letter", name);
             for (const Command *c = cmd_table; c->name; c++)
                 if (strcmp(c->name, name) == 0)
@@ -393,7 +483,7 @@ static bool block_binds_same(const Interp *in, const Program *p, const Block *b)
 {
     for (int i = 0; i < b->n; i++) {
         const Stmt *st = &b->items[i];
-        if (st->kind == ST_REPEAT || (st->kind == ST_CALL && owns_macro(p, st->macro)))
+        if (st->kind == ST_REPEAT || (st->kind == ST_CALL && (st->late || owns_macro(p, st->macro))))
             continue;
         const Macro *now = find_macro_in(in->macros, in->nmacros, st->argv[0]);
         if (st->kind == ST_CALL ? now != st->macro : now != NULL)
@@ -454,7 +544,9 @@ int interp_load_mem(Interp *in, const char *file, const char *text, size_t len)
         memcpy(prog->text, text, len);
         prog->text[len] = '\0';
         Parser ps = {.in = in, .prog = prog, .err = in->err, .errsz = sizeof in->err};
-        if (parse_program(&ps) != 0) {
+        int rc = parse_program(&ps);
+        parser_free(&ps);
+        if (rc != 0) {
             program_free(prog);
             return -1;
         }
@@ -600,15 +692,23 @@ ScriptStatus interp_resume(Interp *in)
                 return interp_error(in, "repeat blocks and macro calls nested deeper than 64");
             in->stack[in->depth++] = (Frame){.block = st->body, .remaining = st->count, .site = st};
             break;
-        case ST_CALL:
+        case ST_CALL: {
+            const Macro *m = st->late ? interp_find_macro(in, st->argv[0]) : st->macro;
+            if (!m) {
+                char msg[300];
+                snprintf(msg, sizeof msg, "'%.100s' is not a macro when this line runs: no file played before it "
+                         "defined it", st->argv[0]);
+                return interp_error(in, msg);
+            }
             if (in->depth == SCRIPT_MAX_DEPTH) {
                 char msg[200];
-                snprintf(msg, sizeof msg, "macro '%s' recursion deeper than %d calls; stopped", st->macro->name,
+                snprintf(msg, sizeof msg, "macro '%s' recursion deeper than %d calls; stopped", m->name,
                          SCRIPT_MAX_DEPTH);
                 return interp_error(in, msg);
             }
-            in->stack[in->depth++] = (Frame){.block = &st->macro->body, .remaining = 1, .site = st};
+            in->stack[in->depth++] = (Frame){.block = &m->body, .remaining = 1, .site = st};
             break;
+        }
         case ST_CMD: {
             CmdStatus cs = cmd_dispatch(ctx, st->argc, st->argv);
             switch (cs) {

@@ -33,7 +33,10 @@ typedef struct Stmt {
     const Command *cmd;  ///< ST_CMD
     long count;          ///< ST_REPEAT
     Block *body;         ///< ST_REPEAT
-    Macro *macro;        ///< ST_CALL
+    Macro *macro;        ///< ST_CALL (NULL when late)
+    /// ST_CALL of a macro that a file played on a line before defines: bound by name when it runs,
+    /// since that file's macros exist only once its `play` has run
+    bool late;
 } Stmt;
 
 struct Block {

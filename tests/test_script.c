@@ -310,7 +310,7 @@ static void test_blocks_and_macros(void **state)
     h->in.max_executed = 100000000L;
     /* an error inside a macro names the line and the call site */
     h->in.executed = 0;
-    ASSERT_ERR(h, "macro bad\nset zeta -5\nend\nrun 0.1\nbad\n", 2, "m.rr:2: zeta = -5");
+    ASSERT_ERR(h, "macro bad\necho {mean(theta)}\nend\nrun 0.1\nbad\n", 2, "m.rr:2: echo: mean(): no statistics window");
     assert_non_null(strstr(h->in.err, "in macro 'bad' called at m.rr:5"));
     harness_free(h);
 }
@@ -527,12 +527,19 @@ static void test_model_switch_refused(void **state)
 {
     (void)state;
     Harness *h = harness_new();
-    /* a model that does not exist (or fails to build) leaves the running one in place */
+    /* a model that does not exist is refused before anything runs; one that cannot take the robot
+     * leaves the running one in place */
     const ModelOps *before = h->sim.model;
     int rc = run(h, "model analytic\nstate gamma 0.5\nmodel nosuch\n");
     assert_int_equal(rc, 2);
+    assert_non_null(strstr(h->in.err, "m.rr:3: unknown model 'nosuch' (models: analytic, arm, tubes)"));
+    assert_ptr_equal(h->sim.model, before);
+    assert_true(h->sim.q[PL_GAMMA] == 0.0);
+    rc = run(h, "model analytic\nstate gamma 0.5\nset R 0.3\nmodel tubes\n");
+    assert_int_equal(rc, 2);
     assert_ptr_equal(h->sim.model, before);
     assert_true(h->sim.q[PL_GAMMA] == 0.5);
+    assert_int_equal(run(h, "set R 0.36\n"), 0);
     assert_int_equal(run(h, "state phi 1\nexpect gamma == 1 - theta within 1e-12\n"), 0);
     harness_free(h);
 }
@@ -668,6 +675,65 @@ static void test_numbers_checked_before_run(void **state)
     harness_free(h);
 }
 
+/* set, get, state, torque, model and preset: what their words say is checked before the run, with
+ * the message the line gives when it runs (before: found only when the line ran, after the lines
+ * before it); what depends on the run (the robot's consistency) is still checked when it runs. */
+static void test_values_checked_before_run(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    static const struct { const char *line, *msg; } bad[] = {
+        {"set zeat 1", "m.rr:3: unknown parameter 'zeat' (did you mean: zeta?)"},
+        {"set zeat", "m.rr:3: set: unknown parameter 'zeat'"},
+        {"set zeta abc", "m.rr:3: zeta: 'abc' is not a number"},
+        {"set zeta -1", "m.rr:3: zeta = -1 is outside its range [0, 100] N m s/rad"},
+        {"set zeta inf", "m.rr:3: zeta = inf is outside its range"},
+        {"set dt 0.5", "m.rr:3: dt = 0.5 is outside its range"},
+        {"set integrator rk5", "m.rr:3: integrator: 'rk5' is not one of rk4, dopri5"},
+        {"set coupling twoway", "m.rr:3: coupling: 'twoway' is not one of one-way, two-way"},
+        {"set turning yes", "m.rr:3: turning: 'yes' is not one of"},
+        {"set R 0.3 R 0.2", "m.rr:3: set: pair 2 of 2 (R 0.2): R is given twice; nothing was set"},
+        {"set zeta 0.1 mc x", "m.rr:3: set: pair 2 of 2 (mc x): mc: 'x' is not a number; nothing was set"},
+        {"get thta", "m.rr:3: get: 'thta' is neither a parameter, a setting nor a telemetry column"},
+        {"state thta 1", "m.rr:3: unknown state variable 'thta' (theta, theta_dot, gamma, gamma_dot, phi)"},
+        {"state theta 2e6", "m.rr:3: state theta: 2e+06 is not a finite value within +-1e6"},
+        {"state theta x", "m.rr:3: state: 'x' is not a finite number"},
+        {"torque 1x", "m.rr:3: torque: '1x' is not a finite number"},
+        {"torque 1e5", "m.rr:3: torque = 100000 is outside its range [-10000, 10000] N m"},
+        {"torque 1 for -1", "m.rr:3: torque ... for -1: the duration must be in (0, 1e6] s"},
+        {"torque 1 four 1", "m.rr:3: usage: torque VALUE [for SECONDS]"},
+        {"torque off now", "m.rr:3: usage: torque off"},
+        {"torque step 1 0 0.5 2", "m.rr:3: torque step: need 0 <= T0 < T1 (got T0 = 1, T1 = 0.5)"},
+        {"torque step 0 0 1 x", "m.rr:3: torque step H1: 'x' is not a finite number"},
+        {"model tube", "m.rr:3: unknown model 'tube' (models: analytic, arm, tubes) (did you mean: tubes?)"},
+        {"preset adam", "m.rr:3: unknown preset 'adam'"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, "echo first\nrun 0.01\n%s\n", bad[i].line);
+        ASSERT_ERR(h, text, 2, bad[i].msg);
+        assert_null(strstr(h->out, "first"));
+        assert_true(h->sim.t == 0.0);
+        /* the line says the same when it runs (typed on the command line) */
+        char line[128];
+        snprintf(line, sizeof line, "%s", bad[i].line);
+        char *argv[16];
+        char why[64];
+        int argc = script_split(line, argv, 16, why, sizeof why);
+        assert_int_equal(cmd_dispatch(&h->ctx, argc, argv), CMD_BAD_INPUT);
+        if (!strstr(bad[i].msg + strlen("m.rr:3: "), h->ctx.err) && !strstr(h->ctx.err, bad[i].msg + strlen("m.rr:3: ")))
+            fail_msg("'%s' runs with '%s', checked with '%s'", bad[i].line, h->ctx.err, bad[i].msg);
+    }
+    /* valid lines pass; the robot's consistency is the run's (a pair that fits only together) */
+    assert_int_equal(run(h, "set zeta 0 integrator dopri5 coupling two-way turning on\nset R 0.3\nset r 0.26\n"
+                            "get zeta\nget theta_dot\nstate phi 1\ntorque step 0 0 0.5 2 step 1 0 1.5 -2\n"
+                            "torque -1 for 0.5\ntorque off\npreset adams\nmodel analytic\nreset all\nmodel analytic\n"), 0);
+    ASSERT_ERR(h, "echo first\nset R 0.3\nrun 0.01\n", 2, "m.rr:3: the robot is not consistent");
+    assert_non_null(strstr(h->out, "first"));
+    assert_int_equal(run(h, "reset all\nmodel analytic\n"), 0);
+    harness_free(h);
+}
+
 /* A NUL byte is refused with its line and column (before: the text after it was never seen);
  * a UTF-8 byte-order mark is skipped. */
 static void test_nul_and_bom(void **state)
@@ -750,6 +816,51 @@ static void test_play_loop_memory(void **state)
     snprintf(text, sizeof text, "play %s\nplay %s\nplay %s\nplay %s\n", lib, call, lib2, call);
     assert_int_equal(run(h, text), 0);
     assert_non_null(strstr(h->out, "one\none\ntwo\n"));
+    harness_free(h);
+}
+
+/* A macro that a played file defines is called on a later line (before: the pre-run check did not
+ * know it and refused 'm' as an ambiguous prefix of model, macro, messages, and bound a name like
+ * 'tor' to torque); a name no played file defines is still refused before anything runs. */
+static void test_macro_of_played_file(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    char lib[160], mid[160], pipe_lib[160], text[1024];
+    snprintf(lib, sizeof lib, "%s/plib.rr", scratch_dir());
+    snprintf(mid, sizeof mid, "%s/pmid.rr", scratch_dir());
+    const char *lib_text = "macro m\necho in m\nend\nmacro tor\necho in tor\nend\n";
+    write_file(lib, lib_text, strlen(lib_text));
+    snprintf(text, sizeof text, "play %s\n", lib);
+    write_file(mid, text, strlen(text));
+    snprintf(text, sizeof text, "model analytic\nplay %s\nm\ntor\nmacro go\nm\nend\ngo\n", lib);
+    assert_int_equal(run(h, text), 0);
+    assert_non_null(strstr(h->out, "in m\nin tor\nin m\n"));
+    /* through a file that plays it in turn */
+    interp_free(&h->in);
+    interp_init(&h->in, &h->ctx);
+    snprintf(text, sizeof text, "play %s\nm\n", mid);
+    assert_int_equal(run(h, text), 0);
+    assert_non_null(strstr(h->out, "in m\n"));
+    /* a typo is still found before the run, and a call before the play is still a command prefix */
+    interp_free(&h->in);
+    interp_init(&h->in, &h->ctx);
+    snprintf(text, sizeof text, "echo first\nplay %s\nmm\n", lib);
+    ASSERT_ERR(h, text, 2, "m.rr:3: unknown command 'mm'");
+    assert_null(strstr(h->out, "first"));
+    snprintf(text, sizeof text, "echo first\nm\nplay %s\n", lib);
+    ASSERT_ERR(h, text, 2, "m.rr:2: 'm' is ambiguous");
+    assert_null(strstr(h->out, "first"));
+    /* a played file that cannot be read: its play line says why, when it runs */
+    snprintf(pipe_lib, sizeof pipe_lib, "%s/missing.rr", scratch_dir());
+    snprintf(text, sizeof text, "echo first\nplay %s\nm\n", pipe_lib);
+    ASSERT_ERR(h, text, 2, "m.rr:2: ");
+    assert_non_null(strstr(h->in.err, "cannot open the macro file"));
+    /* a played file that did not define the macro when the call runs */
+    snprintf(text, sizeof text, "macro go\nm\nend\nplay %s\ngo\n", lib);
+    interp_free(&h->in);
+    interp_init(&h->in, &h->ctx);
+    assert_int_equal(run(h, text), 2); /* m before the play in the file: a command prefix */
     harness_free(h);
 }
 
@@ -891,9 +1002,11 @@ int main(void)
         cmocka_unit_test(test_long_expressions_whole),
         cmocka_unit_test(test_echo_checked_before_run),
         cmocka_unit_test(test_numbers_checked_before_run),
+        cmocka_unit_test(test_values_checked_before_run),
         cmocka_unit_test(test_nul_and_bom),
         cmocka_unit_test(test_file_size_limit),
         cmocka_unit_test(test_play_loop_memory),
+        cmocka_unit_test(test_macro_of_played_file),
         cmocka_unit_test(test_config_lines),
         cmocka_unit_test(test_config_not_a_file),
         cmocka_unit_test(test_sandbox_files),
