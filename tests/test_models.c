@@ -321,18 +321,19 @@ static void test_commands(void **state)
                        "gate\n"
                        "step 100\n"
                        "expect theta == 0.1 within 1e-12\n"
-                       "expect x == R * theta\n"
-                       "model wheels\n";
+                       "expect x == R * theta\n";
     assert_int_equal(interp_load(&in, "m.rr", text), 0);
     ScriptStatus st;
     while ((st = interp_resume(&in)) == SCRIPT_ADVANCE)
         assert_int_not_equal(interp_advance(&in, 1e300), ADV_ERROR);
-    assert_int_equal(st, SCRIPT_ERROR); /* at the unknown model */
+    assert_int_equal(st, SCRIPT_DONE);
     assert_int_equal(in.expect_failures, 0);
+    /* an unknown model is refused before the run, naming the registered ones */
+    assert_int_equal(interp_load(&in, "m.rr", "model wheels\n"), -1);
+    assert_non_null(strstr(in.err, "m.rr:1: unknown model 'wheels' (models: analytic, arm, tubes, rigid)"));
     assert_non_null(strstr(out, "  rigid     test: the robot as one rigid ball")); /* `model` lists it */
     assert_non_null(strstr(out, "rigid: G1 I P1 O"));
     assert_int_equal(rigid_of(&sim)->gate[1], TN_GATE_III);
-    assert_non_null(strstr(in.err, "unknown model 'wheels' (models: analytic, arm, tubes, rigid)"));
     /* beside a model with tubes the shadow is fed the core's angle: the flag, not the name */
     assert_int_equal(shadow_kind(&sim), SHADOW_ANALYTIC);
     assert_true(shadow_fed_angle(&sim));
