@@ -12,7 +12,7 @@
  * part acts through the solve, not through a lagged acceleration, so it adds no stability limit
  * of its own: what stays explicit is the 3D-minus-planar difference of the forces. */
 void coupling_forces(const TurnModel *m, const Robot *rb, const TurnInputs *in, const double *q, double tau,
-                     double lead, double *q_theta, double *q_gamma)
+                     double lead, double sync, double *q_theta, double *q_gamma)
 {
     PlanarCoef c = planar_coef_core(rb, PLANAR_CONSISTENT, isnan(m->fwd_r) ? rb->r : m->fwd_r,
                                     isnan(m->fwd_Ic) ? rb->Ic : m->fwd_Ic, m->fwd_spin,
@@ -25,5 +25,7 @@ void coupling_forces(const TurnModel *m, const Robot *rb, const TurnInputs *in, 
     x[PL_GAMMA_DOT] = q[PL_GAMMA_DOT] + lead * gdd;
     if (lead != 0.0)
         turn_coupled_accel(m, rb, in, q[PL_GAMMA], q[PL_GAMMA_DOT], tau, lead, &tdd, &gdd);
-    planar_residual(&c, x, tau, tdd, gdd, q_theta, q_gamma);
+    /* sync: the rolling rate the model is to catch up on over the step, as an acceleration; through
+     * M_p it leaves the core's motion relative to the shell as it was */
+    planar_residual(&c, x, tau, tdd + sync, gdd, q_theta, q_gamma);
 }

@@ -16,8 +16,13 @@
 /// its turner core as `in` says: q_theta on the shell's rolling, q_gamma between the forwarder
 /// core and the shell.  Both 0 (to rounding) when the 3D model is the planar one (no turner mass,
 /// upright, rolling straight).  lead: where in the step they are evaluated, s after its start (half
-/// the step: the midpoint, second order in dt; 0: the start, first order).
+/// the step: the midpoint, second order in dt; 0: the start, first order).  sync (rad/s^2, 0: none):
+/// an extra theta'' for the planar model to take over the step, the core's motion relative to the
+/// shell unchanged (its generalized impulse through the planar mass matrix): (omega_3d - theta_dot)
+/// / dt brings the model's rolling rate to the 3D model's where it was parted by what the
+/// prediction does not know (plastic stops of the turner core, the core's impacts on closed gates
+/// and its rest against them, slip; docs/turning.md section 5.1).
 void coupling_forces(const TurnModel *m, const Robot *rb, const TurnInputs *in, const double *q, double tau,
-                     double lead, double *q_theta, double *q_gamma);
+                     double lead, double sync, double *q_theta, double *q_gamma);
 
 #endif

@@ -104,6 +104,15 @@ struct ModelOps {
     /// One line on the gates and ports now (`gate`, `port` without arguments; `what` names the
     /// command).  Returns 0, or -1 with a message.
     int (*describe)(const ModelCtx *mc, const char *what, char *buf, size_t bufsz, char *err, size_t errsz);
+    /// The generalized force, N m conjugate to gamma (thesis sense, as the drive tau), of the forces
+    /// the model will apply in its next step between the forwarder core and the shell beyond the
+    /// drive and the tube friction (the tube model: the air at the ports), at the state now; the
+    /// two-way coupling drives the 3D model with tau plus it (docs/turning.md section 5.1).  NULL: none.
+    double (*core_force)(const ModelCtx *mc);
+    /// Two-way: whether the model's state now is one the 3D model cannot hold (its core off the
+    /// circle the 3D model keeps it on, its shell off the floor): 1 with what happened in `why`, or
+    /// 0.  NULL: never.
+    int (*coupling_gap)(const ModelCtx *mc, char *why, size_t whysz);
 };
 
 /// The flags of the model built in mc (flags | flags_now); 0 when none is.

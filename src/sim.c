@@ -514,6 +514,9 @@ static void turning_reset(Sim *sim)
         turn_place_turner(&sim->turn, &sim->robot, sim->turn_in.path, sim->turn_in.hold_s, true, turning_fwd_mode(sim));
 }
 
+#define COUPLING_APART_ABS 0.02 /* rad/s ... */
+#define COUPLING_APART_REL 0.01 /* ... plus this share of the rolling rate */
+
 /* Two-way coupling with a model that moves the forwarder core itself (arm, tubes; docs/turning.md
  * section 5.1): the 3D model takes the model's forwarder core as it is (a ball rolling on the
  * outer wall in the tube model), and the 3D effects enter the model's step as the generalized
@@ -524,27 +527,45 @@ static bool turning_couple(Sim *sim, ModelInput *in, double dt)
     unsigned flags = sim_model_flags(sim);
     bool two = sim->cfg.turning && sim->cfg.coupling == SIM_COUPLE_TWO_WAY && !(flags & MODEL_OWN_3D);
     turn_core_ball(&sim->turn, &sim->robot, two && (flags & MODEL_BALL_CORE));
-    if (two)
-        coupling_forces(&sim->turn, &sim->robot, &sim->turn_in, sim->q, in->tau, 0.5 * dt, &in->q_theta, &in->q_gamma);
+    if (two) {
+        /* the 3D model is driven by every force the model puts between core and shell (the air too):
+         * q then makes the model's own response to them the 3D one */
+        double tau = in->tau + (sim->model->core_force ? sim->model->core_force(&sim->mc) : 0.0);
+        TurnOutputs o;
+        turn_outputs(&sim->turn, &sim->robot, &o);
+        /* the sync holds the pair together only while the model's state is one the 3D model holds */
+        char why[8];
+        bool gap = sim->model->coupling_gap && sim->model->coupling_gap(&sim->mc, why, sizeof why);
+        double miss = o.omega_roll - sim->q[PL_THETA_DOT];
+        bool apart = fabs(miss) > COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll);
+        double sync = gap || apart ? 0.0 : miss / dt;
+        coupling_forces(&sim->turn, &sim->robot, &sim->turn_in, sim->q, tau, 0.5 * dt, sync, &in->q_theta, &in->q_gamma);
+    }
     return two;
 }
 
-/* Coupled so, the two models' rolling rates agree to the Box2D model's accuracy (1e-3 rad/s in
- * the MuJoCo turns); when they part, the model did what the 3D model cannot, and the 3D path no
- * longer follows it: said once per run. */
-#define COUPLING_APART_ABS 0.02 /* rad/s ... */
-#define COUPLING_APART_REL 0.01 /* ... plus this share of the rolling rate */
+/* Coupled so, the two models' rolling rates agree to the Box2D model's accuracy: each step brings
+ * the model's to the 3D model's (coupling_forces' sync), so what is left apart after a step is that
+ * step's miss (1e-3 rad/s in the MuJoCo turns, 0.013 rad/s at a plastic stop of the turner core).
+ * Said once per run: a step that misses by more, or a state of the model the 3D model cannot hold
+ * (ModelOps.coupling_gap: the tube model's core off its circle, the shell off the floor). */
 static void turning_check_apart(Sim *sim)
 {
     if (warn_raised(&sim->warn, WARN_COUPLING_APART))
         return;
+    char why[160];
+    if (sim->model->coupling_gap && sim->model->coupling_gap(&sim->mc, why, sizeof why)) {
+        warn_once(&sim->warn, WARN_COUPLING_APART, "t = %.6g s: two-way coupling: %s; from here the %s model and the "
+                  "3D one hold different robots", sim->t + sim->cfg.dt, why, sim->model->name);
+        return;
+    }
     TurnOutputs o;
     turn_outputs(&sim->turn, &sim->robot, &o);
     double w = sim->q[PL_THETA_DOT];
     if (fabs(w - o.omega_roll) > COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll))
         warn_once(&sim->warn, WARN_COUPLING_APART,
                   "t = %.6g s: two-way coupling: theta_dot %.4g rad/s has left the 3D model's omega_3d %.4g rad/s "
-                  "(the %s model did what the 3D one cannot: its core off its circle, or off the floor)",
+                  "in one step (the %s model did what the 3D one cannot)",
                   sim->t + sim->cfg.dt, w, o.omega_roll, sim->model->name);
 }
 

@@ -869,6 +869,45 @@ static int tubes_step(ModelCtx *mc, double dt, const ModelInput *in, char *err, 
     return 0;
 }
 
+/* The air's generalized force on gamma at the state now (ModelOps.core_force): the torque about
+ * the shell's centre, clockwise (thesis sense, as the drive), of the force the first sub-step of
+ * the next step applies on the core (the pressures are held over the step).  The path cache is a
+ * memo: filling it changes no result. */
+static double tubes_core_force(const ModelCtx *mc)
+{
+    Tubes *m = mc->data;
+    if (!m)
+        return 0.0;
+    double fa[2], along;
+    int next;
+    air_force(&m->air, &m->airp, &m->geom, m->gate, &m->pos, m->loc, &m->cache, fa, &along, &next);
+    return m->loc[1] * fa[0] - m->loc[0] * fa[1];
+}
+
+/* What the 3D model's ball core cannot follow (ModelOps.coupling_gap): the 3D model keeps it rolling
+ * on the outer wall, its centre on the circle at r + clearance, and the shell on the floor.  A core
+ * that leaves the wall by more than a quarter of the clearance (an impact's bounce stays some
+ * 0.05 mm off it) has fallen across the tube; in a spoke it is off the circle altogether. */
+#define GAP_OFF_WALL 0.25 /* of the clearance */
+static int tubes_coupling_gap(const ModelCtx *mc, char *why, size_t whysz)
+{
+    const Tubes *m = mc->data;
+    if (!m)
+        return 0;
+    const TnGeom *g = &m->geom;
+    double off = g->r + g->c - hypot(m->loc[0], m->loc[1]);
+    if (!tn_edge_is_arc(m->pos.edge))
+        snprintf(why, whysz, "the core entered spoke S%d, off the 3D model's circle", m->pos.edge - TN_NJ + 1);
+    else if (off > GAP_OFF_WALL * g->c)
+        snprintf(why, whysz, "the core fell off the outer wall (%.1f mm inside it; the 3D model rolls it on the wall)",
+                 1e3 * off);
+    else if (!m->contact)
+        snprintf(why, whysz, "the shell left the floor");
+    else
+        return 0;
+    return 1;
+}
+
 /* ---- telemetry ---------------------------------------------------------------------------- */
 
 /* J in the liner's spring now. */
@@ -1088,4 +1127,6 @@ const ModelOps tubes_model_ops = {
     .sensors = tubes_sensors,
     .describe = tubes_describe,
     .check = tubes_check,
+    .core_force = tubes_core_force,
+    .coupling_gap = tubes_coupling_gap,
 };

@@ -10,9 +10,11 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "coupling.h"
+#include "gaits.h"
 #include "ode.h"
 #include "planar.h"
 #include "sim.h"
@@ -1112,9 +1114,10 @@ static void test_one_way_planar_untouched(void **state)
 }
 
 /* Two-way, a Box2D model's rolling rate and the 3D model's agree to its accuracy; where the model
- * does what the 3D model cannot, they part, and the run says so once (and goes on): in the MuJoCo
- * turn at the axle end the tube model's ball, its core lifted past the horizontal at a crawl,
- * falls off the outer wall after about 5 s; the arm rig's core stays on its circle for all 40 s. */
+ * does what the 3D model cannot, they part, and the run says so once, naming it (and goes on): in
+ * the MuJoCo turn at the axle end the tube model's ball, its core lifted past the horizontal at a
+ * crawl, falls off the outer wall after about 5 s; the arm rig's core stays on its circle for all
+ * 40 s. */
 static void test_two_way_says_when_apart(void **state)
 {
     (void)state;
@@ -1135,10 +1138,59 @@ static void test_two_way_says_when_apart(void **state)
         print_message("%s two-way, MuJoCo turn at the axle end: %s\n", k ? "tubes" : "arm",
                       got ? text : "no warning");
         assert_true(apart == (k == 1));
-        if (k)
-            assert_non_null(strstr(text, "two-way coupling"));
+        if (k) { /* it names what happened, and when (measured: 4.687 s) */
+            assert_non_null(strstr(text, "two-way coupling: the core fell off the outer wall"));
+            double t = atof(text + strlen("t = "));
+            assert_true(t > 4.0 && t < 5.5);
+        }
         sim_free(&sim);
     }
+}
+
+/* The tube model driven by its gaits, two-way (docs/turning.md section 5.1): the forward gait for
+ * 8 s, then turn-left for 16 s.  The air at the ports drives the core, so the 3D model is driven by
+ * it too (ModelOps.core_force), and what the prediction cannot know (the turner core's plastic stop
+ * at the axle end: 0.013 rad/s in one step; the core's impacts on closed gates and its rest against
+ * them) is caught up each step (coupling_forces' sync).  The pair stays together: theta_dot within
+ * 2e-3 rad/s of omega_3d at 8 and 24 s (measured 1e-5 and 3e-5) with no warning, and the run
+ * converges in dt: the heading after 24 s at 0.5 ms within 1 deg of the one at 1 ms (measured
+ * 0.01 deg).  Before, the pair parted at 1.578 s (the air missing from the 3D model: 0.157 rad/s
+ * apart at 8 s) and ended with opposite signs. */
+static void test_two_way_tubes_gaits(void **state)
+{
+    (void)state;
+    double heading[2], rate[2];
+    for (int k = 0; k < 2; k++) {
+        Sim sim;
+        char err[256], text[WARN_TEXT], dt[16];
+        assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+        assert_int_equal(sim_set_model(&sim, "tubes", err, sizeof err), 0);
+        assert_int_equal(sim_set(&sim, "coupling", "two-way", err, sizeof err), 0);
+        snprintf(dt, sizeof dt, "%g", k ? 5e-4 : 1e-3);
+        assert_int_equal(sim_set(&sim, "dt", dt, err, sizeof err), 0);
+        char *fwd[] = {"forward"}, *left[] = {"turn-left"};
+        TurnOutputs o;
+        assert_int_equal(gaits_run(&sim, 1, fwd, err, sizeof err), 0);
+        assert_int_equal(sim_run(&sim, 8.0, err, sizeof err), SIM_OK);
+        turn_outputs(&sim.turn, &sim.robot, &o);
+        double d8 = fabs(sim.q[PL_THETA_DOT] - o.omega_roll), w8 = o.omega_roll;
+        assert_int_equal(gaits_run(&sim, 1, left, err, sizeof err), 0);
+        assert_int_equal(sim_run(&sim, 16.0, err, sizeof err), SIM_OK);
+        turn_outputs(&sim.turn, &sim.robot, &o);
+        double d24 = fabs(sim.q[PL_THETA_DOT] - o.omega_roll);
+        heading[k] = o.heading;
+        rate[k] = o.omega_roll;
+        int got = warn_take(&sim.warn, text, sizeof text);
+        print_message("tubes two-way, dt %s: forward 8 s: omega_3d %.5f rad/s, |theta_dot - omega_3d| %.1e; then "
+                      "turn-left 16 s: omega_3d %.5f rad/s, apart %.1e, heading %.3f deg, lean %.2f deg; %s\n", dt, w8,
+                      d8, o.omega_roll, d24, o.heading * DEG, o.lean * DEG, got ? text : "no warning");
+        assert_false(got);
+        assert_true(d8 < 2e-3 && d24 < 2e-3);
+        assert_true(w8 > 2.0); /* it rolls */
+        sim_free(&sim);
+    }
+    assert_true(fabs(heading[0] - heading[1]) * DEG < 1.0);
+    assert_true(fabs(rate[0] - rate[1]) < 0.01);
 }
 
 /* Rolling straight (Fig 4.4: 1 N m for 1 s, no friction, 5 s) with the turner core's mass all but
@@ -1280,7 +1332,7 @@ static void test_coupling_forces_vanish_in_planar_limit(void **state)
         turn_sync_planar(&m, q[PL_THETA], q[PL_THETA_DOT], q[PL_GAMMA], q[PL_GAMMA_DOT]);
         for (int lead = 0; lead < 2; lead++) {
             double qt, qg;
-            coupling_forces(&m, &rb, &in, q, 0.7 * (i - 6), lead * 5e-4, &qt, &qg);
+            coupling_forces(&m, &rb, &in, q, 0.7 * (i - 6), lead * 5e-4, 0.0, &qt, &qg);
             worst[lead] = fmax(worst[lead], fmax(fabs(qt), fabs(qg)));
         }
     }
@@ -1336,7 +1388,7 @@ static CoupledRun coupled_turn(double d, double dt, double lead, bool ball)
     for (long i = 1; i <= n; i++) {
         double q0[PL_N];
         memcpy(q0, q, sizeof q0);
-        coupling_forces(&a, &rb, &in, q, 0.0, lead * dt, &pq.qt, &pq.qg);
+        coupling_forces(&a, &rb, &in, q, 0.0, lead * dt, 0.0, &pq.qt, &pq.qg);
         ode_rk4_step(planar_q_deriv, &pq, PL_N, 0.0, q, dt);
         in.gamma0 = q0[PL_GAMMA], in.gamma_dot0 = q0[PL_GAMMA_DOT];
         in.gamma1 = q[PL_GAMMA], in.gamma_dot1 = q[PL_GAMMA_DOT];
@@ -1435,6 +1487,7 @@ int main(void)
         cmocka_unit_test(test_two_way_arm_against_mujoco),
         cmocka_unit_test(test_two_way_tubes_driven_turn),
         cmocka_unit_test(test_two_way_says_when_apart),
+        cmocka_unit_test(test_two_way_tubes_gaits),
         cmocka_unit_test(test_one_way_planar_untouched),
         cmocka_unit_test(test_coupled_accel_is_torque_model),
         cmocka_unit_test(test_coupling_forces_vanish_in_planar_limit),
