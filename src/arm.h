@@ -9,7 +9,8 @@
 
 extern const ModelOps arm_model_ops;
 
-/// Wall-clock seconds spent inside Box2D's step by the running Box2D model, or 0.
+/// Wall-clock seconds spent inside Box2D's step by the arm rig in mc, or 0 when mc holds another
+/// model (the tube model's: tubes_box2d_seconds).
 double arm_box2d_seconds(const ModelCtx *mc);
 
 #endif

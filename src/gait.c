@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "drive.h"
 #include "air.h"
 
 /* Gate functions and port modes in the tables (tubenet.h's TnGate / TnPort values). */

@@ -82,8 +82,10 @@ struct Sim {
     double log_next_t;  ///< simulated time of the next log row, s: the next multiple of log.every_s
     TmStats stats;      ///< statistics window for mean()/std()/... in expressions
     bool stats_on;
-    /// The 3D turning model (turning.h), stepped after the planar model when cfg.turning is on;
-    /// the planar model supplies the forwarder core's motion.
+    /// The 3D turning model (turning.h), when cfg.turning is on: stepped by sim after the planar
+    /// model, which supplies the forwarder core's motion, unless the model steps it itself
+    /// (MODEL_OWN_3D: the analytic model in two-way coupling); two-way, a model without that flag
+    /// (arm, tubes) is fed its reaction as generalized forces (coupling.h, ModelInput).
     TurnModel turn;
     /// Its inputs: sim fills the forwarder core's part each step; `turner` and gaits set the
     /// turner core's mode (turn_in.turner, hold_s, push_N, catch_s).
