@@ -157,7 +157,8 @@ int main(int argc, char **argv)
             return 1;
         char csv[64];
         snprintf(csv, sizeof csv, "%s.csv", macro);
-        dprintf(fd, "set zeta 0\n%storque 1 for 1\n", runs[k].setup);
+        /* the model named: the default is the tube model since 2026-12-17 (SIM_DEFAULT_MODEL) */
+        dprintf(fd, "model analytic\nset zeta 0\n%storque 1 for 1\n", runs[k].setup);
         if (runs[k].log_opts)
             dprintf(fd, "log %s every 0.01%s\n", csv, runs[k].log_opts);
         dprintf(fd, "run 2000\nexpect abs(theta_dot) > 0.5\n");
