@@ -10,10 +10,13 @@
 #include "sim.h"
 #include "turning.h"
 
+/* CPU time, as bench_core and bench_tubes take it: the wall clock of this shared two-core machine
+ * counts the other engineers' work too (a 20000-step arm run read 19x under a load of 4.5, where
+ * its CPU time gives about 40x). */
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
