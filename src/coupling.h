@@ -18,10 +18,11 @@
 /// upright, rolling straight).  lead: where in the step they are evaluated, s after its start (half
 /// the step: the midpoint, second order in dt; 0: the start, first order).  sync (rad/s^2, 0: none):
 /// an extra theta'' for the planar model to take over the step, the core's motion relative to the
-/// shell unchanged (its generalized impulse through the planar mass matrix): (omega_3d - theta_dot)
-/// / dt brings the model's rolling rate to the 3D model's where it was parted by what the
-/// prediction does not know (plastic stops of the turner core, the core's impacts on closed gates
-/// and its rest against them, slip; docs/turning.md section 5.1).
+/// shell unchanged (its generalized impulse through the planar mass matrix): sim.c gives half the
+/// miss omega_3d - theta_dot (clamped) over dt, which brings the model's rolling rate back to the
+/// 3D model's where what the prediction does not know parted them (plastic stops of the turner
+/// core, the core's impacts on closed gates and its rest against them, slip; docs/turning.md
+/// section 5.1).
 void coupling_forces(const TurnModel *m, const Robot *rb, const TurnInputs *in, const double *q, double tau,
                      double lead, double sync, double *q_theta, double *q_gamma);
 

@@ -412,6 +412,7 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
     sim->turn_in = turn_inputs_default(); /* the turner core parked at the centre, as at the start */
     turning_reset(sim);
     warn_reset(&sim->warn);
+    sim->coupling_apart = 0;
     if (sim->control.reset) /* the gaits: none runs, their IMU heading 0 */
         sim->control.reset(sim, sim->control.user);
     if (sim->model->destroy) {
@@ -516,6 +517,11 @@ static void turning_reset(Sim *sim)
 
 #define COUPLING_APART_ABS 0.02 /* rad/s ... */
 #define COUPLING_APART_REL 0.01 /* ... plus this share of the rolling rate */
+/* The share of the miss the catch-up takes in a step: the planar mass matrix it goes through is the
+ * model's while its core moves free on the wall; a core held against a closed gate answers with
+ * more inertia, and a whole catch-up then overshoots and rings (+-0.035 rad/s after the gate impact
+ * of `gait jump`).  Half of it converges for any answer up to four times the planar one. */
+#define COUPLING_SYNC_GAIN 0.5
 
 /* Two-way coupling with a model that moves the forwarder core itself (arm, tubes; docs/turning.md
  * section 5.1): the 3D model takes the model's forwarder core as it is (a ball rolling on the
@@ -537,36 +543,45 @@ static bool turning_couple(Sim *sim, ModelInput *in, double dt)
         char why[8];
         bool gap = sim->model->coupling_gap && sim->model->coupling_gap(&sim->mc, why, sizeof why);
         double miss = o.omega_roll - sim->q[PL_THETA_DOT];
-        bool apart = fabs(miss) > COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll);
-        double sync = gap || apart ? 0.0 : miss / dt;
+        double most = COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll);
+        double sync = gap ? 0.0 : COUPLING_SYNC_GAIN * fmin(fmax(miss, -most), most) / dt;
         coupling_forces(&sim->turn, &sim->robot, &sim->turn_in, sim->q, tau, 0.5 * dt, sync, &in->q_theta, &in->q_gamma);
     }
     return two;
 }
 
 /* Coupled so, the two models' rolling rates agree to the Box2D model's accuracy: each step brings
- * the model's to the 3D model's (coupling_forces' sync), so what is left apart after a step is that
- * step's miss (1e-3 rad/s in the MuJoCo turns, 0.013 rad/s at a plastic stop of the turner core).
- * Said once per run: a step that misses by more, or a state of the model the 3D model cannot hold
- * (ModelOps.coupling_gap: the tube model's core off its circle, the shell off the floor). */
+ * the model's to the 3D model's (coupling_forces' sync, at most the threshold below a step), so what
+ * is left apart after a step is that step's miss: 1e-3 rad/s in the MuJoCo turns, 0.013 rad/s at a
+ * plastic stop of the turner core, 0.28 rad/s at the core's impact on a closed gate in `gait jump`
+ * (the 3D model's larger inertia takes less of it), caught up within a few steps.  Said once per run:
+ * a state of the model the 3D model cannot hold (ModelOps.coupling_gap: the tube model's core off
+ * its circle, the shell off the floor), or rates that stay apart beyond the threshold for
+ * COUPLING_APART_S. */
+#define COUPLING_APART_S 0.05
 static void turning_check_apart(Sim *sim)
 {
     if (warn_raised(&sim->warn, WARN_COUPLING_APART))
         return;
     char why[160];
     if (sim->model->coupling_gap && sim->model->coupling_gap(&sim->mc, why, sizeof why)) {
-        warn_once(&sim->warn, WARN_COUPLING_APART, "t = %.6g s: two-way coupling: %s; from here the %s model and the "
-                  "3D one hold different robots", sim->t + sim->cfg.dt, why, sim->model->name);
+        warn_once(&sim->warn, WARN_COUPLING_APART, "t = %.6g s: two-way coupling: %s; while it lasts the %s model and "
+                  "the 3D one hold different robots", sim->t + sim->cfg.dt, why, sim->model->name);
         return;
     }
     TurnOutputs o;
     turn_outputs(&sim->turn, &sim->robot, &o);
     double w = sim->q[PL_THETA_DOT];
-    if (fabs(w - o.omega_roll) > COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll))
+    if (fabs(w - o.omega_roll) <= COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll)) {
+        sim->coupling_apart = 0;
+        return;
+    }
+    double since = sim->t + sim->cfg.dt - (double)sim->coupling_apart * sim->cfg.dt;
+    if (++sim->coupling_apart * sim->cfg.dt > COUPLING_APART_S + 0.5 * sim->cfg.dt)
         warn_once(&sim->warn, WARN_COUPLING_APART,
-                  "t = %.6g s: two-way coupling: theta_dot %.4g rad/s has left the 3D model's omega_3d %.4g rad/s "
-                  "in one step (the %s model did what the 3D one cannot)",
-                  sim->t + sim->cfg.dt, w, o.omega_roll, sim->model->name);
+                  "t = %.6g s: two-way coupling: theta_dot %.4g rad/s has stood apart from the 3D model's omega_3d "
+                  "%.4g rad/s since %.6g s (the %s model did what the 3D one cannot)",
+                  sim->t + sim->cfg.dt, w, o.omega_roll, since, sim->model->name);
 }
 
 /* The planar model has stepped from q0 to sim->q: it supplies the forwarder core's motion. */

@@ -97,6 +97,9 @@ struct Sim {
     unsigned long model_gen;
     /// Warnings raised while stepping (warn.h), once per run each; the front ends drain them.
     WarnQueue warn;
+    /// Two-way: steps in a row the model's rolling rate has stood apart from the 3D model's by more
+    /// than the coupling's catch-up takes in a step (an impact it takes up over a few).
+    long coupling_apart;
     /// The shadow model (shadow.h) stepped beside this one; all NULL: none.
     SimShadow shadow;
     /// Polled by sim_run; a signal handler sets it.  NULL: never interrupted.

@@ -899,7 +899,7 @@ static int tubes_coupling_gap(const ModelCtx *mc, char *why, size_t whysz)
     if (!tn_edge_is_arc(m->pos.edge))
         snprintf(why, whysz, "the core entered spoke S%d, off the 3D model's circle", m->pos.edge - TN_NJ + 1);
     else if (off > GAP_OFF_WALL * g->c)
-        snprintf(why, whysz, "the core fell off the outer wall (%.1f mm inside it; the 3D model rolls it on the wall)",
+        snprintf(why, whysz, "the core fell off the outer wall (%.1f mm inside it; the 3D model's core rolls on it)",
                  1e3 * off);
     else if (!m->contact)
         snprintf(why, whysz, "the shell left the floor");

@@ -1154,7 +1154,7 @@ static void test_two_way_says_when_apart(void **state)
  * them) is caught up each step (coupling_forces' sync).  The pair stays together: theta_dot within
  * 2e-3 rad/s of omega_3d at 8 and 24 s (measured 1e-5 and 3e-5) with no warning, and the run
  * converges in dt: the heading after 24 s at 0.5 ms within 1 deg of the one at 1 ms (measured
- * 0.01 deg).  Before, the pair parted at 1.578 s (the air missing from the 3D model: 0.157 rad/s
+ * 0.12 deg).  Before, the pair parted at 1.578 s (the air missing from the 3D model: 0.157 rad/s
  * apart at 8 s) and ended with opposite signs. */
 static void test_two_way_tubes_gaits(void **state)
 {
