@@ -703,8 +703,26 @@ static CmdStatus do_model(CmdCtx *ctx, int argc, char **argv)
         describe_models(ctx);
         return CMD_OK;
     }
-    if (sim_set_model(ctx->sim, argv[1], ctx->err, sizeof ctx->err) != 0)
+    Sim *sim = ctx->sim;
+    GaitStatus gs;
+    GaitTurnStatus ts;
+    gaits_status(sim, &gs);
+    gaits_turn_status(sim, &ts);
+    const char *running = ts.name ? ts.name : gs.def ? gs.def->name : NULL;
+    if (sim_set_model(sim, argv[1], ctx->err, sizeof ctx->err) != 0)
         return CMD_BAD_INPUT;
+    if (running && !sim_has_gates(sim)) {
+        /* at once, and said: else the gait panel and the drive line showed the gait (its gates '?')
+         * until the next step, for ever while paused, and it stopped without a word */
+        const ModelOps *with = sim_model_with(MODEL_HAS_TUBES);
+        const char *gated = with ? with->name : "tubes";
+        char why[200];
+        snprintf(why, sizeof why, "model %s has no gates (the gaits run in model %s)", sim->model->name, gated);
+        gaits_end(sim, why);
+        if (strcmp(running, "stop") != 0) /* the stop gait winding down: nothing the user loses */
+            cmd_printf(ctx, OUT_INFO, "model %s: no gates, so gait %s stopped (the gaits run in model %s)",
+                       sim->model->name, running, gated);
+    }
     return CMD_OK;
 }
 
@@ -1161,8 +1179,10 @@ void cmd_drive_describe(const Sim *sim, char *buf, size_t bufsz)
         if (st.speed > 0.0)
             snprintf(buf + n, bufsz - n, "; gait %s, speed set point %.2f rad/s (push %.0f %%)", st.def->name, st.speed,
                      100.0 * st.push);
-        else
+        else if (strcmp(st.def->name, "forward") == 0 || strcmp(st.def->name, "reverse") == 0)
             snprintf(buf + n, bufsz - n, "; gait %s, full push (no speed set point)", st.def->name);
+        else /* a speed set point is forward's and reverse's alone ('gait stop, full push' said nothing) */
+            snprintf(buf + n, bufsz - n, "; gait %s", st.def->name);
     } else if (n < bufsz && !ts.name) {
         snprintf(buf + n, bufsz - n, "; no gait");
     }

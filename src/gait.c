@@ -847,6 +847,15 @@ void gait_cancel(GaitRun *r)
         r->def = NULL;
 }
 
+void gait_end(GaitRun *r, const char *why)
+{
+    if (r && r->def) {
+        char msg[sizeof r->last];
+        snprintf(msg, sizeof msg, "gait %s: stopped: %s", r->def->name, why);
+        finish(NULL, r, msg);
+    }
+}
+
 int gait_set_speed(GaitRun *r, double speed, char *err, size_t errsz)
 {
     if (!r || !r->def || r->def->states != forward_states) {

@@ -109,6 +109,8 @@ int gait_start_args(GaitRun *r, Sim *sim, int argc, char **argv, char *err, size
 int gait_stop(GaitRun *r, Sim *sim, char *err, size_t errsz);
 /// Ends any gait at once, leaving gates and ports as they are (model rebuilt, tests).
 void gait_cancel(GaitRun *r);
+/// Ends the gait that runs, if any; its last message (`gait` shows it) "gait NAME: stopped: WHY".
+void gait_end(GaitRun *r, const char *why);
 /// Back to no gait and no history (sim_reset).
 void gait_reset(GaitRun *r);
 /// One physics step of the engine: reads the sensors, advances the state, sets gates and ports.

@@ -366,8 +366,16 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
 
 void gait_turn_cancel(GaitTurnRun *r, Sim *sim)
 {
+    gait_turn_end(r, sim, NULL);
+}
+
+void gait_turn_end(GaitTurnRun *r, Sim *sim, const char *why)
+{
     if (r && r->def) {
-        snprintf(r->last, sizeof r->last, "gait %s: ended", r->def->name);
+        if (why)
+            snprintf(r->last, sizeof r->last, "gait %s: stopped: %s", r->def->name, why);
+        else
+            snprintf(r->last, sizeof r->last, "gait %s: ended", r->def->name);
         r->def = NULL;
         if (sim->turn_in.turner == TURNER_PUSH) { /* the ports close, the dams nearest the core hold it */
             SensorView v;

@@ -36,6 +36,8 @@ void gait_turn_reset(GaitTurnRun *r);
 int gait_turn_start(GaitTurnRun *r, GaitRun *fwd, Sim *sim, int argc, char **argv, char *err, size_t errsz);
 /// Ends a turning gait (the turner core stays where it is); any planar gait keeps running.
 void gait_turn_cancel(GaitTurnRun *r, Sim *sim);
+/// The same, its last message "gait NAME: stopped: WHY" (WHY NULL: "gait NAME: ended").
+void gait_turn_end(GaitTurnRun *r, Sim *sim, const char *why);
 /// One physics step of the turning gaits (before the forwarder's engine fwd).
 void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim);
 

@@ -147,6 +147,15 @@ void gaits_cancel(Sim *sim)
     }
 }
 
+void gaits_end(Sim *sim, const char *why)
+{
+    Gaits *g = gaits_of(sim);
+    if (g) {
+        gait_turn_end(g->turn, sim, why);
+        gait_end(g->fwd, why);
+    }
+}
+
 void gaits_describe(const Sim *sim, char *buf, size_t bufsz)
 {
     const Gaits *g = gaits_of(sim);

@@ -24,6 +24,8 @@ int gaits_run(Sim *sim, int argc, char **argv, char *err, size_t errsz);
 int gaits_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
 /// Ends any gait of either engine at once (gates, ports and the turner core stay as they are).
 void gaits_cancel(Sim *sim);
+/// Ends any gait of either engine at once, each saying "gait NAME: stopped: WHY" (`gait` shows it).
+void gaits_end(Sim *sim, const char *why);
 
 /// `gait` alone: what runs now, one or two lines.
 void gaits_describe(const Sim *sim, char *buf, size_t bufsz);

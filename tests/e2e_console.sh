@@ -204,4 +204,85 @@ if wait_for "$S" 'numbers' 10; then
 else fail "feedback: the dashboard did not open at 80x24" "$(screen "$S")"; fi
 tm kill-session -t "$S" 2>/dev/null
 
+# ---- the edges a new user meets at 80x24 (qa): nothing cut, nothing stale -----------------
+S=edges
+start "$S" 80 24
+if wait_for "$S" 'numbers' 10; then
+    typeline 'model tubes'
+    wait_for "$S" 'tubes/' 3
+    # a model without gates switched to while a gait runs, paused: the gait stops at once and
+    # says so (before: the gait panel and the drive line kept it, gates '?', until the clock ran)
+    tm send-keys -t "$S" W
+    wait_for "$S" '─ gait' 3
+    tm send-keys -t "$S" p
+    wait_for "$S" 'PAUSED' 3
+    tm send-keys -t "$S" 1
+    if wait_for "$S" '^ model analytic: no gates, so gait forward stopped' 3 &&
+       wait_gone "$S" '─ gait' 2 && ! screen "$S" | tail -1 | grep -q 'gait forward'; then
+        pass "edges: model analytic while gait forward runs (paused): it stops at once and says so"
+    else fail "edges: model analytic while gait forward runs (paused): it stops at once and says so" "$(screen "$S")"; fi
+    # the status line at 80 columns: the time and PAUSED whole, the figures beside them whole
+    if screen "$S" | head -1 | grep -qE '^ rollroller  analytic/consistent  t [0-9.]+ s  x1( \(RTF [0-9.]+\)(  step [0-9.]+ us(  [0-9]+ fps(  draw [0-9.]+%)?)?)?)? +PAUSED *$'; then
+        pass "edges: the status line at 80 columns: time and PAUSED whole, no figure cut"
+    else fail "edges: the status line at 80 columns: time and PAUSED whole, no figure cut" "$(screen "$S" | head -1)"; fi
+    # a lesson playing from a long path, paused: the time stays in view (PLAY and its path covered
+    # it), and running past t = 10 s the figures beside it stay whole (it read '33 fp')
+    mkdir -p "$T/a/folder/with/a/long/path/of/lessons"
+    printf 'model analytic\npause on\nrun 0.5\n' > "$T/a/folder/with/a/long/path/of/lessons/lesson1.rr"
+    typeline "play $T/a/folder/with/a/long/path/of/lessons/lesson1.rr"
+    if wait_for "$S" 'PLAY lesson1\.rr' 3 && screen "$S" | head -1 | grep -qE '^ rollroller  analytic/consistent  t [0-9.]+ s .*PAUSED  PLAY lesson1\.rr *$'; then
+        pass "edges: a lesson playing from a long path at 80 columns: the status line keeps the time, names the file"
+    else fail "edges: a lesson playing from a long path at 80 columns: the status line keeps the time" "$(screen "$S" | head -1)"; fi
+    tm send-keys -t "$S" Escape
+    typeline 'speed 64'
+    typeline 'pause off'
+    wait_t_above "$S" 12 0 5
+    if screen "$S" | head -1 | grep -qE '^ rollroller  analytic/consistent  t [0-9.]+ s  x64( \(RTF [0-9.]+\)(  step [0-9.]+ us(  [0-9]+ fps(  draw [0-9.]+%)?)?)?)? *$'; then
+        pass "edges: the status line past t = 10 s at 80 columns: no figure cut"
+    else fail "edges: the status line past t = 10 s at 80 columns: no figure cut" "$(screen "$S" | head -1)"; fi
+    typeline 'pause on'
+    typeline 'speed 1'
+    typeline 'reset'
+    # the floor panel's heading wrapped to (-180, 180] as every wound-up angle (it read 'hdg +253.')
+    typeline 'state theta_dot -8'
+    typeline 'turner hold left'
+    typeline 'pause when t >= 5'
+    typeline 'speed 8'
+    typeline 'pause off'
+    wait_for "$S" 'pause when t >= 5: true' 10
+    hdg=$(screen "$S" | sed -n 's/.*X [-+][0-9.]* Y [-+][0-9.]*  *m\{0,1\}  *hdg \([-+][0-9.]*\).*/\1/p' | head -1)
+    typeline 'pause when off'
+    typeline 'speed 1'
+    if [ -n "$hdg" ] && awk -v h="$hdg" 'BEGIN { exit !(h > -180 && h <= 180) }' &&
+       screen "$S" | grep -qE 'hdg [-+][0-9]+\.[0-9]( |│)'; then
+        pass "edges: the floor panel's heading wraps to (-180, 180] (253 deg reads $hdg), whole"
+    else fail "edges: the floor panel's heading wraps to (-180, 180], whole (read '$hdg')" "$(screen "$S")"; fi
+    # the drive line keeps its key hints whole; a gait without a speed set point says none
+    typeline 'model tubes'
+    typeline 'reset'
+    tm send-keys -t "$S" W
+    if wait_for "$S" 'full push \(no speed set point\)   \[ \] \{ \} *$' 3; then
+        pass "edges: the drive line at 80 columns: its key hints whole"
+    else fail "edges: the drive line at 80 columns: its key hints whole" "$(screen "$S" | tail -1)"; fi
+    tm send-keys -t "$S" BSpace
+    if wait_for "$S" 'gait stop *$' 3 && ! screen "$S" | tail -1 | grep -q 'stop, full push'; then
+        pass "edges: the drive line of gait stop names no speed set point"
+    else fail "edges: the drive line of gait stop names no speed set point" "$(screen "$S" | tail -1)"; fi
+    # the pager: a deep line goes on under its text; its footer whole; a long title cut at a word
+    typeline 'help'
+    if wait_for "$S" 'PgUp/PgDn scroll' 3 && screen "$S" | grep -qE '^..  {30,}fed the same drive' &&
+       screen "$S" | grep -qE 'of [0-9]+ .*other keys? closes? *│'; then
+        pass "edges: help in the pager at 80x24: a deep line wraps under its column, the footer whole"
+    else fail "edges: help in the pager at 80x24: a deep line wraps under its column, the footer whole" "$(screen "$S")"; fi
+    tm send-keys -t "$S" Escape
+    tm send-keys -t "$S" '?'
+    if wait_for "$S" 'PgUp/PgDn scroll' 3 && screen "$S" | grep -qE '─ keys \(bind KEY .* \.\.\. ─'; then
+        pass "edges: the key list's long title is cut at a word and says so"
+    else fail "edges: the key list's long title is cut at a word and says so" "$(screen "$S" | head -3)"; fi
+    tm send-keys -t "$S" Escape
+    tm send-keys -t "$S" q
+    wait_file "$T/$S/rc" 5
+else fail "edges: the dashboard did not open at 80x24" "$(screen "$S")"; fi
+tm kill-session -t "$S" 2>/dev/null
+
 S=$S_saved

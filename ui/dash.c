@@ -97,7 +97,9 @@ static int wrap_text(const char *text, int width, int *start, int *len, int max,
     int n = (int)strlen(text), lead = 0;
     while (lead < n && text[lead] == ' ')
         lead++;
-    int ind = lead + 2 < width / 2 ? lead + 2 : lead < width / 2 ? lead : 0;
+    /* a line that starts deep (a table's second column on a line of its own) goes on under
+     * its text while that leaves room (before: at the left margin past half the width) */
+    int ind = lead + 2 < width / 2 ? lead + 2 : lead <= width - 24 ? lead : 0;
     /* a table line ("  usage      what it does", "keys  command  what"): continue under its
      * last column that starts in the first two thirds */
     for (const char *gap = strstr(text + lead, "  "); gap; gap = strstr(gap, "  ")) {
@@ -158,7 +160,16 @@ static void panel(Rect r, const char *title)
         ink_on(0, A_BOLD);
         char t[128];
         snprintf(t, sizeof t, " %s ", title);
-        put_clip(r.y, r.x + 2, r.w - 4, t);
+        int room = r.w - 4;
+        if ((int)strlen(t) > room && room > 8) { /* cut at a blank, and say so */
+            int cut = room - 5;
+            while (cut > 1 && t[cut] != ' ')
+                cut--;
+            if (cut <= 1)
+                cut = room - 5;
+            snprintf(t + cut, sizeof t - (size_t)cut, " ... ");
+        }
+        put_clip(r.y, r.x + 2, room, t);
         ink_off(0, A_BOLD);
     }
 }
@@ -212,25 +223,36 @@ static void draw_status(Ui *ui)
         snprintf(speed, sizeof speed, "x%g", ui->speed);
     else
         snprintf(speed, sizeof speed, "x1/%g", 1.0 / ui->speed);
-    snprintf(buf, sizeof buf, " rollroller  %s/%s  t %.3f s  %s (RTF %.2f)  step %.2f us  %.0f fps  draw %.1f%%",
-             sim->model->name, planar_variant_name(sim->cfg.variant), sim->t, speed, ui->stats.rtf,
-             ui->stats.step_us, ui->stats.fps, 100.0 * ui->stats.draw_share);
-    ink_on(0, A_REVERSE);
-    mvhline(0, 0, ' ', COLS);
-    put_clip(0, 0, COLS, buf);
-    /* flags at the right end */
+    /* what runs and its time always; the figures of speed and cost as they fit beside the flags,
+     * whole (at 80 columns 'fps' was cut to 'fp', and PAUSED or PLAY covered the time) */
+    int n = snprintf(buf, sizeof buf, " rollroller  %s/%s  t %.3f s  %s", sim->model->name,
+                     planar_variant_name(sim->cfg.variant), sim->t, speed);
+    /* flags at the right end; the file playing by its name alone where its path does not fit */
     char flags[300] = "";
     if (ui->paused)
         strcat(flags, " PAUSED ");
     if (ui->rec)
         strcat(flags, " REC ");
     if (ui->playing) {
-        size_t n = strlen(flags);
-        snprintf(flags + n, sizeof flags - n, " PLAY %.60s ", ui->play_file);
+        size_t k = strlen(flags);
+        const char *base = strrchr(ui->play_file, '/');
+        snprintf(flags + k, sizeof flags - k, " PLAY %.60s ", ui->play_file);
+        if (n + (int)strlen(flags) > COLS && base && base[1])
+            snprintf(flags + k, sizeof flags - k, " PLAY %.60s ", base + 1);
     } else if (interp_busy(&ui->in)) {
         strcat(flags, " RUN ");
     }
     int len = (int)strlen(flags);
+    char extra[4][48];
+    snprintf(extra[0], sizeof extra[0], " (RTF %.2f)", ui->stats.rtf);
+    snprintf(extra[1], sizeof extra[1], "  step %.2f us", ui->stats.step_us);
+    snprintf(extra[2], sizeof extra[2], "  %.0f fps", ui->stats.fps);
+    snprintf(extra[3], sizeof extra[3], "  draw %.1f%%", 100.0 * ui->stats.draw_share);
+    for (int i = 0; i < 4 && n >= 0 && n + (int)strlen(extra[i]) + len <= COLS; i++)
+        n += snprintf(buf + n, sizeof buf - (size_t)n, "%s", extra[i]);
+    ink_on(0, A_REVERSE);
+    mvhline(0, 0, ' ', COLS);
+    put_clip(0, 0, COLS, buf);
     if (len) {
         ink_on(C_ERROR, A_BOLD);
         put_clip(0, COLS - len > 0 ? COLS - len : 0, COLS, flags);
@@ -260,7 +282,14 @@ static void draw_bottom(Ui *ui, int y)
         drive[0] = ' ';
         cmd_drive_describe(sim, drive + 1, sizeof drive - 1);
         size_t n = strlen(drive);
-        snprintf(drive + n, sizeof drive - n, "   [ ] torque  { } speed  ? keys  q quit");
+        /* the keys beside it as they fit, whole */
+        static const char *const keys[] = {"   [ ] torque  { } speed  ? keys  q quit", "   [ ] torque  { } speed",
+                                           "   [ ] { }"};
+        for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+            if ((int)(n + strlen(keys[i])) <= COLS) {
+                snprintf(drive + n, sizeof drive - n, "%s", keys[i]);
+                break;
+            }
     }
     ink_on(C_DIM, 0);
     put_clip(y, 0, COLS, driving ? drive : hint);
@@ -470,6 +499,19 @@ static void num_line(int y, int x, int w, const char *label, double v, const cha
 
 /* An angle (rad) as degrees wrapped to (-180, 180] and the whole turns beside it: gamma at
  * -1028 deg reads "+52.00 deg -3 rev" (52 - 3 x 360 = -1028). */
+/* DEG wrapped to (-180, 180], its whole turns in *TURNS (0 for one not finite or huge) */
+static double deg_wrap(double deg, double *turns)
+{
+    *turns = 0.0;
+    if (!isfinite(deg) || fabs(deg) > 3.6e11)
+        return deg;
+    double k = round(deg / 360.0), wrapped = deg - 360.0 * k;
+    if (wrapped <= -180.0)
+        wrapped += 360.0, k -= 1.0;
+    *turns = k;
+    return wrapped + 0.0;
+}
+
 static void num_angle(int y, int x, int w, const char *label, double rad)
 {
     char buf[96];
@@ -477,9 +519,7 @@ static void num_angle(int y, int x, int w, const char *label, double rad)
     if (!isfinite(deg) || fabs(deg) > 3.6e11) {
         snprintf(buf, sizeof buf, "%-8s%+.3g deg", label, deg);
     } else {
-        double turns = round(deg / 360.0), wrapped = deg - 360.0 * turns;
-        if (wrapped <= -180.0) /* (-180, 180] */
-            wrapped += 360.0, turns -= 1.0;
+        double turns, wrapped = deg_wrap(deg, &turns);
         if (turns == 0.0)
             snprintf(buf, sizeof buf, "%-10s%+10.4f deg", label, wrapped + 0.0);
         else
@@ -776,14 +816,29 @@ static void draw_floor(Ui *ui, const TmSample *now, Rect r)
 #undef FLOOR_SX
 #undef FLOOR_SY
     canvas_blit(&cv_floor, stdscr, r.y + 1, r.x + 1, ui->utf8);
-    char buf[128];
+    char buf[256], xy[64], hdg[64];
     double Xs = planar ? now->v[TM_X] : now->v[cX], Ys = planar ? 0.0 : now->v[cY];
     if (fabs(Xs) < 1e6 && fabs(Ys) < 1e6)
-        snprintf(buf, sizeof buf, "X %+.2f Y %+.2f m  hdg %+.1f deg  grid %g m%s", Xs, Ys, hd * RAD2DEG, grid,
-                 planar ? "  (planar)" : "");
+        snprintf(xy, sizeof xy, "X %+.2f Y %+.2f", Xs, Ys);
     else /* also nan, inf */
-        snprintf(buf, sizeof buf, "X %+.3g Y %+.3g m  hdg %+.1f deg  grid %g m%s", Xs, Ys, hd * RAD2DEG, grid,
-                 planar ? "  (planar)" : "");
+        snprintf(xy, sizeof xy, "X %+.3g Y %+.3g", Xs, Ys);
+    /* the heading as every wound-up angle on screen: wrapped, its turns beside it (it read
+     * 'hdg +189.' at 80x24, unwrapped and cut) */
+    double turns, hdeg = deg_wrap(hd * RAD2DEG, &turns);
+    if (turns != 0.0)
+        snprintf(hdg, sizeof hdg, "%+.1f deg %+.0f rev", hdeg, turns);
+    else
+        snprintf(hdg, sizeof hdg, "%+.1f deg", hdeg);
+    /* the most that fits, whole: grid and units go first */
+    snprintf(buf, sizeof buf, "%s m  hdg %s  grid %g m%s", xy, hdg, grid, planar ? "  (planar)" : "");
+    if ((int)strlen(buf) > cw)
+        snprintf(buf, sizeof buf, "%s m  hdg %s", xy, hdg);
+    if ((int)strlen(buf) > cw)
+        snprintf(buf, sizeof buf, "%s  hdg %s", xy, hdg);
+    if ((int)strlen(buf) > cw)
+        snprintf(buf, sizeof buf, "%s  hdg %+.1f", xy, hdeg);
+    if ((int)strlen(buf) > cw)
+        snprintf(buf, sizeof buf, "%s hdg %+.0f", xy, hdeg);
     ink_on(C_DIM, 0);
     put_clip(r.y + r.h - 2, r.x + 1, cw, buf);
     ink_off(C_DIM, 0);
@@ -1096,9 +1151,17 @@ static void draw_pager(Ui *ui)
                      pg->lines[i] + st[p]);
         }
     }
-    char foot[96];
-    snprintf(foot, sizeof foot, "%d-%d of %d   Up/Down PgUp/PgDn scroll, : command line, any other key closes",
-             total ? pg->top + 1 : 0, pg->top + rows < total ? pg->top + rows : total, total);
+    char foot[128];
+    int first = total ? pg->top + 1 : 0, last = pg->top + rows < total ? pg->top + rows : total;
+    /* whole, shorter where it is narrow (it was cut: 'any other key clos') */
+    static const char *const keys[] = {"   Up/Down PgUp/PgDn scroll, : command line, any other key closes",
+                                       "  Up/Down PgUp/PgDn scroll  : command line  other keys close",
+                                       "  Up/Dn PgUp/PgDn  : cmd  other keys close"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        snprintf(foot, sizeof foot, "%d-%d of %d%s", first, last, total, keys[i]);
+        if ((int)strlen(foot) <= r.w - 4)
+            break;
+    }
     ink_on(C_DIM, 0);
     put_clip(r.y + r.h - 2, r.x + 2, r.w - 4, foot);
     ink_off(C_DIM, 0);
