@@ -1193,6 +1193,43 @@ static void test_two_way_tubes_gaits(void **state)
     assert_true(fabs(rate[0] - rate[1]) < 0.01);
 }
 
+/* `gait jump` after 8 s of the forward gait, two-way: the core strikes the closed gate at 12.5 s,
+ * bounces off the outer wall (by more than a quarter of the clearance, for some 20 ms), which the
+ * 3D model's ball core cannot do: the run says so, naming it and the time, and once the ball is
+ * back on the wall the catch-up brings the rolling rates together again (within 2e-3 rad/s at
+ * 13 s; measured 1e-6). */
+static void test_two_way_tubes_jump_rejoins(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256], text[WARN_TEXT];
+    assert_int_equal(sim_init(&sim, err, sizeof err), 0);
+    assert_int_equal(sim_set_model(&sim, "tubes", err, sizeof err), 0);
+    assert_int_equal(sim_set(&sim, "coupling", "two-way", err, sizeof err), 0);
+    char *fwd[] = {"forward"}, *jump[] = {"jump"};
+    assert_int_equal(gaits_run(&sim, 1, fwd, err, sizeof err), 0);
+    assert_int_equal(sim_run(&sim, 8.0, err, sizeof err), SIM_OK);
+    assert_int_equal(gaits_run(&sim, 1, jump, err, sizeof err), 0);
+    assert_int_equal(sim_run(&sim, 5.0, err, sizeof err), SIM_OK);
+    TurnOutputs o;
+    turn_outputs(&sim.turn, &sim.robot, &o);
+    double d = fabs(sim.q[PL_THETA_DOT] - o.omega_roll);
+    bool got = false;
+    while (warn_take(&sim.warn, text, sizeof text))
+        if (strstr(text, "two-way coupling")) {
+            got = true;
+            break;
+        }
+    print_message("tubes two-way, forward 8 s then jump 5 s: %s; at 13 s theta_dot %.5f, omega_3d %.5f rad/s\n",
+                  got ? text : "no coupling warning", sim.q[PL_THETA_DOT], o.omega_roll);
+    assert_true(got);
+    assert_non_null(strstr(text, "the core fell off the outer wall"));
+    double t = atof(text + strlen("t = "));
+    assert_true(t > 12.0 && t < 13.0);
+    assert_true(d < 2e-3);
+    sim_free(&sim);
+}
+
 /* Rolling straight (Fig 4.4: 1 N m for 1 s, no friction, 5 s) with the turner core's mass all but
  * gone (mt 1 g, its least), the two-way planar state is the one-way one (the planar model's own
  * equations) to 3e-4 of theta (mt R^2 over the rolling inertia: 1.7e-4): the 3D equations reduce
@@ -1488,6 +1525,7 @@ int main(void)
         cmocka_unit_test(test_two_way_tubes_driven_turn),
         cmocka_unit_test(test_two_way_says_when_apart),
         cmocka_unit_test(test_two_way_tubes_gaits),
+        cmocka_unit_test(test_two_way_tubes_jump_rejoins),
         cmocka_unit_test(test_one_way_planar_untouched),
         cmocka_unit_test(test_coupled_accel_is_torque_model),
         cmocka_unit_test(test_coupling_forces_vanish_in_planar_limit),
