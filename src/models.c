@@ -1,5 +1,6 @@
 #include "models.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include "analytic.h"
@@ -17,6 +18,19 @@ const ModelOps *sim_model_find(const char *name)
     for (int i = 0; sim_models[i]; i++)
         if (strcmp(sim_models[i]->name, name) == 0)
             return sim_models[i];
+    return NULL;
+}
+
+const ModelOps *sim_model_lookup(const char *name, char *err, size_t errsz)
+{
+    const ModelOps *m = sim_model_find(name);
+    if (m)
+        return m;
+    size_t len = (size_t)snprintf(err, errsz, "unknown model '%s' (models:", name);
+    for (int i = 0; sim_models[i] && len < errsz; i++)
+        len += (size_t)snprintf(err + len, errsz - len, "%s %s", i ? "," : "", sim_models[i]->name);
+    if (len < errsz)
+        snprintf(err + len, errsz - len, ")");
     return NULL;
 }
 

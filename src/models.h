@@ -14,6 +14,10 @@ extern const ModelOps *sim_models[SIM_MODELS_MAX + 1];
 /// The model called `name`, or NULL.
 const ModelOps *sim_model_find(const char *name);
 
+/// The model called `name`, or NULL with "unknown model 'NAME' (models: analytic, arm, tubes)" in
+/// err: the one wording of that error (`model NAME` when it runs, and the pre-run check).
+const ModelOps *sim_model_lookup(const char *name, char *err, size_t errsz);
+
 /// Adds a model to the registry (a test's or a plug-in's, beside the built-in ones: `model NAME`
 /// then builds it).  Returns 0, or -1 when the name is taken or the registry is full.
 int sim_model_register(const ModelOps *m);

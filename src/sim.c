@@ -430,15 +430,9 @@ int sim_reset(Sim *sim, char *err, size_t errsz)
 
 int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
 {
-    const ModelOps *m = sim_model_find(name);
-    if (!m) {
-        size_t len = (size_t)snprintf(err, errsz, "unknown model '%s' (models:", name);
-        for (int i = 0; sim_models[i] && len < errsz; i++)
-            len += (size_t)snprintf(err + len, errsz - len, "%s %s", i ? "," : "", sim_models[i]->name);
-        if (len < errsz)
-            snprintf(err + len, errsz - len, ")");
+    const ModelOps *m = sim_model_lookup(name, err, errsz);
+    if (!m)
         return -1;
-    }
     if (m == sim->model)
         return 0;
     if (sim_robot_usable(sim, "model", err, errsz) != 0)
