@@ -836,11 +836,6 @@ int gait_start_args(GaitRun *r, Sim *sim, int argc, char **argv, char *err, size
     return gait_start(r, sim, argv[0], &opt, err, errsz);
 }
 
-int gait_stop(GaitRun *r, Sim *sim, char *err, size_t errsz)
-{
-    return gait_start(r, sim, "stop", NULL, err, errsz);
-}
-
 void gait_cancel(GaitRun *r)
 {
     if (r)

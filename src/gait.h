@@ -105,8 +105,6 @@ void gait_run_free(GaitRun *r);
 int gait_start(GaitRun *r, Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
 /// `gait NAME [cycles N] [speed S] [push P]`: argv[0] the name, then the options.  As gait_start.
 int gait_start_args(GaitRun *r, Sim *sim, int argc, char **argv, char *err, size_t errsz);
-/// `gait stop`: starts the stop gait (ball to rest, core to its equilibrium point).
-int gait_stop(GaitRun *r, Sim *sim, char *err, size_t errsz);
 /// Ends any gait at once, leaving gates and ports as they are (model rebuilt, tests).
 void gait_cancel(GaitRun *r);
 /// Ends the gait that runs, if any; its last message (`gait` shows it) "gait NAME: stopped: WHY".
