@@ -268,6 +268,14 @@ if wait_for "$S" 'numbers' 10; then
     if wait_for "$S" 'gait stop *$' 3 && ! screen "$S" | tail -1 | grep -q 'stop, full push'; then
         pass "edges: the drive line of gait stop names no speed set point"
     else fail "edges: the drive line of gait stop names no speed set point" "$(screen "$S" | tail -1)"; fi
+    # a set that leaves the robot inconsistent mid-gait: the pause says the way on (it said
+    # 'reset', which keeps the robot, so p paused again at once)
+    typeline 'pause off'
+    typeline 'set R 0.3'
+    if wait_for "$S" 'paused after the error: set the parameters it names, then p \(reset keeps the' 3; then
+        pass "edges: a robot left inconsistent mid-gait: the pause says to set its parameters (reset keeps it)"
+    else fail "edges: a robot left inconsistent mid-gait: the pause says to set its parameters" "$(screen "$S")"; fi
+    typeline 'set R 0.36'
     # the pager: a deep line goes on under its text; its footer whole; a long title cut at a word
     typeline 'help'
     if wait_for "$S" 'PgUp/PgDn scroll' 3 && screen "$S" | grep -qE '^..  {30,}fed the same drive' &&
@@ -280,6 +288,13 @@ if wait_for "$S" 'numbers' 10; then
         pass "edges: the key list's long title is cut at a word and says so"
     else fail "edges: the key list's long title is cut at a word and says so" "$(screen "$S" | head -3)"; fi
     tm send-keys -t "$S" Escape
+    # too small: both lines centred, and back at 80x24 the dashboard again
+    tm resize-window -t "$S" -x 60 -y 20
+    if wait_for "$S" '^    terminal too small: 60x20; the dashboard needs 80x24' 3 && wait_for "$S" '^               enlarge it, or press q to quit' 1; then
+        tm resize-window -t "$S" -x 80 -y 24
+        if wait_for "$S" '─ cross-section' 3; then pass "edges: 60x20 says 'terminal too small' centred, 80x24 brings the dashboard back"
+        else fail "edges: back at 80x24 the dashboard returns" "$(screen "$S")"; fi
+    else fail "edges: 60x20 says 'terminal too small', centred" "$(screen "$S")"; fi
     tm send-keys -t "$S" q
     wait_file "$T/$S/rc" 5
 else fail "edges: the dashboard did not open at 80x24" "$(screen "$S")"; fi

@@ -1174,7 +1174,9 @@ static void draw_too_small(void)
              DASH_MIN_ROWS);
     int y = LINES / 2, x = (COLS - (int)strlen(buf)) / 2;
     put_clip(y, x > 0 ? x : 0, COLS, buf);
-    put_clip(y + 1 < LINES ? y + 1 : y, 0, COLS, "enlarge it, or press q to quit");
+    const char *how = "enlarge it, or press q to quit"; /* centred under it (it stood at the margin) */
+    int hx = (COLS - (int)strlen(how)) / 2;
+    put_clip(y + 1 < LINES ? y + 1 : y, hx > 0 ? hx : 0, COLS, how);
 }
 
 /* ---- the frame -------------------------------------------------------------------------- */

@@ -209,7 +209,12 @@ static void physics_error(Ui *ui, const char *msg)
     ui->paused = true;
     ui->step_req = 0;
     ui->owed_s = 0.0;
-    ui_message(ui, OUT_INFO, "paused after the error (reset, or set something else, then p)");
+    /* the way on: a robot a set left inconsistent is not undone by reset, which keeps the robot */
+    if (ui->sim.robot_pending)
+        ui_message(ui, OUT_INFO, "paused after the error: set the parameters it names, then p (reset keeps the "
+                                 "robot; reset all returns to the start's)");
+    else
+        ui_message(ui, OUT_INFO, "paused after the error (reset, or set something else, then p)");
 }
 
 /* The physics' warnings (warn.h) into the message area; they do not pause (the watchdog does). */
