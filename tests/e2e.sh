@@ -605,6 +605,10 @@ if wait_for "$s" 'numbers' 10; then
     done
     tl 'record stop'
     wait_for "$s" "record: writing failed .*keeps its old content" 3 && kept=yes || kept=no
+    # the journal long enough that the next start cannot fit, whenever the first one failed (the
+    # check was flaky: failed at line 21, the journal then held only some 900 bytes)
+    for i in $(seq 10 50); do tl "set zeta 0.$i"; done
+    wait_for "$s" ":set zeta 0.50" 5
     tl "record $T/recfail2.rr"
     wait_for "$s" "record: cannot write '.*recfail2.rr': File too large" 3 && refused=yes || refused=no
     if [ -n "$said" ] && [ $kept = yes ] && [ $refused = yes ] && [ ! -e "$T/recfail.rr" ] && [ ! -e "$T/recfail2.rr" ] &&
