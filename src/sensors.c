@@ -99,4 +99,17 @@ void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const 
     v->ht_path = (TurnPath)o.ht_path;
     v->ht_s = o.ht_s;
     v->ht_stopped = turn->caught;
+    /* gravity (0, 0, -1) in the shell frame: Q^T (0, 0, -1), minus Q's third row */
+    const double *q = &turn->x[TS_QW];
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    v->grav3[0] = -2.0 * (x * z - w * y);
+    v->grav3[1] = -2.0 * (y * z + w * x);
+    v->grav3[2] = -(1.0 - 2.0 * (x * x + y * y));
+}
+
+double sensors_down(const SensorView *v, bool two_way)
+{
+    if (two_way && (v->grav3[0] != 0.0 || v->grav3[2] != 0.0))
+        return atan2(v->grav3[2], v->grav3[0]);
+    return atan2(v->grav[1], v->grav[0]);
 }

@@ -36,7 +36,21 @@ typedef struct SensorView {
     TurnPath ht_path;         ///< the HT core sensor: the path the turner core is on
     double ht_s;              ///< m, and where on it (ht_s of TurnOutputs)
     bool ht_stopped;          ///< the dams' (and GB ends') contact switch: the turner core rests against one
+    /// The gravity sensor in 3D: the unit vector of gravity in the shell frame of the 3D model
+    /// (body x forward, y the axle, z; docs/turning.md section 1).  grav3[1] is sin(lean) as the
+    /// axle reads it; (grav3[0], grav3[2]) is grav's direction as the 3D shell has it.  Two-way the
+    /// 3D shell is the one the forwarder core feels; its angle about the axle then departs from the
+    /// planar model's (grav) while the ball turns leaned (sensors_down).
+    double grav3[3];
 } SensorView;
+
+/// The downward direction in the forwarder tube's plane, as an angle in the shell frame
+/// (atan2 of grav's components): from grav3 when `two_way` (the 3D shell moves the core) and the 3D
+/// model is on, else from grav (the planar shell).  In a leaned turn the planar shell's angle about
+/// the axle is the integral of the rolling rate omega . e, while gravity turns in the shell's plane
+/// at omega . e less (the axle's gravity component) times the rest of omega: the two part by the
+/// heading rate times sin(lean), 0.9 rad within 7 s of a two-way turn at radius 2.
+double sensors_down(const SensorView *v, bool two_way);
 
 /// The tube model's sensor state.
 typedef struct Sensors {

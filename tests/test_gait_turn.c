@@ -153,6 +153,45 @@ static void test_turn_left_right_mirror(void **state)
     assert_true(fabs(h[0] + h[1]) < 1e-9 && fabs(y[0] + y[1]) < 1e-9);
 }
 
+/* Two-way coupling (`set coupling two-way`: the forwarder core feels the lean), the finding of
+ * docs/gaits.md "Two-way against one-way": `gait forward` 8 s, then `gait turn-left` (turn-right)
+ * without radius for 16 s.  The ball leans some 40 deg; the forward gait's lead governor read the
+ * core's lead against the planar shell's gravity sensor, whose angle departs from the 3D shell's
+ * by the heading rate times sin(lean) (0.9 rad in 7 s), saw the core far ahead, cut the push to
+ * 10 % and the ball stalled (theta_dot 0.39 rad/s at 14 s, 0.14 at 16 s, the heading 80 deg at
+ * 24 s, unwinding).  With the 3D gravity sensor two-way: it keeps rolling above 2 rad/s from 10 s
+ * on, the heading rising at least 12 deg every second, mirrored by turn-right. */
+static void test_turn_two_way_keeps_rolling(void **state)
+{
+    (void)state;
+    static const char *const two_way[] = {"coupling", "two-way", NULL};
+    for (int k = 0; k < 2; k++) {
+        double side = k == 0 ? 1.0 : -1.0, least = INFINITY, least_dh = INFINITY;
+        Sim sim;
+        start_model(&sim, "tubes", two_way);
+        forward(&sim);
+        run(&sim, 8.0);
+        tgait(&sim, k == 0 ? "turn-left" : "turn-right", NULL, NULL);
+        run(&sim, 2.0);
+        double h = side * out(&sim).heading;
+        for (int i = 0; i < 14; i++) {
+            run(&sim, 1.0);
+            SensorView v;
+            sim_sensor_view(&sim, &v);
+            least = fmin(least, fabs(v.rate));
+            double h1 = side * out(&sim).heading;
+            least_dh = fmin(least_dh, h1 - h);
+            h = h1;
+        }
+        print_message("two-way %s, 10-24 s: IMU rate at least %.3f rad/s, heading +%.1f deg/s at least, %.1f deg at 24 s\n",
+                      k == 0 ? "turn-left" : "turn-right", least, least_dh * DEG, side * h * DEG);
+        assert_true(least > 2.0);
+        assert_true(least_dh * DEG > 12.0);
+        assert_true(h * DEG > 300.0);
+        sim_free(&sim);
+    }
+}
+
 /* `turn-left radius R`: the closed form's offset for R at the IMU's rolling rate, corrected by the
  * measured curvature.  The path's radius (length / heading change) over 14-30 s, once the loop
  * has settled, within 3 % of R from 2 to 20 m; the tightest the axle end allows is reported. */
@@ -380,6 +419,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_heading_90_closed_vs_open), cmocka_unit_test(test_heading_other_targets),
         cmocka_unit_test(test_turn_left_right_mirror),    cmocka_unit_test(test_turn_radius_offset),
+        cmocka_unit_test(test_turn_two_way_keeps_rolling),
         cmocka_unit_test(test_slide),                     cmocka_unit_test(test_angular_claim),
         cmocka_unit_test(test_angular_push),
         cmocka_unit_test(test_angular_interrupted),
