@@ -288,6 +288,14 @@ if wait_for "$S" 'numbers' 10; then
         pass "edges: the key list's long title is cut at a word and says so"
     else fail "edges: the key list's long title is cut at a word and says so" "$(screen "$S" | head -3)"; fi
     tm send-keys -t "$S" Escape
+    # a completion listing longer than the message area: its first rows and how many more (at
+    # 80x24 'set <Tab><Tab>' showed only its last rows, from floor_k on)
+    typeline 'messages clear'
+    tm send-keys -t "$S" ':'; tm send-keys -t "$S" -l 'set '; tm send-keys -t "$S" Tab Tab
+    if wait_for "$S" '^ Ic  Is  Ms  R  arm_substep' 3 && wait_for "$S" '^ \.\.\. and [0-9]+ more: type a letter or two, then Tab' 1; then
+        pass "edges: set <Tab><Tab> at 80x24: the listing's first rows, and how many more"
+    else fail "edges: set <Tab><Tab> at 80x24: the listing's first rows, and how many more" "$(screen "$S")"; fi
+    tm send-keys -t "$S" C-u Escape
     # too small: both lines centred, and back at 80x24 the dashboard again
     tm resize-window -t "$S" -x 60 -y 20
     if wait_for "$S" '^    terminal too small: 60x20; the dashboard needs 80x24' 3 && wait_for "$S" '^               enlarge it, or press q to quit' 1; then

@@ -391,30 +391,45 @@ static char **cl_complete(const char *text, int start, int end)
     return m;
 }
 
+/* The listing in rows of the message area's width.  One longer than the area is cut to its first
+ * rows and says how many more there are (at 80x24 'set <Tab><Tab>' showed the last rows only,
+ * from floor_k on: R, Ms, dt... had scrolled away). */
 static void cl_display_matches(char **matches, int num, int max_len)
 {
     (void)max_len;
     if (!hooks.message)
         return;
-    char line[200]; /* a message line holds UI_MSG_LEN - 1 bytes */
-    size_t used = 0;
-    line[0] = '\0';
+    enum { MAX_ROWS = 64 };
+    char lines[MAX_ROWS][200]; /* a message line holds UI_MSG_LEN - 1 bytes */
+    int last[MAX_ROWS];        /* the last match each row holds */
     int width = COLS > 20 ? COLS - 2 : 78;
-    if (width >= (int)sizeof line)
-        width = (int)sizeof line - 1;
-    for (int i = 1; i <= num; i++) {
+    if (width >= (int)sizeof lines[0])
+        width = (int)sizeof lines[0] - 1;
+    int nrows = 0;
+    size_t used = 0;
+    for (int i = 1; i <= num && nrows <= MAX_ROWS; i++) {
         size_t n = strlen(matches[i]);
-        if (used && used + n + 2 > (size_t)width) {
-            hooks.message(hooks.user, line);
+        if (nrows == 0 || (used && used + n + 2 > (size_t)width)) {
+            if (nrows == MAX_ROWS)
+                break;
+            lines[nrows++][0] = '\0';
             used = 0;
-            line[0] = '\0';
         }
-        used += (size_t)snprintf(line + used, sizeof line - used, "%s%s", used ? "  " : "", matches[i]);
-        if (used >= sizeof line)
-            used = sizeof line - 1;
+        char *line = lines[nrows - 1];
+        used += (size_t)snprintf(line + used, sizeof lines[0] - used, "%s%s", used ? "  " : "", matches[i]);
+        if (used >= sizeof lines[0])
+            used = sizeof lines[0] - 1;
+        last[nrows - 1] = i;
     }
-    if (used)
-        hooks.message(hooks.user, line);
+    int rows = hooks.message_rows ? hooks.message_rows(hooks.user) : 0;
+    int show = rows >= 2 && nrows > rows ? rows - 1 : nrows;
+    for (int r = 0; r < show; r++)
+        hooks.message(hooks.user, lines[r]);
+    if (show < nrows) {
+        char more[120];
+        snprintf(more, sizeof more, "... and %d more: type a letter or two, then Tab", num - last[show - 1]);
+        hooks.message(hooks.user, more);
+    }
 }
 
 /* ---- history ---------------------------------------------------------------------------- */

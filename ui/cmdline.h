@@ -15,6 +15,8 @@ typedef struct CmdlineHooks {
     void (*message)(void *user, const char *line);
     /// The Ith macro name defined (for completion), or NULL past the last.
     const char *(*macro_name)(void *user, int i);
+    /// The rows the message area shows (a longer completion listing is cut there and says so).
+    int (*message_rows)(void *user);
     void *user;
 } CmdlineHooks;
 

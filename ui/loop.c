@@ -462,6 +462,12 @@ static void cmdline_message(void *user, const char *line)
     ui_message(user, OUT_INFO, line);
 }
 
+static int cmdline_message_rows(void *user)
+{
+    (void)user;
+    return dash_message_rows();
+}
+
 static const char *cmdline_macro_name(void *user, int i)
 {
     const Ui *ui = user;
@@ -525,7 +531,8 @@ int ui_run(const char *config, const char *const *sets, int nsets, double bench_
     }
     ui.utf8 = term_utf8();
     dash_init(&ui);
-    cmdline_init(&(CmdlineHooks){.message = cmdline_message, .macro_name = cmdline_macro_name, .user = &ui});
+    cmdline_init(&(CmdlineHooks){.message = cmdline_message, .macro_name = cmdline_macro_name,
+                                 .message_rows = cmdline_message_rows, .user = &ui});
     ui_message(&ui, OUT_INFO, "rollroller: drive with the gaits: W forward, S reverse, a/d turn, Backspace stops; "
                               "Up/Down a steady torque, Space none; ? lists the keys, : opens the command line, q quits");
     if (bench_s > 0.0)
