@@ -10,7 +10,7 @@
 
 #include "drive.h"
 #include "model.h"
-#include "models.h"
+#include "models.h" /* the registry: sim.c and its callers name models through it */
 #include "ode.h"
 #include "planar.h"
 #include "robot.h"
