@@ -28,8 +28,9 @@ typedef struct ModelOps ModelOps;
 struct WatchState;
 
 /// What a model may touch.  Its owner (sim.c for the driving model, shadow.c for the shadow) points
-/// the fields at its own state; a model reads the const ones and writes only q, the energy
-/// accumulators, warn, the 3D model when it owns it (MODEL_OWN_3D) and data.
+/// the fields at its own state; a model reads the const ones and writes only q, the adaptive
+/// integrator's step, the energy accumulators, warn, the watchdog's reference (watch_rebase, when it
+/// moves its state by hand), the 3D model when it owns it (MODEL_OWN_3D) and data.
 typedef struct ModelCtx {
     const ModelOps *model;      ///< the model whose data this is (NULL: none built)
     const Robot *robot;         ///< the robot the scene is built from
