@@ -345,14 +345,6 @@ void tm_log_row(TmLog *log, const TmSample *s)
     log->rows++;
 }
 
-int tm_log_flush(TmLog *log)
-{
-    if (!log->open)
-        return 0;
-    log_write_out(log);
-    return log->error ? -1 : 0;
-}
-
 int tm_log_close(TmLog *log)
 {
     if (!log->open)

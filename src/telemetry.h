@@ -186,8 +186,6 @@ void tm_log_row(TmLog *log, const TmSample *s);
 /// Flushes and closes; safe to call when not open.  Returns -1 if a write failed (log->error says
 /// why; it stays set until the next open).
 int tm_log_close(TmLog *log);
-/// Writes out what is buffered.  Returns -1 if a write failed, now or before.
-int tm_log_flush(TmLog *log);
 /// True when HEAD (the start of a file) begins with a line of telemetry column names: a CSV `log` wrote.
 bool tm_log_is_csv(const char *head, size_t n);
 
