@@ -162,6 +162,7 @@ typedef struct TgRun {
     double integ; /* rad s: the heading loop's integral; radius R: the offset's relative correction */
     double kappa; /* 1/m: radius R, the low-passed curvature */
     int moves;
+    unsigned hold_ports; /* angular: the forwarder tube's ports that hold the forwarder core (bit i: P(i+1)) */
     /* angular locomotion: the move that runs, and what the moves so far taught */
     double kpa_fixed;  /* the HT ports' pressure for every move, kPa; 0: the gait picks each move's */
     double mv_kpa;     /* this move's, kPa */
@@ -254,6 +255,45 @@ static void core_to(Sim *sim, TgRun *r, double y)
 }
 
 
+/* Angular locomotion holds the forwarder core where it hangs: the two ports of the forwarder tube on
+ * either side of it (the gravity sensor's down against the ports' body angles) inject, so the air
+ * pushes it back from each side.  Free in its tube, two-way, the core stayed hanging while the MM
+ * sweep rolled the shell under it (18.6 deg, 13 cm, for `gait angular 45`); held, the shell carries
+ * it as one-way. */
+static void fwd_hold(Sim *sim, TgRun *r, const SensorView *v)
+{
+    double down = sensors_down(v, sim->cfg.coupling == SIM_COUPLE_TWO_WAY), d[4];
+    for (int i = 0; i < 4; i++) /* P1 at 315 deg, P2 at 45 deg ... (docs/geometry.md section 2) */
+        d[i] = fabs(remainder(1.5 * M_PI + (i + 0.5) * 0.5 * M_PI - down, 2.0 * M_PI));
+    int a = 0;
+    for (int i = 1; i < 4; i++)
+        if (d[i] < d[a])
+            a = i;
+    int b = (a + 1) % 4, c = (a + 3) % 4, o = d[b] < d[c] ? b : c;
+    char err[160];
+    r->hold_ports = 1u << a | 1u << o;
+    for (int i = 0; i < 4; i++)
+        sim_set_port(sim, i, r->hold_ports >> i & 1u ? TN_PORT_I : TN_PORT_O, err, sizeof err);
+}
+
+/* Its ports off again. */
+static void fwd_release(Sim *sim, TgRun *r)
+{
+    char err[160];
+    for (int i = 0; i < 4; i++)
+        if (r->hold_ports >> i & 1u)
+            sim_set_port(sim, i, TN_PORT_O, err, sizeof err);
+    r->hold_ports = 0;
+}
+
+void gait_turn_release(GaitTurnRun *r, Sim *sim)
+{
+    if (r && r->hold_ports && sim_has_gates(sim))
+        fwd_release(sim, r);
+    if (r)
+        r->hold_ports = 0;
+}
+
 /* The cross-section a port's pressure acts on: the core's. */
 static double ang_port_area(const Robot *rb)
 {
@@ -323,6 +363,7 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
     }
     /* the forwarder: the forward gait for turn and heading (kept if it runs), nothing otherwise */
     bool fwd = d->kind == TG_TURN_L || d->kind == TG_TURN_R || d->kind == TG_HEADING;
+    gait_turn_release(r, sim); /* a new turning gait: angular's hold ends */
     SensorView sv;
     bool rolling = sim_sensor_view(sim, &sv) && fabs(sv.rate) > 1.0; /* (a reset leaves a stale gait) */
     if (fwd && !(forward_runs(fwd_run, sim) && rolling)) {
@@ -357,6 +398,8 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
     r->mv_half = 1; /* the first move sweeps the front half */
     r->done = false;
     r->last[0] = '\0';
+    if (d->kind == TG_ANGULAR)
+        fwd_hold(sim, r, &sv);
     if (d->kind == TG_ANGULAR) /* say the plan before the first move (issue 13: a move back with no word why) */
         ang_preview(r, r->target * 180.0 / M_PI, 0, push_kpa > 0.0 ? 0.5 * ang_expect(r, 0, push_kpa) : TG_ANG_TOL,
                     r->last, sizeof r->last);
@@ -368,6 +411,9 @@ void gait_turn_cancel(GaitTurnRun *r, Sim *sim)
 {
     gait_turn_end(r, sim, NULL);
 }
+
+/* (gait_turn_end leaves the forwarder's ports to whatever set them since: a planar gait that
+ * replaced this one; gaits_cancel and gaits_end release angular's hold with gait_turn_release) */
 
 void gait_turn_end(GaitTurnRun *r, Sim *sim, const char *why)
 {
@@ -619,6 +665,7 @@ static void angular_plan(Sim *sim, TgRun *r)
         snprintf(r->last, sizeof r->last, "gait angular: %d move%s, heading change %.2f deg (IMU) of %.2f asked%s",
                  r->moves, r->moves == 1 ? "" : "s", changed, target, r->done ? "" : "; gave up");
         r->def = NULL;
+        fwd_release(sim, r);
         return;
     }
     double size;
@@ -686,6 +733,7 @@ void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
         if (r->def && sim->t < r->t_last - 1e-12) {
             snprintf(r->last, sizeof r->last, "gait %s: stopped (reset)", r->def->name);
             r->def = NULL;
+            r->hold_ports = 0; /* the reset closed the ports */
         }
     } else {
         r->psi += 0.5 * (gyro + r->gyro_prev) * (sim->t - r->t_last);
@@ -697,6 +745,7 @@ void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim)
     if (!sim->cfg.turning || !tubes) {
         snprintf(r->last, sizeof r->last, "gait %s: stopped (needs model tubes and the 3D model)", r->def->name);
         r->def = NULL;
+        gait_turn_release(r, sim); /* (no ports to close on another model) */
         return;
     }
     double ts = sim->t - r->t_enter, a = sim->robot.ht_a;

@@ -38,6 +38,10 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd, Sim *sim, int argc, char **arg
 void gait_turn_cancel(GaitTurnRun *r, Sim *sim);
 /// The same, its last message "gait NAME: stopped: WHY" (WHY NULL: "gait NAME: ended").
 void gait_turn_end(GaitTurnRun *r, Sim *sim, const char *why);
+/// Angular locomotion's hold on the forwarder core (two ports injecting) ends: those ports off.
+/// For a stop that no other gait follows (gaits_cancel, gaits_end); a planar gait that replaces
+/// the turning gait sets the ports itself, and gait_turn_end leaves them to it.
+void gait_turn_release(GaitTurnRun *r, Sim *sim);
 /// One physics step of the turning gaits (before the forwarder's engine fwd).
 void gait_turn_tick(GaitTurnRun *r, const GaitRun *fwd, Sim *sim);
 

@@ -142,6 +142,7 @@ void gaits_cancel(Sim *sim)
 {
     Gaits *g = gaits_of(sim);
     if (g) {
+        gait_turn_release(g->turn, sim);
         gait_turn_cancel(g->turn, sim);
         gait_cancel(g->fwd);
     }
@@ -151,6 +152,7 @@ void gaits_end(Sim *sim, const char *why)
 {
     Gaits *g = gaits_of(sim);
     if (g) {
+        gait_turn_release(g->turn, sim);
         gait_turn_end(g->turn, sim, why);
         gait_end(g->fwd, why);
     }
