@@ -366,15 +366,15 @@ int gait_turn_start(GaitTurnRun *r, GaitRun *fwd_run, Sim *sim, int argc, char *
     gait_turn_release(r, sim); /* a new turning gait: angular's hold ends */
     SensorView sv;
     bool rolling = sim_sensor_view(sim, &sv) && fabs(sv.rate) > 1.0; /* (a reset leaves a stale gait) */
+    if (!sim_has_gates(sim)) { /* said for this gait (turn-left said 'gait forward: ...') */
+        snprintf(err, errsz, "gait %s: needs `model tubes`", d->name);
+        return -1;
+    }
     if (fwd && !(forward_runs(fwd_run, sim) && rolling)) {
         GaitOptions opt = {0};
         if (gait_start(fwd_run, sim, "forward", &opt, err, errsz) != 0)
             return -1;
     } else if (!fwd) {
-        if (!sim_has_gates(sim)) {
-            snprintf(err, errsz, "gait %s: needs `model tubes`", d->name);
-            return -1;
-        }
         gait_cancel(fwd_run);
     }
     /* a reset since the last tick zeroes the IMU heading now (the tick would take the new gait for
