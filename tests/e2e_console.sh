@@ -210,6 +210,16 @@ start "$S" 80 24
 if wait_for "$S" 'numbers' 10; then
     typeline 'model tubes'
     wait_for "$S" 'tubes/' 3
+    # at rest no number reads as a signed zero (it read 'theta_dot -0.0000 rad/s', 'v -0.0000 m/s')
+    signed=""
+    for i in $(seq 1 40); do
+        scr=$(screen "$S")
+        if printf '%s\n' "$scr" | grep -qE -- '-0\.0000 |[XY] -0\.00 |hdg -0\.0'; then signed=$scr; break; fi
+        sleep 0.1
+    done
+    if [ -z "$signed" ]; then
+        pass "edges: the ball at rest (4 s of screens): no number reads -0.0000"
+    else fail "edges: the ball at rest: no number reads -0.0000" "$signed"; fi
     # a model without gates switched to while a gait runs, paused: the gait stops at once and
     # says so (before: the gait panel and the drive line kept it, gates '?', until the clock ran)
     tm send-keys -t "$S" W

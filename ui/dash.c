@@ -487,11 +487,18 @@ static bool num_skip(int c)
     return cache[c] > 0;
 }
 
+/* V as it prints with DECIMALS places, a value that prints as zero without its sign: at rest the
+ * panel read 'gamma -0.0000 deg', 'power -0.0000 W', the floor 'hdg -0.0' */
+static double unsigned_zero(double v, int decimals)
+{
+    return fabs(v) < 0.5 * pow(10.0, -decimals) ? 0.0 : v;
+}
+
 static void num_line(int y, int x, int w, const char *label, double v, const char *unit)
 {
     char buf[96];
     if (fabs(v) < 1e5)
-        snprintf(buf, sizeof buf, "%-10s%+10.4f %s", label, v, unit);
+        snprintf(buf, sizeof buf, "%-10s%+10.4f %s", label, unsigned_zero(v, 4), unit);
     else
         snprintf(buf, sizeof buf, "%-10s%+10.3e %s", label, v, unit);
     put_clip(y, x, w, buf);
@@ -521,9 +528,9 @@ static void num_angle(int y, int x, int w, const char *label, double rad)
     } else {
         double turns, wrapped = deg_wrap(deg, &turns);
         if (turns == 0.0)
-            snprintf(buf, sizeof buf, "%-10s%+10.4f deg", label, wrapped + 0.0);
+            snprintf(buf, sizeof buf, "%-10s%+10.4f deg", label, unsigned_zero(wrapped, 4));
         else
-            snprintf(buf, sizeof buf, "%-8s%+8.2f deg %+.0f rev", label, wrapped + 0.0, turns);
+            snprintf(buf, sizeof buf, "%-8s%+8.2f deg %+.0f rev", label, unsigned_zero(wrapped, 2), turns);
     }
     put_clip(y, x, w, buf);
 }
@@ -819,12 +826,12 @@ static void draw_floor(Ui *ui, const TmSample *now, Rect r)
     char buf[256], xy[64], hdg[64];
     double Xs = planar ? now->v[TM_X] : now->v[cX], Ys = planar ? 0.0 : now->v[cY];
     if (fabs(Xs) < 1e6 && fabs(Ys) < 1e6)
-        snprintf(xy, sizeof xy, "X %+.2f Y %+.2f", Xs, Ys);
+        snprintf(xy, sizeof xy, "X %+.2f Y %+.2f", unsigned_zero(Xs, 2), unsigned_zero(Ys, 2));
     else /* also nan, inf */
         snprintf(xy, sizeof xy, "X %+.3g Y %+.3g", Xs, Ys);
     /* the heading as every wound-up angle on screen: wrapped, its turns beside it (it read
      * 'hdg +189.' at 80x24, unwrapped and cut) */
-    double turns, hdeg = deg_wrap(hd * RAD2DEG, &turns);
+    double turns, hdeg = unsigned_zero(deg_wrap(hd * RAD2DEG, &turns), 1);
     if (turns != 0.0)
         snprintf(hdg, sizeof hdg, "%+.1f deg %+.0f rev", hdeg, turns);
     else
