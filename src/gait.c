@@ -26,6 +26,10 @@ enum { KP = -1, PO = 0, PS = 1, PI = 2, PT = 3 }; /* ports: KP keeps */
 /* rad: the lead the push cap holds the core at (push_cap); 1.1 - 1.57 all hold, 1.45 loses nothing
  * at 6 and 8 kPa */
 #define GAIT_LEAD_CAP 1.45
+/* gait jump's landing: the IMU reads the floor's support for this long (s) with the dead reckoning
+ * below GAIT_LAND_NEAR (m) */
+#define GAIT_LAND_S 0.03
+#define GAIT_LAND_NEAR 5e-4
 
 const char gait_mode_letters[] = "abcde";
 
@@ -520,10 +524,21 @@ static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
             return true;
         }
         return false;
-    case GX_LANDED:
-        if (r->hz <= 0.0) {
+    case GX_LANDED: {
+        /* back on the floor: the dead reckoning at 0, or (it may end a little above it: two-way
+         * the shell came to rest 0.14 mm higher than it left) near it with the IMU reading the
+         * floor's support, the vertical specific force above -g / 2 (in flight about -g), for
+         * GAIT_LAND_S */
+        double az = -(v->acc[0] * v->grav[0] + v->acc[1] * v->grav[1]) - sim->robot.g;
+        bool support = r->hz < GAIT_LAND_NEAR && az > -0.5 * sim->robot.g;
+        if (!support)
+            r->t_cond = -1.0;
+        else if (r->t_cond < 0.0)
+            r->t_cond = sim->t;
+        bool down = r->hz <= 0.0 || (support && sim->t - r->t_cond >= GAIT_LAND_S - 1e-9);
+        if (down) {
             if (r->t_air >= 0.0) {
-                double tf = sim->t - r->t_air;
+                double tf = (r->hz <= 0.0 ? sim->t : r->t_cond) - r->t_air;
                 r->jump_t = tf;
                 r->jump_h = r->hz_max;
                 snprintf(r->last, sizeof r->last,
@@ -532,6 +547,7 @@ static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
             return true;
         }
         return false;
+    }
     }
     return false;
 }

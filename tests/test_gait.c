@@ -283,6 +283,39 @@ static void test_bad_gait_commands_change_nothing(void **state)
     sim_free(&sim);
 }
 
+/* The jump two-way (docs/gaits.md "Two-way against one-way"): the shell rises 4.90 mm above where it
+ * rested at 3 s (two-way it rests 0.31 mm above R just before the throw and 0.45 mm after), the
+ * IMU's dead reckoning follows it (4.59 mm at the top) but ended at +0.11 mm, never read the
+ * landing, the landing state timed out after 2 s and the gait said "done" with no height.  Now the
+ * IMU's reading of the floor's support ends it: the height is reported within 25 % of the true
+ * rise, and the flight time within 0.1 s of the one-way 0.060 s. */
+static void test_jump_two_way_lands(void **state)
+{
+    (void)state;
+    Sim sim;
+    char err[256];
+    start_model(&sim, "tubes", (const char *const[]){"coupling", "two-way", "p_supply", "10000", "p_suction", "10000", NULL});
+    gait(&sim, "jump");
+    double hmax = 0.0, y0 = NAN;
+    for (int i = 0; i < 12000; i++) {
+        if (sim_step(&sim, err, sizeof err) != SIM_OK)
+            fail_msg("step: %s", err);
+        TmSample smp = sample(&sim);
+        if (i == 3000) /* at rest before the throw (4.01 s) */
+            y0 = smp.v[TM_Y];
+        hmax = fmax(hmax, smp.v[TM_Y] - y0);
+    }
+    GaitStatus st;
+    gaits_status(&sim, &st);
+    print_message("two-way jump at 10 kPa: the shell rose %.2f mm; the IMU says %.2f mm, %.3f s off the floor (%s)\n",
+                  1e3 * hmax, 1e3 * st.jump_h, st.jump_t, st.last);
+    assert_true(hmax > 4e-3);
+    assert_true(fabs(st.jump_h - hmax) < 0.25 * hmax);
+    assert_true(st.jump_t > 0.0 && st.jump_t < 0.16);
+    assert_null(st.def);
+    sim_free(&sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -293,6 +326,7 @@ int main(void)
         cmocka_unit_test(test_held_rate_grid),
         cmocka_unit_test(test_more_push_never_slower),
         cmocka_unit_test(test_jump_lifts_the_shell),
+        cmocka_unit_test(test_jump_two_way_lands),
         cmocka_unit_test(test_every_gait_survives_interruption_at_every_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
