@@ -639,6 +639,9 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
         rc = get_check(argv[1], err, errsz);
     else if (strcmp(c->name, "model") == 0 && argc == 2)
         rc = model_check(argv[1], err, errsz);
+    else if (strcmp(c->name, "gait") == 0 && argc >= 2 && strcmp(argv[1], "trace") != 0 &&
+             strcmp(argv[1], "explain") != 0)
+        rc = gaits_check_name(argv[1], err, errsz);
     else if (strcmp(c->name, "preset") == 0) {
         Robot robot;
         rc = robot_preset(argv[1], &robot, err, errsz);

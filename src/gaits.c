@@ -92,13 +92,18 @@ static int unknown(const char *name, char *err, size_t errsz)
     return -1;
 }
 
+int gaits_check_name(const char *name, char *err, size_t errsz)
+{
+    return gait_turn_is(name) || gait_find(name) ? 0 : unknown(name, err, errsz);
+}
+
 int gaits_run(Sim *sim, int argc, char **argv, char *err, size_t errsz)
 {
     if (argc < 1)
         return unknown("", err, errsz);
     bool turning = gait_turn_is(argv[0]);
-    if (!turning && !gait_find(argv[0]))
-        return unknown(argv[0], err, errsz);
+    if (gaits_check_name(argv[0], err, errsz) != 0)
+        return -1;
     if (strcmp(argv[0], "stop") == 0 && argc != 1) {
         snprintf(err, errsz, "usage: gait stop");
         return -1;

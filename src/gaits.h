@@ -20,6 +20,8 @@
 /// a gait of either engine, or `stop`.  Starting a planar gait or stop ends a turning gait.
 /// Returns 0, or -1 with a message and nothing changed.
 int gaits_run(Sim *sim, int argc, char **argv, char *err, size_t errsz);
+/// 0 if NAME is a gait of either engine (or stop), else -1 with gaits_run's message (the pre-run check).
+int gaits_check_name(const char *name, char *err, size_t errsz);
 /// gaits_run for a planar gait with its options as a struct (tests).
 int gaits_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
 /// Ends any gait of either engine at once (gates, ports and the turner core stay as they are).

@@ -707,6 +707,7 @@ static void test_values_checked_before_run(void **state)
         {"torque step 0 0 1 x", "m.rr:3: torque step H1: 'x' is not a finite number"},
         {"model tube", "m.rr:3: unknown model 'tube' (models: analytic, arm, tubes) (did you mean: tubes?)"},
         {"preset adam", "m.rr:3: unknown preset 'adam'"},
+        {"gait foward", "m.rr:3: gait: unknown gait 'foward' (gaits: forward reverse"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char text[256];
