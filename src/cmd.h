@@ -165,7 +165,6 @@ CmdStatus cmd_step_gait(CmdCtx *ctx, int argc, char **argv);
 /// ctx->follow.  The dashboard's `pause` hands `when` here too.
 CmdStatus cmd_pause_when(CmdCtx *ctx, int argc, char **argv);
 
-/// Loads an INI config file into the simulation, all or nothing.  Errors are "FILE:LINE: ...".
 /// `step [N]`'s count: 1 by default, else a whole number from 1 to 1e6 (headless and dashboard
 /// alike).  Returns 0, or -1 with the message in ctx->err.
 int cmd_step_count(CmdCtx *ctx, int argc, char **argv, long *n);

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "messages.h"
+#include "snapshot.h"
 
 /* ---- recording ------------------------------------------------------------------------- */
 
@@ -42,42 +43,6 @@ void rec_write(Ui *ui, const char *line)
     }
 }
 
-/* The robot, the settings and the model as macro lines that set them from `reset all`. */
-static void write_setup(const Sim *sim, FILE *fp)
-{
-    Robot def = robot_default();
-    /* shrink the tube before the shell, grow the shell before the tube: every step stays valid */
-    bool shrink = sim->robot.R < def.R;
-    static const char *const order_grow[] = {"R", "Ms", "mc", "r", "rc", "Is", "Ic", "mt", "zeta", "g", NULL};
-    static const char *const order_shrink[] = {"r", "rc", "R", "Ms", "mc", "Is", "Ic", "mt", "zeta", "g", NULL};
-    const char *const *order = shrink ? order_shrink : order_grow;
-    for (int i = 0; order[i]; i++) {
-        const RobotParam *p = robot_param_find(order[i]);
-        if (!p)
-            continue;
-        double v = robot_get(&sim->robot, p), d = robot_get(&def, p);
-        bool explicit_set = p->set_flag && *(const bool *)((const char *)&sim->robot + (p->set_flag - 1));
-        if (p->set_flag ? explicit_set : v != d)
-            fprintf(fp, "set %s %.17g\n", p->name, v);
-    }
-    /* the other robot parameters */
-    for (const RobotParam *p = robot_params; p->name; p++) {
-        bool listed = false;
-        for (int i = 0; order[i]; i++)
-            listed |= strcmp(order[i], p->name) == 0;
-        if (!listed && robot_get(&sim->robot, p) != robot_get(&def, p))
-            fprintf(fp, "set %s %.17g\n", p->name, robot_get(&sim->robot, p));
-    }
-    /* every setting, as `set` reads it back */
-    for (const SimSetting *s = sim_settings; s->name; s++) {
-        char now_v[64];
-        sim_setting_format(&sim->cfg, s, now_v, sizeof now_v);
-        fprintf(fp, "set %s %s\n", s->name, now_v);
-    }
-    if (strcmp(sim->model->name, SIM_DEFAULT_MODEL) != 0)
-        fprintf(fp, "model %s\n", sim->model->name);
-}
-
 /* ---- the journal: what a recording replays first --------------------------------- */
 
 void journal_start(Ui *ui)
@@ -91,7 +56,7 @@ void journal_start(Ui *ui)
     if (!ui->jfp)
         return;
     fprintf(ui->jfp, "reset all\n");
-    write_setup(&ui->sim, ui->jfp);
+    snapshot_setup(&ui->sim, ui->jfp);
     ui->jlast = ui->sim.steps;
 }
 
@@ -134,7 +99,7 @@ void journal_command(void *user, const char *name, long steps, double dt, int ar
     if (steps > ui->jlast)
         fprintf(ui->jfp, "run %.17g\n", (double)(steps - ui->jlast) * dt);
     if (strcmp(name, "config") == 0 || strcmp(name, "preset") == 0) {
-        write_setup(&ui->sim, ui->jfp); /* what it did: the file may change */
+        snapshot_setup(&ui->sim, ui->jfp); /* what it did: the file may change */
     } else {
         for (int i = 0; i < argc; i++) {
             if (i)
@@ -170,19 +135,10 @@ static void rec_header(Ui *ui)
     } else {
         fprintf(fp, "# the state the recording started from (a snapshot: the session was too long to replay):\n");
         fprintf(fp, "reset all\n");
-        write_setup(sim, fp);
-        static const char *const st[] = {"theta", "theta_dot", "gamma", "gamma_dot"};
-        for (int i = 0; i < PL_N; i++)
-            if (sim->q[i] != 0.0)
-                fprintf(fp, "state %s %.17g\n", st[i], sim->q[i]);
-        const Drive *d = &sim->drive;
-        if (d->kind == DRIVE_CONST && d->value != 0.0)
-            fprintf(fp, "torque %.17g\n", d->value);
-        else if (d->kind == DRIVE_PULSE && sim->t < d->t_off)
-            fprintf(fp, "torque %.17g for %.17g\n", d->value, d->t_off - sim->t);
-        else if (d->kind == DRIVE_STEPS)
-            fprintf(fp, "# (a torque step sum was running: not reproduced)\n");
-        fprintf(fp, "# (the 3D model's floor position and heading start again from here)\n");
+        snapshot_setup(sim, fp);
+        snapshot_state(sim, fp);
+        fprintf(fp, "# (the 3D model's floor position and heading start again from here; the gates, ports and a\n"
+                    "# running gait are not in a snapshot)\n");
     }
     fprintf(fp, "# what was typed and keyed, each after the time that passed before it:\n");
 }
