@@ -509,8 +509,12 @@ static void turning_reset(Sim *sim)
         turn_place_turner(&sim->turn, &sim->robot, sim->turn_in.path, sim->turn_in.hold_s, true, turning_fwd_mode(sim));
 }
 
-#define COUPLING_APART_ABS 0.02 /* rad/s ... */
-#define COUPLING_APART_REL 0.01 /* ... plus this share of the rolling rate */
+/* How far apart the two models' rolling rates may be at 3D rolling rate omega: 0.02 rad/s plus 1 %
+ * (the catch-up's largest step, and the warning's threshold). */
+static double coupling_apart_limit(double omega)
+{
+    return 0.02 + 0.01 * fabs(omega);
+}
 /* The share of the miss the catch-up takes in a step: the planar mass matrix it goes through is the
  * model's while its core moves free on the wall; a core held against a closed gate answers with
  * more inertia, and a whole catch-up then overshoots and rings (+-0.035 rad/s after the gate impact
@@ -537,7 +541,7 @@ static bool turning_couple(Sim *sim, ModelInput *in, double dt)
         char why[8];
         bool gap = sim->model->coupling_gap && sim->model->coupling_gap(&sim->mc, why, sizeof why);
         double miss = o.omega_roll - sim->q[PL_THETA_DOT];
-        double most = COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll);
+        double most = coupling_apart_limit(o.omega_roll);
         double sync = gap ? 0.0 : COUPLING_SYNC_GAIN * fmin(fmax(miss, -most), most) / dt;
         coupling_forces(&sim->turn, &sim->robot, &sim->turn_in, sim->q, tau, 0.5 * dt, sync, &in->q_theta, &in->q_gamma);
     }
@@ -566,7 +570,7 @@ static void turning_check_apart(Sim *sim)
     TurnOutputs o;
     turn_outputs(&sim->turn, &sim->robot, &o);
     double w = sim->q[PL_THETA_DOT];
-    if (fabs(w - o.omega_roll) <= COUPLING_APART_ABS + COUPLING_APART_REL * fabs(o.omega_roll)) {
+    if (fabs(w - o.omega_roll) <= coupling_apart_limit(o.omega_roll)) {
         sim->coupling_apart = 0;
         return;
     }
