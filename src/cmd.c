@@ -808,16 +808,25 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
     Sim *sim = ctx->sim;
     char buf[64];
     if (argc == 1) {
-        cmd_printf(ctx, OUT_INFO, "robot parameters:");
+        /* the ranges in a column of their own, so every help text starts in one column (they
+         * followed ranges of any width: '[0.05, 5]  shell radius', '[0.01, 1000]  shell mass') */
+        char values[128];
+        int nw = 9; /* the longest name (liner_damping) */
         for (const RobotParam *p = robot_params; p->name; p++)
-            cmd_printf(ctx, OUT_INFO, "  %-9s = %-10.6g %-10s [%g, %g]  %s", p->name, robot_get(&sim->robot, p),
-                       p->unit, p->min, p->max, p->help);
+            nw = (int)strlen(p->name) > nw ? (int)strlen(p->name) : nw;
+        for (const SimSetting *s = sim_settings; s->name; s++)
+            nw = (int)strlen(s->name) > nw ? (int)strlen(s->name) : nw;
+        cmd_printf(ctx, OUT_INFO, "robot parameters:");
+        for (const RobotParam *p = robot_params; p->name; p++) {
+            snprintf(values, sizeof values, "[%g, %g]", p->min, p->max);
+            cmd_printf(ctx, OUT_INFO, "  %-*s = %-10.6g %-10s %-15s %s", nw, p->name, robot_get(&sim->robot, p),
+                       p->unit, values, p->help);
+        }
         cmd_printf(ctx, OUT_INFO, "settings:");
         for (const SimSetting *s = sim_settings; s->name; s++) {
-            char values[128];
             sim_setting_format(&sim->cfg, s, buf, sizeof buf);
             setting_values(s, values, sizeof values);
-            cmd_printf(ctx, OUT_INFO, "  %-9s = %-10s %s  %s", s->name, buf, values, s->help);
+            cmd_printf(ctx, OUT_INFO, "  %-*s = %-10s %-26s %s", nw, s->name, buf, values, s->help);
         }
         return CMD_OK;
     }

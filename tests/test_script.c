@@ -152,8 +152,13 @@ static void test_lists_from_tables(void **state)
             assert_non_null(strstr(strstr(h->out, line), s->choices[i]));
     }
     assert_int_equal(run(h, "set\n"), 0);
+    int nw = 0; /* names in a column as wide as the longest */
+    for (const RobotParam *p = robot_params; p->name; p++)
+        nw = (int)strlen(p->name) > nw ? (int)strlen(p->name) : nw;
+    for (const SimSetting *s = sim_settings; s->name; s++)
+        nw = (int)strlen(s->name) > nw ? (int)strlen(s->name) : nw;
     for (const SimSetting *s = sim_settings; s->name; s++) {
-        snprintf(line, sizeof line, "\n  %-9s = ", s->name);
+        snprintf(line, sizeof line, "\n  %-*s = ", nw, s->name);
         if (!strstr(h->out, line))
             fail_msg("set lacks setting %s", s->name);
     }
@@ -358,7 +363,7 @@ static void test_echo_get_set_help(void **state)
     for (const Command *c = cmd_table; c->name; c++)
         assert_non_null(strstr(h->out, c->name));
     assert_int_equal(run(h, "set\n"), 0);
-    assert_non_null(strstr(h->out, "zeta      = 0.25"));
+    assert_non_null(strstr(h->out, "zeta          = 0.25"));
     assert_non_null(strstr(h->out, "[0, 100]"));
     /* prefixes resolve when unambiguous */
     assert_int_equal(run(h, "ech ok\n"), 0);
@@ -735,6 +740,30 @@ static void test_values_checked_before_run(void **state)
     harness_free(h);
 }
 
+/* `set` lists every parameter and setting with its help text in one column (it followed ranges
+ * of any width and names longer than the column: '[0.05, 5]  shell radius', 'liner_damping = 0.3') */
+static void test_set_list_aligned(void **state)
+{
+    (void)state;
+    Harness *h = harness_new();
+    assert_int_equal(run(h, "set\n"), 0);
+    static const char *const helps[] = {"shell radius", "shell mass", "shell inertia", "tube model: damping ratio",
+                                        "physics step", "dopri5: relative tolerance", "model arm: the largest", NULL};
+    long col = -1;
+    for (int i = 0; helps[i]; i++) {
+        const char *at = strstr(h->out, helps[i]);
+        assert_non_null(at);
+        const char *bol = at;
+        while (bol > h->out && bol[-1] != '\n')
+            bol--;
+        if (col < 0)
+            col = at - bol;
+        if (at - bol != col)
+            fail_msg("'%s' starts in column %ld, 'shell radius' in %ld", helps[i], (long)(at - bol), col);
+    }
+    harness_free(h);
+}
+
 /* A NUL byte is refused with its line and column (before: the text after it was never seen);
  * a UTF-8 byte-order mark is skipped. */
 static void test_nul_and_bom(void **state)
@@ -1004,6 +1033,7 @@ int main(void)
         cmocka_unit_test(test_echo_checked_before_run),
         cmocka_unit_test(test_numbers_checked_before_run),
         cmocka_unit_test(test_values_checked_before_run),
+        cmocka_unit_test(test_set_list_aligned),
         cmocka_unit_test(test_nul_and_bom),
         cmocka_unit_test(test_file_size_limit),
         cmocka_unit_test(test_play_loop_memory),
