@@ -124,7 +124,9 @@ static const char angular_algo[] =
     "harder push, less wobble, a smaller turn): each move's push comes from the turn still to go,\n"
     "through a table of move size against push that the gait corrects after every move from what\n"
     "the IMU measured.  Less than one move's worth left: a move back, then a larger one forward.\n"
-    "Done within 0.8 degree of the asked change (by the integrated gyro).  `push KPA` fixes the\n"
+    "Done within 0.8 degree of the asked change (by the integrated gyro).  Throughout, the two\n"
+    "forwarder-tube ports beside the forwarder core inject and hold it, so the shell cannot roll\n"
+    "under it (two-way coupling; off again at the end).  `push KPA` fixes the\n"
     "pressure (30-250 kPa: moves of 60-37 degrees) and repeats moves while over half of one is left.";
 static const char slide_algo[] =
     "Thesis ch. 2.2.4, slide locomotion (Fig 2.7): Step 1 initialize; Step 2 the turner core\n"
