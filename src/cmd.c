@@ -840,9 +840,22 @@ static CmdStatus do_set(CmdCtx *ctx, int argc, char **argv)
         return CMD_BAD_INPUT;
     int n = (argc - 1) / 2, bad = 0;
     char why[sizeof ctx->err];
+    GaitTurnStatus ts;
+    gaits_turn_status(sim, &ts);
+    const char *turning = ts.name;
     if (sim_set_many(sim, n, (const char *const *)argv + 1, &bad, why, sizeof why) != 0) {
         set_pair_error(ctx->err, sizeof ctx->err, bad, n, argv, why);
         return CMD_BAD_INPUT;
+    }
+    if (turning && !sim->cfg.turning) { /* at once and said, as a model switch does (it waited for a step) */
+        gaits_end_turning(sim, "the 3D turning model is off (set turning on)");
+        GaitStatus gs;
+        gaits_status(sim, &gs);
+        if (gs.def)
+            cmd_printf(ctx, OUT_INFO, "set turning off: gait %s stopped (it needs the 3D turning model); gait %s goes on",
+                       turning, gs.def->name);
+        else
+            cmd_printf(ctx, OUT_INFO, "set turning off: gait %s stopped (it needs the 3D turning model)", turning);
     }
     if (sim->robot_pending) { /* kept: its partner may come next (issue 11.6) */
         char names[256];

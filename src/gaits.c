@@ -163,6 +163,15 @@ void gaits_end(Sim *sim, const char *why)
     }
 }
 
+void gaits_end_turning(Sim *sim, const char *why)
+{
+    Gaits *g = gaits_of(sim);
+    if (g) {
+        gait_turn_release(g->turn, sim);
+        gait_turn_end(g->turn, sim, why);
+    }
+}
+
 void gaits_describe(const Sim *sim, char *buf, size_t bufsz)
 {
     const Gaits *g = gaits_of(sim);

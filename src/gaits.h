@@ -22,6 +22,8 @@
 int gaits_run(Sim *sim, int argc, char **argv, char *err, size_t errsz);
 /// 0 if NAME is a gait of either engine (or stop), else -1 with gaits_run's message (the pre-run check).
 int gaits_check_name(const char *name, char *err, size_t errsz);
+/// Ends the turning gait alone (a planar gait it drove goes on), saying "gait NAME: stopped: WHY".
+void gaits_end_turning(Sim *sim, const char *why);
 /// gaits_run for a planar gait with its options as a struct (tests).
 int gaits_start(Sim *sim, const char *name, const GaitOptions *opt, char *err, size_t errsz);
 /// Ends any gait of either engine at once (gates, ports and the turner core stay as they are).
