@@ -651,6 +651,17 @@ static void test_echo_checked_before_run(void **state)
     harness_free(h);
 }
 
+/* LINE, third in a macro after an echo and a run, is refused before anything runs: exit 2 with
+ * MSG (which names m.rr:3), nothing printed, no time passed. */
+static void refused_before_run(Harness *h, const char *line, const char *msg)
+{
+    char text[256];
+    snprintf(text, sizeof text, "echo first\nrun 0.01\n%s\n", line);
+    ASSERT_ERR(h, text, 2, msg);
+    assert_null(strstr(h->out, "first"));
+    assert_true(h->sim.t == 0.0);
+}
+
 /* The numbers whose place the syntax fixes (the seconds of run and wait, the timeouts of `wait
  * until` and `step gait`) and set's pairs are checked before anything runs, with FILE:LINE: a
  * `wait until ... timeout abc` after a run used to be found only when it ran. */
@@ -667,11 +678,7 @@ static void test_numbers_checked_before_run(void **state)
         {"set R 0.3 r", "m.rr:3: set: 'r' has no value"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        char text[256];
-        snprintf(text, sizeof text, "echo first\nrun 0.01\n%s\n", bad[i].line);
-        ASSERT_ERR(h, text, 2, bad[i].msg);
-        assert_null(strstr(h->out, "first"));
-        assert_true(h->sim.t == 0.0);
+        refused_before_run(h, bad[i].line, bad[i].msg);
     }
     /* well-formed ones run; their bounds are the front end's, checked when they run */
     assert_int_equal(run(h, "wait until t > 0.005 timeout 0.1\nexpect t > 0.004\nrun 0\nwait 0.01\n"), 0);
@@ -715,11 +722,7 @@ static void test_values_checked_before_run(void **state)
         {"gait foward", "m.rr:3: gait: unknown gait 'foward' (gaits: forward reverse"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        char text[256];
-        snprintf(text, sizeof text, "echo first\nrun 0.01\n%s\n", bad[i].line);
-        ASSERT_ERR(h, text, 2, bad[i].msg);
-        assert_null(strstr(h->out, "first"));
-        assert_true(h->sim.t == 0.0);
+        refused_before_run(h, bad[i].line, bad[i].msg);
         /* the line says the same when it runs (typed on the command line) */
         char line[128];
         snprintf(line, sizeof line, "%s", bad[i].line);
