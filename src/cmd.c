@@ -263,10 +263,6 @@ static int pool_list(const char **pool, int n, const char *const *names)
     return n;
 }
 
-/* What `state NAME VALUE` sets (sim_set_state's names; its bound on the value) */
-static const char *const state_names[] = {"theta", "theta_dot", "gamma", "gamma_dot", "phi", NULL};
-#define STATE_MAX 1e6
-
 /* The names command C takes at its arguments (ARGV: the words so far), for "did you mean". */
 static int word_pool(const Command *c, int argc, char **argv, const char **pool)
 {
@@ -322,7 +318,7 @@ static int word_pool(const Command *c, int argc, char **argv, const char **pool)
         n = pool_list(pool, n, gait_words);
     }
     if (strcmp(name, "state") == 0)
-        n = pool_list(pool, n, state_names);
+        n = pool_list(pool, n, sim_state_names);
     if (strcmp(name, "turner") == 0)
         n = pool_list(pool, n, turner_words);
     if (strcmp(name, "gate") == 0 || strcmp(name, "port") == 0)
@@ -578,22 +574,14 @@ static int set_check(int argc, char **argv, char *err, size_t errsz)
     return 0;
 }
 
-/* `state NAME VALUE`: a number within +-STATE_MAX, a state variable's name (the model's taking it is
+/* `state NAME VALUE`: a number, and what sim_set_state checks of it (the model's taking it is
  * checked when it runs) */
 static int state_check(char **argv, char *err, size_t errsz)
 {
     double v;
     if (parse_number("state", argv[2], &v, err, errsz) != 0)
         return -1;
-    if (fabs(v) > STATE_MAX) {
-        snprintf(err, errsz, "state %s: %g is not a finite value within +-1e6", argv[1], v);
-        return -1;
-    }
-    for (int i = 0; state_names[i]; i++)
-        if (strcmp(state_names[i], argv[1]) == 0)
-            return 0;
-    snprintf(err, errsz, "unknown state variable '%s' (theta, theta_dot, gamma, gamma_dot, phi)", argv[1]);
-    return -1;
+    return sim_state_check(argv[1], v, err, errsz);
 }
 
 static int get_check(const char *name, char *err, size_t errsz)
@@ -601,19 +589,6 @@ static int get_check(const char *name, char *err, size_t errsz)
     if (robot_param_find(name) || sim_setting_find(name) || telemetry_find(name) >= 0)
         return 0;
     snprintf(err, errsz, "get: '%s' is neither a parameter, a setting nor a telemetry column", name);
-    return -1;
-}
-
-/* a model's name, said as sim_set_model says it */
-static int model_check(const char *name, char *err, size_t errsz)
-{
-    if (sim_model_find(name))
-        return 0;
-    size_t len = (size_t)snprintf(err, errsz, "unknown model '%s' (models:", name);
-    for (int i = 0; sim_models[i] && len < errsz; i++)
-        len += (size_t)snprintf(err + len, errsz - len, "%s %s", i ? "," : "", sim_models[i]->name);
-    if (len < errsz)
-        snprintf(err + len, errsz - len, ")");
     return -1;
 }
 
@@ -638,7 +613,7 @@ int cmd_precheck(const Command *c, int argc, char **argv, char *err, size_t errs
     else if (strcmp(c->name, "get") == 0)
         rc = get_check(argv[1], err, errsz);
     else if (strcmp(c->name, "model") == 0 && argc == 2)
-        rc = model_check(argv[1], err, errsz);
+        rc = sim_model_lookup(argv[1], err, errsz) ? 0 : -1; /* as sim_set_model says it */
     else if (strcmp(c->name, "gait") == 0 && argc >= 2 && strcmp(argv[1], "trace") != 0 &&
              strcmp(argv[1], "explain") != 0)
         rc = gaits_check_name(argv[1], err, errsz);

@@ -457,12 +457,25 @@ int sim_set_model(Sim *sim, const char *name, char *err, size_t errsz)
     return sync_shadow(sim, err, errsz); /* beside the tube model it is fed the core's angle */
 }
 
-int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
+const char *const sim_state_names[] = {"theta", "theta_dot", "gamma", "gamma_dot", "phi", NULL};
+
+int sim_state_check(const char *name, double value, char *err, size_t errsz)
 {
     if (!isfinite(value) || fabs(value) > 1e6) {
         snprintf(err, errsz, "state %s: %g is not a finite value within +-1e6", name, value);
         return -1;
     }
+    for (int i = 0; sim_state_names[i]; i++)
+        if (strcmp(sim_state_names[i], name) == 0)
+            return 0;
+    snprintf(err, errsz, "unknown state variable '%s' (theta, theta_dot, gamma, gamma_dot, phi)", name);
+    return -1;
+}
+
+int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz)
+{
+    if (sim_state_check(name, value, err, errsz) != 0)
+        return -1;
     double q[PL_N];
     memcpy(q, sim->q, sizeof q);
     if (strcmp(name, "theta") == 0)
@@ -473,12 +486,8 @@ int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t er
         q[PL_GAMMA] = value;
     else if (strcmp(name, "gamma_dot") == 0)
         q[PL_GAMMA_DOT] = value;
-    else if (strcmp(name, "phi") == 0)
+    else /* phi, the one name sim_state_check leaves */
         q[PL_GAMMA] = value - q[PL_THETA];
-    else {
-        snprintf(err, errsz, "unknown state variable '%s' (theta, theta_dot, gamma, gamma_dot, phi)", name);
-        return -1;
-    }
     if (sim_robot_usable(sim, "state", err, errsz) != 0)
         return -1;
     double old[PL_N];

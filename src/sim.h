@@ -170,6 +170,11 @@ const SimSetting *sim_setting_find(const char *name);
 /// A setting's value as text, as `set` takes it back.
 void sim_setting_format(const SimConfig *cfg, const SimSetting *s, char *buf, size_t bufsz);
 
+/// The names `state` takes, ended by NULL.
+extern const char *const sim_state_names[];
+/// Whether `state NAME VALUE` names a state variable and VALUE is finite within +-1e6: 0, or -1 with
+/// the message sim_set_state gives (the pre-run check asks it before anything runs).
+int sim_state_check(const char *name, double value, char *err, size_t errsz);
 /// `state NAME VALUE`: theta, theta_dot, gamma, gamma_dot or phi, now.
 int sim_set_state(Sim *sim, const char *name, double value, char *err, size_t errsz);
 
