@@ -1,7 +1,5 @@
 #include "coupling.h"
 
-#include <math.h>
-
 #include "planar.h"
 
 /* q = M_p a_3D - f_p = M_p (a_3D - a_p): the 3D model's accelerations through the planar mass
@@ -14,9 +12,9 @@
 void coupling_forces(const TurnModel *m, const Robot *rb, const TurnInputs *in, const double *q, double tau,
                      double lead, double sync, double *q_theta, double *q_gamma)
 {
-    PlanarCoef c = planar_coef_core(rb, PLANAR_CONSISTENT, isnan(m->fwd_r) ? rb->r : m->fwd_r,
-                                    isnan(m->fwd_Ic) ? rb->Ic : m->fwd_Ic, m->fwd_spin,
-                                    isnan(m->fwd_zeta) ? rb->zeta : m->fwd_zeta);
+    double r, Ic, zeta;
+    turn_fwd_core(m, rb, &r, &Ic, &zeta);
+    PlanarCoef c = planar_coef_core(rb, PLANAR_CONSISTENT, r, Ic, m->fwd_spin, zeta);
     double tdd, gdd, x[PL_N];
     turn_coupled_accel(m, rb, in, q[PL_GAMMA], q[PL_GAMMA_DOT], tau, 0.0, &tdd, &gdd);
     x[PL_THETA] = q[PL_THETA] + lead * q[PL_THETA_DOT];

@@ -382,14 +382,19 @@ static void turn_deriv(double t, const double *x, double *dx, void *vctx)
     dx[TS_U_DOT] = c->turner_fixed ? 0.0 : f[NU_U];
 }
 
+void turn_fwd_core(const TurnModel *m, const Robot *rb, double *r, double *Ic, double *zeta)
+{
+    *r = isnan(m->fwd_r) ? rb->r : m->fwd_r;
+    *Ic = isnan(m->fwd_Ic) ? rb->Ic : m->fwd_Ic;
+    *zeta = isnan(m->fwd_zeta) ? rb->zeta : m->fwd_zeta;
+}
+
 static void ctx_make(TurnCtx *c, const TurnModel *m, const Robot *rb, const TurnInputs *in)
 {
     memset(c, 0, sizeof *c);
     c->rb = rb;
     c->in = in;
-    c->r = isnan(m->fwd_r) ? rb->r : m->fwd_r;
-    c->Ic = isnan(m->fwd_Ic) ? rb->Ic : m->fwd_Ic;
-    c->zeta = isnan(m->fwd_zeta) ? rb->zeta : m->fwd_zeta;
+    turn_fwd_core(m, rb, &c->r, &c->Ic, &c->zeta);
     c->spin = m->fwd_spin;
     c->fwd_known = in->fwd == TURN_FWD_PRESCRIBED;
     c->turner_fixed = m->held || !(rb->mt > 0.0);

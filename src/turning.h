@@ -139,6 +139,9 @@ void turn_coupled_accel(const TurnModel *m, const Robot *rb, const TurnInputs *i
 /// The forwarder core as the tube model has it, a ball rolling on the outer wall (fwd_r, fwd_Ic,
 /// fwd_spin above), or (ball false) the thesis's core turning with its arm.
 void turn_core_ball(TurnModel *m, const Robot *rb, bool ball);
+/// The forwarder core's circle radius, inertia and tube friction the model takes: its own fwd_r,
+/// fwd_Ic, fwd_zeta, or the robot's r, Ic, zeta where those are NAN.
+void turn_fwd_core(const TurnModel *m, const Robot *rb, double *r, double *Ic, double *zeta);
 
 /// What the dashboard and telemetry show.
 typedef struct TurnOutputs {
