@@ -532,7 +532,7 @@ static void set_pair_error(char *err, size_t errsz, int bad, int n, char **argv,
 }
 
 /* What `set` can be told before the run: each name a parameter or setting, given once, each value
- * a number in its fixed range or one of the setting's choices, as sim_set_many checks them.  The
+ * a number in its fixed range or one of the setting's choices (sim_set_pairs, as `set` runs it).  The
  * robot's consistency depends on what ran before: checked when the line runs. */
 static int set_check(int argc, char **argv, char *err, size_t errsz)
 {
@@ -543,33 +543,12 @@ static int set_check(int argc, char **argv, char *err, size_t errsz)
         return -1;
     }
     Robot robot = robot_default();
-    SimConfig cfg = {0};
-    int n = (argc - 1) / 2;
-    for (int i = 0; i < n; i++) {
-        const char *name = argv[1 + 2 * i], *value = argv[2 + 2 * i];
-        char why[600];
-        int bad = 0;
-        for (int j = 0; j < i; j++)
-            if (strcmp(argv[1 + 2 * j], name) == 0) {
-                snprintf(why, sizeof why, "%s is given twice", name);
-                bad = 1;
-            }
-        if (!bad && robot_param_find(name)) {
-            char *end;
-            double v = strtod(value, &end);
-            if (end == value || *end != '\0') {
-                snprintf(why, sizeof why, "%s: '%s' is not a number", name, value);
-                bad = 1;
-            } else {
-                bad = robot_set(&robot, name, v, why, sizeof why) != 0;
-            }
-        } else if (!bad) {
-            bad = sim_config_set(&cfg, name, value, why, sizeof why) != 0;
-        }
-        if (bad) {
-            set_pair_error(err, errsz, i, n, argv, why);
-            return -1;
-        }
+    SimConfig cfg = sim_config_default();
+    int n = (argc - 1) / 2, bad = 0;
+    char why[600];
+    if (sim_set_pairs(&robot, &cfg, n, (const char *const *)argv + 1, &bad, NULL, why, sizeof why) != 0) {
+        set_pair_error(err, errsz, bad, n, argv, why);
+        return -1;
     }
     return 0;
 }

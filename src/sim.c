@@ -272,12 +272,11 @@ int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t err
     return sim_set_many(sim, 1, pair, NULL, err, errsz);
 }
 
-int sim_set_many(Sim *sim, int n, const char *const *pairs, int *bad, char *err, size_t errsz)
+int sim_set_pairs(Robot *robot, SimConfig *cfg, int n, const char *const *pairs, int *bad, unsigned *what, char *err,
+                  size_t errsz)
 {
-    /* every pair into copies first: a bad one changes nothing */
-    Robot next = sim->robot;
-    SimConfig cfg = sim->cfg;
-    bool robot = false, settings = false;
+    if (what)
+        *what = 0;
     for (int i = 0; i < n; i++) {
         const char *name = pairs[2 * i], *value = pairs[2 * i + 1];
         if (bad)
@@ -293,15 +292,28 @@ int sim_set_many(Sim *sim, int n, const char *const *pairs, int *bad, char *err,
                 snprintf(err, errsz, "%s: '%s' is not a number", name, value);
                 return -1;
             }
-            if (robot_set(&next, name, v, err, errsz) != 0)
-                return -1; /* out of its range: refused, nothing changes */
-            robot = true;
-        } else if (sim_config_set(&cfg, name, value, err, errsz) != 0) {
+            if (robot_set(robot, name, v, err, errsz) != 0)
+                return -1; /* out of its range */
+            if (what)
+                *what |= SIM_SET_ROBOT;
+        } else if (sim_config_set(cfg, name, value, err, errsz) != 0) {
             return -1;
-        } else {
-            settings = true;
+        } else if (what) {
+            *what |= SIM_SET_SETTINGS;
         }
     }
+    return 0;
+}
+
+int sim_set_many(Sim *sim, int n, const char *const *pairs, int *bad, char *err, size_t errsz)
+{
+    /* every pair into copies first: a bad one changes nothing */
+    Robot next = sim->robot;
+    SimConfig cfg = sim->cfg;
+    unsigned what;
+    if (sim_set_pairs(&next, &cfg, n, pairs, bad, &what, err, errsz) != 0)
+        return -1;
+    bool robot = what & SIM_SET_ROBOT, settings = what & SIM_SET_SETTINGS;
     if (robot) {
         /* Consistency (the tube fits in the shell...) is checked once, on the whole group, and
          * where the robot is used, so that settings can come in any order: `set R 0.3` then

@@ -134,6 +134,15 @@ int sim_set(Sim *sim, const char *name, const char *value, char *err, size_t err
 /// BAD is not NULL), then the robot's consistency once for the whole group (an inconsistent
 /// robot is kept pending, as by sim_set).
 int sim_set_many(Sim *sim, int n, const char *const *pairs, int *bad, char *err, size_t errsz);
+/// What sim_set_pairs changed (its *what).
+#define SIM_SET_ROBOT 1u
+#define SIM_SET_SETTINGS 2u
+/// N "name", "value" pairs into *robot and *cfg, each checked as `set` checks it (a parameter or
+/// setting, given once, a number in its range or one of its choices; not the robot's consistency).
+/// Returns 0 with SIM_SET_* in *what (may be NULL), or -1 with the message and the bad pair's
+/// index in *bad (may be NULL); *robot and *cfg then hold the pairs before it.
+int sim_set_pairs(Robot *robot, SimConfig *cfg, int n, const char *const *pairs, int *bad, unsigned *what, char *err,
+                  size_t errsz);
 /// A setting into *cfg alone (for config files applied all at once).  Nothing changes on error.
 int sim_config_set(SimConfig *cfg, const char *name, const char *value, char *err, size_t errsz);
 void sim_apply_config(Sim *sim, const SimConfig *cfg);
