@@ -99,12 +99,7 @@ void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const 
     v->ht_path = (TurnPath)o.ht_path;
     v->ht_s = o.ht_s;
     v->ht_stopped = turn->caught;
-    /* gravity (0, 0, -1) in the shell frame: Q^T (0, 0, -1), minus Q's third row */
-    const double *q = &turn->x[TS_QW];
-    double w = q[0], x = q[1], y = q[2], z = q[3];
-    v->grav3[0] = -2.0 * (x * z - w * y);
-    v->grav3[1] = -2.0 * (y * z + w * x);
-    v->grav3[2] = -(1.0 - 2.0 * (x * x + y * y));
+    turn_gravity_body(turn, v->grav3);
 }
 
 double sensors_down(const SensorView *v, bool two_way)

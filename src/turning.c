@@ -1084,6 +1084,13 @@ double turn_power(const TurnModel *m, const Robot *rb, const TurnInputs *in)
     return P;
 }
 
+void turn_gravity_body(const TurnModel *m, double g[3])
+{
+    double Q[9];
+    quat_matrix(m->x + TS_QW, Q);
+    g[0] = -Q[6], g[1] = -Q[7], g[2] = -Q[8];
+}
+
 void turn_outputs(const TurnModel *m, const Robot *rb, TurnOutputs *out)
 {
     double Q[9];

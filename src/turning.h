@@ -157,6 +157,9 @@ typedef struct TurnOutputs {
 } TurnOutputs;
 
 void turn_outputs(const TurnModel *m, const Robot *rb, TurnOutputs *out);
+/// Gravity's direction in the shell frame (body x forward, y the axle, z): the unit vector
+/// Q^T (0, 0, -1) of the shell's attitude.
+void turn_gravity_body(const TurnModel *m, double g[3]);
 
 /// Energy T + V, J.
 double turn_energy(const TurnModel *m, const Robot *rb);
