@@ -557,7 +557,7 @@ static bool exit_holds(Sim *sim, GaitRun *r, const SensorView *v)
  * (in its direction of travel, in (-pi/2, 3 pi/2]: a core carried over the top reads as far
  * ahead).  The allowed duty moves by GAIT_LEAD_K per rad towards holding it at GAIT_LEAD.  Sensors
  * only: the rings and the gravity sensor. */
-static void lead_governor(GaitRun *r, const SensorView *v, bool two_way)
+static void lead_governor(GaitRun *r, const SensorView *v)
 {
     unsigned bits = 0;
     for (int j = 0; j < GAIT_NJ; j++)
@@ -566,7 +566,7 @@ static void lead_governor(GaitRun *r, const SensorView *v, bool two_way)
     r->rings = bits;
     if (!rising)
         return;
-    double down = sensors_down(v, two_way);
+    double down = sensors_down(v);
     for (int k = 0; k < 2 * GAIT_NJ; k++) {
         if (!(rising >> k & 1u))
             continue;
@@ -586,7 +586,7 @@ static void lead_governor(GaitRun *r, const SensorView *v, bool two_way)
  * junction ahead is J(k+2) until its ring reads 1; its world angle, counter-clockwise from +x, is
  * its body angle turned by the shell's angle, which the gravity sensor gives.  True: the throw
  * state for that junction was entered. */
-static bool jump_throw(Sim *sim, GaitRun *r, const SensorView *v, bool two_way)
+static bool jump_throw(Sim *sim, GaitRun *r, const SensorView *v)
 {
     int k = r->state - 2;
     if (k < 0 || k > 3 || sim->t - r->t_start < JUMP_SPIN_S)
@@ -596,7 +596,7 @@ static bool jump_throw(Sim *sim, GaitRun *r, const SensorView *v, bool two_way)
         r->passed = true;
     if (r->passed)
         return false;
-    double down = sensors_down(v, two_way);  /* -pi/2 + (the shell's angle) ... */
+    double down = sensors_down(v);  /* -pi/2 + (the shell's angle) ... */
     double a = (1.5 * M_PI + 0.5 * M_PI * j) - 0.5 * M_PI - down; /* ... so this is J's world angle */
     a = remainder(a, 2.0 * M_PI);
     if (a < JUMP_WIN_LO || a > JUMP_WIN_HI)
@@ -642,11 +642,10 @@ void gait_tick(GaitRun *r, Sim *sim)
     SensorView v;
     sim_sensor_view(sim, &v);
     const GaitState *st = &r->def->states[r->state];
-    /* two-way the 3D shell carries the core: its gravity sensor (sensors_down) */
-    bool two_way = sim->cfg.turning && sim->cfg.coupling == SIM_COUPLE_TWO_WAY;
+    /* two-way the 3D shell carries the core: the view's gravity sensor is then its (sensors_down) */
     if (r->def->states == forward_states)
-        lead_governor(r, &v, two_way);
-    if (r->def->states == jump_states && jump_throw(sim, r, &v, two_way)) {
+        lead_governor(r, &v);
+    if (r->def->states == jump_states && jump_throw(sim, r, &v)) {
         snprintf(r->why, sizeof r->why, "the junction ahead of the core came into the throw window (gravity sensor)");
         return;
     }

@@ -264,7 +264,7 @@ static void core_to(Sim *sim, TgRun *r, double y)
  * it as one-way. */
 static void fwd_hold(Sim *sim, TgRun *r, const SensorView *v)
 {
-    double down = sensors_down(v, sim->cfg.coupling == SIM_COUPLE_TWO_WAY), d[4];
+    double down = sensors_down(v), d[4];
     for (int i = 0; i < 4; i++) /* P1 at 315 deg, P2 at 45 deg ... (docs/geometry.md section 2) */
         d[i] = fabs(remainder(1.5 * M_PI + (i + 0.5) * 0.5 * M_PI - down, 2.0 * M_PI));
     int a = 0;

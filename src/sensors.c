@@ -74,7 +74,7 @@ void sensors_update_imu(Sensors *s, double dt, double theta, double theta_dot, d
     }
 }
 
-void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const Robot *rb, bool on)
+void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const Robot *rb, bool on, bool two_way)
 {
     memset(v, 0, sizeof *v);
     if (s) {
@@ -100,11 +100,12 @@ void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const 
     v->ht_s = o.ht_s;
     v->ht_stopped = turn->caught;
     turn_gravity_body(turn, v->grav3);
+    v->grav3_carries_core = two_way;
 }
 
-double sensors_down(const SensorView *v, bool two_way)
+double sensors_down(const SensorView *v)
 {
-    if (two_way && (v->grav3[0] != 0.0 || v->grav3[2] != 0.0))
+    if (v->grav3_carries_core && (v->grav3[0] != 0.0 || v->grav3[2] != 0.0))
         return atan2(v->grav3[2], v->grav3[0]);
     return atan2(v->grav[1], v->grav[0]);
 }

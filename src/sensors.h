@@ -42,15 +42,18 @@ typedef struct SensorView {
     /// 3D shell is the one the forwarder core feels; its angle about the axle then departs from the
     /// planar model's (grav) while the ball turns leaned (sensors_down).
     double grav3[3];
+    /// grav3 is the shell the forwarder core feels (two-way coupling, the 3D model on): the gravity
+    /// sensor gaits read is then grav3's (sensors_down), else grav's.
+    bool grav3_carries_core;
 } SensorView;
 
 /// The downward direction in the forwarder tube's plane, as an angle in the shell frame
-/// (atan2 of grav's components): from grav3 when `two_way` (the 3D shell moves the core) and the 3D
-/// model is on, else from grav (the planar shell).  In a leaned turn the planar shell's angle about
+/// (atan2 of grav's components): from grav3 when it carries the core (two-way coupling, the 3D
+/// model on), else from grav (the planar shell).  In a leaned turn the planar shell's angle about
 /// the axle is the integral of the rolling rate omega . e, while gravity turns in the shell's plane
 /// at omega . e less (the axle's gravity component) times the rest of omega: the two part by the
 /// heading rate times sin(lean), 0.9 rad within 7 s of a two-way turn at radius 2.
-double sensors_down(const SensorView *v, bool two_way);
+double sensors_down(const SensorView *v);
 
 /// The tube model's sensor state.
 typedef struct Sensors {
@@ -66,8 +69,9 @@ typedef struct Sensors {
 } Sensors;
 
 /// Fills v's planar part from the tube model's sensors s (NULL: all 0) and its 3D part from the
-/// turning model (`on` false: all 0; the IMU is in the shell whatever the planar model).
-void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const Robot *rb, bool on);
+/// turning model (`on` false: all 0; the IMU is in the shell whatever the planar model); `two_way`:
+/// the 3D shell carries the forwarder core (grav3_carries_core).
+void sensors_view(SensorView *v, const Sensors *s, const TurnModel *turn, const Robot *rb, bool on, bool two_way);
 
 void sensors_init(Sensors *s, uint64_t seed);
 

@@ -719,7 +719,7 @@ int sim_describe_gates(const Sim *sim, const char *what, char *buf, size_t bufsz
 bool sim_sensor_view(const Sim *sim, SensorView *v)
 {
     const Sensors *s = sim->model->sensors ? sim->model->sensors(&sim->mc) : NULL;
-    sensors_view(v, s, &sim->turn, &sim->robot, sim->cfg.turning);
+    sensors_view(v, s, &sim->turn, &sim->robot, sim->cfg.turning, sim->cfg.coupling == SIM_COUPLE_TWO_WAY);
     return s != NULL;
 }
 
